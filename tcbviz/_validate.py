@@ -1,0 +1,187 @@
+"""Input validation at the door.
+
+Every public entry point turns user input into float64 arrays of checked shape, kind and
+finiteness here, once; the rest of the package trusts what it gets. Each message names the
+parameter, the offending index and value, and what would be valid.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from numbers import Real
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = [
+    "as_choice",
+    "as_parameter",
+    "as_points",
+    "as_query_times",
+    "as_times",
+    "as_vector",
+]
+
+FloatArray = NDArray[np.float64]
+
+
+def _where(name: str, index: tuple[int, ...]) -> str:
+    """Format ``name[i, j]`` for a multi-index, or ``name`` for a 0-d array."""
+    if not index:
+        return name
+    return f"{name}[{', '.join(str(int(i)) for i in index)}]"
+
+
+def _first_ragged_row(value: object) -> str:
+    """Describe the first row of a nested sequence whose length differs from row 0."""
+    if not isinstance(value, Sequence) or not value:
+        return ""
+    try:
+        first = len(value[0])  # type: ignore[arg-type]
+    except TypeError:
+        return ""
+    for i, row in enumerate(value):
+        try:
+            length = len(row)
+        except TypeError:
+            return f"; row {i} is a scalar while row 0 has {first} entries"
+        if length != first:
+            return f"; row {i} has {length} entries while row 0 has {first}"
+    return ""
+
+
+def _real_array(value: object, name: str) -> FloatArray:
+    """Convert ``value`` to a float64 array, rejecting non-real kinds with ``TypeError``."""
+    if isinstance(value, (str, bytes)):
+        raise TypeError(f"{name} must be real numbers, not {type(value).__name__} {value!r}")
+    try:
+        array = np.asarray(value)
+    except ValueError as exc:  # ragged nested sequences
+        raise ValueError(f"{name} must be a rectangular array{_first_ragged_row(value)}") from exc
+    kind = array.dtype.kind
+    if kind == "O":
+        flat = array.ravel()
+        for i, item in enumerate(flat):
+            if isinstance(item, bool) or not isinstance(item, Real):
+                index = np.unravel_index(i, array.shape) if array.ndim else ()
+                raise TypeError(
+                    f"{name} must be real numbers; {_where(name, index)}={item!r} is {type(item).__name__}"
+                )
+        return array.astype(np.float64)
+    if kind == "b":
+        raise TypeError(f"{name} must be real numbers, not booleans")
+    if kind == "c":
+        raise TypeError(f"{name} must be real numbers, not complex (dtype {array.dtype})")
+    if kind not in "iuf":
+        raise TypeError(f"{name} must be real numbers; got an array of dtype {array.dtype}")
+    return array.astype(np.float64, copy=True)
+
+
+def _check_finite(array: FloatArray, name: str) -> None:
+    bad = ~np.isfinite(array)
+    if bad.any():
+        index = tuple(np.argwhere(bad)[0]) if array.ndim else ()
+        raise ValueError(f"{name} must be finite: {_where(name, index)}={float(array[index])!r}")
+
+
+def as_points(points: ArrayLike) -> FloatArray:
+    """Validate key positions: a finite real array of shape ``(n, d)``, ``n >= 2``, ``d >= 1``."""
+    array = _real_array(points, "points")
+    if array.ndim != 2:
+        raise ValueError(
+            "points must have shape (n, d): n >= 2 keys of d >= 1 coordinates; "
+            f"got a {array.ndim}-d array of shape {array.shape}"
+            + (" (for scalar keys pass points[:, None])" if array.ndim == 1 else "")
+        )
+    n, d = array.shape
+    if n < 2:
+        raise ValueError(f"points must hold at least 2 keys; got {n}")
+    if d < 1:
+        raise ValueError("points must have at least 1 coordinate per key; got shape (n, 0)")
+    _check_finite(array, "points")
+    return array
+
+
+def as_times(times: ArrayLike | None, length: int, *, hint: str = "") -> FloatArray:
+    """Validate key times: finite, strictly increasing, of shape ``(length,)``.
+
+    ``None`` means the uniform times ``0, 1, ..., length - 1``.
+    """
+    if times is None:
+        return np.arange(length, dtype=np.float64)
+    array = _real_array(times, "times")
+    if array.shape != (length,):
+        raise ValueError(f"times must have shape ({length},){hint}; got shape {array.shape}")
+    _check_finite(array, "times")
+    steps = np.diff(array)
+    if (steps <= 0).any():
+        i = int(np.flatnonzero(steps <= 0)[0]) + 1
+        raise ValueError(
+            f"times must increase strictly: times[{i}]={float(array[i])!r} is not greater than "
+            f"times[{i - 1}]={float(array[i - 1])!r}"
+        )
+    return array
+
+
+def as_parameter(value: ArrayLike, name: str, length: int) -> FloatArray:
+    """Validate a tension, continuity or bias: a scalar or one value per key, in [-1, 1]."""
+    array = _real_array(value, name)
+    if array.ndim == 0:
+        array = np.full(length, float(array))
+        if not np.isfinite(array[0]):
+            raise ValueError(f"{name} must be finite; got {float(value)!r}")  # type: ignore[arg-type]
+    elif array.shape != (length,):
+        raise ValueError(
+            f"{name} must be a scalar or have one value per key, shape ({length},); got shape {array.shape}"
+        )
+    _check_finite(array, name)
+    outside = (array < -1.0) | (array > 1.0)
+    if outside.any():
+        i = int(np.flatnonzero(outside)[0])
+        raise ValueError(f"{name}[{i}]={float(array[i])!r} is outside the valid range [-1, 1]")
+    return array
+
+
+def as_vector(value: ArrayLike, name: str, dim: int) -> FloatArray:
+    """Validate a finite real vector of shape ``(dim,)``."""
+    array = _real_array(value, name)
+    if array.shape != (dim,):
+        raise ValueError(f"{name} must have shape ({dim},) like a point; got shape {array.shape}")
+    _check_finite(array, name)
+    return array
+
+
+def as_choice(value: object, name: str, choices: Sequence[str]) -> str:
+    """Validate a name from a fixed list; the error lists the valid names."""
+    listed = ", ".join(repr(c) for c in choices)
+    if not isinstance(value, str):
+        raise TypeError(f"{name} must be one of {listed}; got {type(value).__name__} {value!r}")
+    if value not in choices:
+        raise ValueError(f"{name} must be one of {listed}; got {value!r}")
+    return value
+
+
+def as_query_times(t: ArrayLike, start: float, stop: float) -> FloatArray:
+    """Validate evaluation times: finite reals within ``[start, stop]``, any shape.
+
+    The common case costs one ``min`` and one ``max``; the offending entry is located only
+    when there is one.
+    """
+    if isinstance(t, (float, int)) and not isinstance(t, bool):
+        array = np.asarray(t, dtype=np.float64)
+    else:
+        array = np.asarray(t)
+        if array.dtype != np.float64:
+            array = _real_array(t, "t")
+    if array.size == 0:
+        return array
+    low, high = array.min(), array.max()
+    if start <= low and high <= stop:  # also False when a NaN is present
+        return array
+    _check_finite(array, "t")
+    bad = (array < start) | (array > stop)
+    index = tuple(np.argwhere(bad)[0]) if array.ndim else ()
+    raise ValueError(
+        f"{_where('t', index)}={float(array[index])!r} is outside the curve's time range "
+        f"[{start!r}, {stop!r}]"
+    )

@@ -1,0 +1,259 @@
+r"""The Kochanek–Bartels (TCB) spline: validation, tangents, Hermite segments, evaluation."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.interpolate import PPoly
+
+from tcbviz import _validate
+from tcbviz.ends import END_CONDITIONS, natural_end, natural_start, neighbours
+from tcbviz.hermite import hermite_coefficients, power_coefficients
+from tcbviz.tangents import RULES, match_speed, tcb_weights
+
+__all__ = ["TCBSpline"]
+
+FloatArray = NDArray[np.float64]
+Ends = str | tuple[ArrayLike, ArrayLike]
+
+
+def _frozen(array: FloatArray) -> FloatArray:
+    array.setflags(write=False)
+    return array
+
+
+def _packed_ppoly(power: FloatArray, breakpoints: FloatArray) -> PPoly:
+    """scipy's compiled piecewise-polynomial evaluator over pairs of coordinates.
+
+    Coordinates ``(x0, x1), (x2, x3), ...`` are packed as the real and imaginary parts of
+    complex coefficients, so that scipy finds each time's segment and runs the Horner loop
+    once for every two coordinates; the time is real, so each product is just two real ones.
+    The complex result viewed as float64 is the coordinates again, without a copy.
+    """
+    m, dim = power.shape[1:]
+    if dim % 2:
+        power = np.concatenate([power, np.zeros((4, m, 1))], axis=2)
+    packed = power[..., 0::2] + 1j * power[..., 1::2]
+    return PPoly(packed, breakpoints, extrapolate=False)
+
+
+class TCBSpline:
+    r"""A Kochanek–Bartels (tension, continuity, bias) cubic spline through key frames.
+
+    Parameters
+    ----------
+    points : array_like, shape (n, d)
+        Key positions :math:`P_i`: ``n >= 2`` keys of ``d >= 1`` coordinates.
+    times : array_like, shape (n,), optional
+        Key times :math:`t_i`, strictly increasing; default ``0, 1, ..., n-1``. With
+        ``ends="closed"`` shape ``(n + 1,)``: the last entry is when the loop returns to
+        ``points[0]``; default ``0, 1, ..., n``.
+    tension, continuity, bias : float or array_like, shape (n,)
+        τ, γ and β, one value for all keys or one per key, each in [-1, 1]. Default 0
+        (Catmull–Rom).
+    rule : {"eberly", "kochanek-bartels", "span", "barry-goldman"}
+        How tangents account for non-uniform key times (see :mod:`tcbviz.tangents`). All
+        four give the note's eqs (6)–(7) when the times are uniform.
+    match_speed : bool
+        Rescale each key's incoming and outgoing tangents to a common length, eqs (12)–(13).
+    ends : {"natural", "duplicate", "reflect", "closed"} or (start_tangent, end_tangent)
+        End condition (see :mod:`tcbviz.ends`), or the outgoing tangent at the first key and
+        the incoming tangent at the last key, each of shape ``(d,)``, in time units.
+
+    Attributes
+    ----------
+    points : ndarray, shape (n, d)
+    times : ndarray, shape (n,) or (n + 1,)
+    tension, continuity, bias : ndarray, shape (n,)
+    incoming, outgoing : ndarray, shape (n, d)
+        :math:`T^I_i` and :math:`T^O_i` in time units (dX/dt), exactly as they enter eq (1).
+        On an open curve ``incoming[0]`` and ``outgoing[-1]`` are not used.
+    coefficients : ndarray, shape (4, m, d)
+        :math:`A, B, C, D` of eq (1) for each of the ``m`` segments (``n - 1``, or ``n``
+        when closed), in powers of the local parameter :math:`s = (t - t_i)/\Delta_i`.
+
+    Raises
+    ------
+    TypeError
+        If an input is of the wrong kind (not real numbers, ``rule`` not a string, ...).
+    ValueError
+        If an input has the wrong shape, is not finite, has times that do not increase
+        strictly, has a parameter outside [-1, 1] or names an unknown rule or end condition.
+
+    See Also
+    --------
+    tcbviz.tangents : the four rules and eqs (12)–(13).
+    scipy.interpolate.CubicHermiteSpline : a Hermite spline with one tangent per key.
+
+    Notes
+    -----
+    The tangents at key ``i`` combine the chords to its neighbours with the weights of
+    eqs (6)–(7); ``rule`` says how the time steps enter (eqs 8–11). Segment ``i`` is the
+    cubic Hermite curve of eq (1) from :math:`(P_i, T^O_i)` to :math:`(P_{i+1}, T^I_{i+1})`.
+    Segments are half-open, :math:`[t_i, t_{i+1})`, the last one closed, so the derivative
+    at an interior key is the outgoing one.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from tcbviz import TCBSpline
+    >>> spline = TCBSpline([[0, 0], [1, 1], [3, 0]], times=[0, 1, 4])
+    >>> spline.outgoing[1].round(4).tolist()
+    [0.8333, 0.3333]
+    >>> spline([0.0, 1.0, 4.0]).tolist()
+    [[0.0, 0.0], [1.0, 1.0], [3.0, 0.0]]
+    >>> spline.derivative(1.0).round(4).tolist()
+    [0.8333, 0.3333]
+    """
+
+    def __init__(
+        self,
+        points: ArrayLike,
+        times: ArrayLike | None = None,
+        *,
+        tension: ArrayLike = 0.0,
+        continuity: ArrayLike = 0.0,
+        bias: ArrayLike = 0.0,
+        rule: str = "eberly",
+        match_speed: bool = False,
+        ends: Ends = "natural",
+    ) -> None:
+        self.rule = _validate.as_choice(rule, "rule", tuple(RULES))
+        if not isinstance(match_speed, (bool, np.bool_)):
+            raise TypeError(
+                f"match_speed must be True or False; got {type(match_speed).__name__} {match_speed!r}"
+            )
+        self.match_speed = bool(match_speed)
+        points_ = _validate.as_points(points)
+        n, dim = points_.shape
+        end_tangents = None
+        if isinstance(ends, str) or not isinstance(ends, (Sequence, np.ndarray)):
+            self.ends = _validate.as_choice(ends, "ends", END_CONDITIONS)
+        else:
+            if len(ends) != 2:
+                raise ValueError(
+                    "ends given as tangents must be a pair (start_tangent, end_tangent); "
+                    f"got {len(ends)} items"
+                )
+            end_tangents = (
+                _validate.as_vector(ends[0], "ends[0] (start tangent)", dim),
+                _validate.as_vector(ends[1], "ends[1] (end tangent)", dim),
+            )
+            self.ends = "tangents"
+        closed = self.ends == "closed"
+        times_ = _validate.as_times(
+            times, n + 1 if closed else n, hint=" (n + 1 entries for a closed curve)" * closed
+        )
+        self.tension = _frozen(_validate.as_parameter(tension, "tension", n))
+        self.continuity = _frozen(_validate.as_parameter(continuity, "continuity", n))
+        self.bias = _frozen(_validate.as_parameter(bias, "bias", n))
+
+        incoming, outgoing = self._tangents(points_, times_, end_tangents)
+        loop = np.vstack([points_, points_[:1]]) if closed else points_
+        arriving = np.vstack([incoming, incoming[:1]]) if closed else incoming
+        delta = np.diff(times_)
+        self.points = _frozen(points_)
+        self.times = _frozen(times_)
+        self.incoming = _frozen(incoming)
+        self.outgoing = _frozen(outgoing)
+        self.coefficients = _frozen(
+            hermite_coefficients(loop[:-1], loop[1:], outgoing[: len(delta)], arriving[1:], delta)
+        )
+        self._ppoly = _packed_ppoly(power_coefficients(self.coefficients, delta), times_)
+
+    def _tangents(
+        self,
+        points: FloatArray,
+        times: FloatArray,
+        end_tangents: tuple[FloatArray, FloatArray] | None,
+    ) -> tuple[FloatArray, FloatArray]:
+        """Tangents at every key: the rule, then eqs (12)–(13), then the end condition."""
+        around = neighbours(points, times, self.ends)
+        weights = tcb_weights(self.tension, self.continuity, self.bias)
+        incoming, outgoing = RULES[self.rule](*around, weights)
+        if self.match_speed:
+            incoming, outgoing = match_speed(incoming, outgoing)
+        if self.ends == "natural":
+            delta = np.diff(times)
+            if len(points) == 2:  # both ends natural: the straight segment
+                incoming[:] = outgoing[:] = (points[1] - points[0]) / delta[0]
+            else:
+                outgoing[0] = natural_start(points[0], points[1], delta[0], incoming[1])
+                incoming[-1] = natural_end(points[-2], points[-1], delta[-1], outgoing[-2])
+            incoming[0], outgoing[-1] = outgoing[0], incoming[-1]
+        elif end_tangents is not None:
+            incoming[0] = outgoing[0] = end_tangents[0]
+            incoming[-1] = outgoing[-1] = end_tangents[1]
+        return incoming, outgoing
+
+    @property
+    def domain(self) -> tuple[float, float]:
+        """The time range ``(times[0], times[-1])`` over which the curve is defined."""
+        return float(self.times[0]), float(self.times[-1])
+
+    @property
+    def dim(self) -> int:
+        """The number of coordinates ``d`` of each point."""
+        return int(self.points.shape[1])
+
+    def __call__(self, t: ArrayLike) -> FloatArray:
+        """Position at times ``t``.
+
+        Parameters
+        ----------
+        t : array_like
+            Times within :attr:`domain`, any shape.
+
+        Returns
+        -------
+        ndarray, shape t.shape + (d,)
+
+        Raises
+        ------
+        ValueError
+            If a time is not finite or lies outside :attr:`domain`.
+        TypeError
+            If ``t`` is not real numbers.
+        """
+        return self.derivative(t, order=0)
+
+    def derivative(self, t: ArrayLike, order: int = 1) -> FloatArray:
+        """Derivative of the given order with respect to time, at times ``t``.
+
+        Parameters
+        ----------
+        t : array_like
+            Times within :attr:`domain`, any shape.
+        order : {1, 2, 3} or 0
+            1 for velocity dX/dt, 2 for acceleration, 3 for jerk; 0 gives the position.
+
+        Returns
+        -------
+        ndarray, shape t.shape + (d,)
+            At an interior key the value of the segment that starts there (the outgoing
+            side); at the last key the value of the last segment.
+
+        Raises
+        ------
+        ValueError
+            If ``order`` is not 0, 1, 2 or 3, or a time is not finite or outside
+            :attr:`domain`.
+        TypeError
+            If ``order`` is not an integer or ``t`` is not real numbers.
+        """
+        if isinstance(order, bool) or not isinstance(order, (int, np.integer)):
+            raise TypeError(f"order must be an integer 0, 1, 2 or 3; got {order!r}")
+        if not 0 <= order <= 3:
+            raise ValueError(f"order must be 0, 1, 2 or 3; got {order}")
+        t_ = _validate.as_query_times(t, float(self.times[0]), float(self.times[-1]))
+        packed = self._ppoly(t_, nu=int(order))
+        return packed.view(np.float64)[..., : self.dim]
+
+    def __repr__(self) -> str:
+        n, d = self.points.shape
+        return (
+            f"TCBSpline(<{n} keys in {d}-D over [{self.times[0]:g}, {self.times[-1]:g}]>, "
+            f"rule={self.rule!r}, ends={self.ends!r}, match_speed={self.match_speed})"
+        )

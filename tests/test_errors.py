@@ -1,0 +1,145 @@
+"""Every bad input gets a ValueError or TypeError that names the parameter, index and value."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from tcbviz import TCBSpline
+
+GOOD = [[0.0, 0.0], [1.0, 1.0], [2.0, 0.0]]
+
+
+@pytest.mark.parametrize(
+    ("points", "error", "match"),
+    [
+        ([[0.0, 0.0]], ValueError, r"at least 2 keys; got 1"),
+        ([[0.0, 0.0], [1.0]], ValueError, r"rectangular array; row 1 has 1 entries while row 0 has 2"),
+        ([], ValueError, r"shape \(n, d\).*1-d array of shape \(0,\)"),
+        (np.zeros((3, 0)), ValueError, r"at least 1 coordinate"),
+        (5.0, ValueError, r"0-d array"),
+        (np.zeros((2, 2, 2)), ValueError, r"3-d array of shape \(2, 2, 2\)"),
+        ([1.0, 2.0, 3.0], ValueError, r"for scalar keys pass points\[:, None\]"),
+        ([["a", "b"], ["c", "d"]], TypeError, r"points must be real numbers; got an array of dtype <U1"),
+        ([[0.0, None], [1.0, 1.0]], TypeError, r"points\[0, 1\]=None is NoneType"),
+        ("01", TypeError, r"points must be real numbers, not str"),
+        ([[True, False], [False, True]], TypeError, r"not booleans"),
+        ([[1j, 0], [0, 1]], TypeError, r"not complex"),
+        ([[0.0, 0.0], [1.0, np.nan]], ValueError, r"points must be finite: points\[1, 1\]=nan"),
+        ([[0.0, np.inf], [1.0, 1.0]], ValueError, r"points\[0, 1\]=inf"),
+    ],
+)
+def test_bad_points(points, error, match):
+    with pytest.raises(error, match=match):
+        TCBSpline(points)
+
+
+@pytest.mark.parametrize(
+    ("times", "kwargs", "match"),
+    [
+        ([0, 1], {}, r"times must have shape \(3,\); got shape \(2,\)"),
+        ([0, 1, 2], {"ends": "closed"}, r"shape \(4,\) \(n \+ 1 entries for a closed curve\)"),
+        ([0, 2, 2], {}, r"times\[2\]=2.0 is not greater than times\[1\]=2.0"),
+        ([0, 3, 1], {}, r"increase strictly: times\[2\]=1.0"),
+        ([0, np.nan, 2], {}, r"times must be finite: times\[1\]=nan"),
+        ([[0, 1, 2]], {}, r"shape \(3,\); got shape \(1, 3\)"),
+    ],
+)
+def test_bad_times(times, kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        TCBSpline(GOOD, times, **kwargs)
+
+
+def test_non_numeric_times():
+    with pytest.raises(TypeError, match=r"times must be real numbers"):
+        TCBSpline(GOOD, ["0", "1", "2"])
+
+
+@pytest.mark.parametrize("name", ["tension", "continuity", "bias"])
+@pytest.mark.parametrize(
+    ("value", "error", "match"),
+    [
+        (1.5, ValueError, r"{name}\[0\]=1.5 is outside the valid range \[-1, 1\]"),
+        ([0, -1.01, 0], ValueError, r"{name}\[1\]=-1.01 is outside the valid range \[-1, 1\]"),
+        (
+            [0, 0],
+            ValueError,
+            r"{name} must be a scalar or have one value per key, shape \(3,\); got shape \(2,\)",
+        ),
+        (np.nan, ValueError, r"{name} must be finite"),
+        ([0, 0, np.inf], ValueError, r"{name} must be finite: {name}\[2\]=inf"),
+        ("0.5", TypeError, r"{name} must be real numbers, not str"),
+    ],
+)
+def test_bad_parameters(name, value, error, match):
+    with pytest.raises(error, match=match.format(name=name)):
+        TCBSpline(GOOD, **{name: value})
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "error", "match"),
+    [
+        (
+            {"rule": "catmull"},
+            ValueError,
+            r"rule must be one of 'eberly', 'kochanek-bartels', 'span', 'barry-goldman'; got 'catmull'",
+        ),
+        ({"rule": None}, TypeError, r"rule must be one of .*; got NoneType None"),
+        (
+            {"ends": "clamped"},
+            ValueError,
+            r"ends must be one of 'natural', 'duplicate', 'reflect', 'closed'; got 'clamped'",
+        ),
+        ({"ends": 3}, TypeError, r"ends must be one of .*; got int 3"),
+        ({"ends": ([1, 0],)}, ValueError, r"a pair \(start_tangent, end_tangent\); got 1 items"),
+        (
+            {"ends": ([1, 0, 0], [0, 1])},
+            ValueError,
+            r"ends\[0\] \(start tangent\) must have shape \(2,\) like a point; got shape \(3,\)",
+        ),
+        ({"ends": ([1, 0], [0, np.nan])}, ValueError, r"ends\[1\] \(end tangent\)\[1\]=nan"),
+        ({"match_speed": "yes"}, TypeError, r"match_speed must be True or False; got str 'yes'"),
+    ],
+)
+def test_bad_options(kwargs, error, match):
+    with pytest.raises(error, match=match):
+        TCBSpline(GOOD, **kwargs)
+
+
+@pytest.mark.parametrize(
+    ("t", "error", "match"),
+    [
+        (2.5, ValueError, r"t=2.5 is outside the curve's time range \[0.0, 2.0\]"),
+        ([0.5, -0.1], ValueError, r"t\[1\]=-0.1 is outside the curve's time range"),
+        ([[0.0, 1.0], [3.0, 1.0]], ValueError, r"t\[1, 0\]=3.0 is outside"),
+        ([0.5, np.nan], ValueError, r"t must be finite: t\[1\]=nan"),
+        (np.inf, ValueError, r"t must be finite: t=inf"),
+        ("1.0", TypeError, r"t must be real numbers, not str"),
+        ([1j], TypeError, r"t must be real numbers, not complex"),
+    ],
+)
+def test_bad_evaluation_times(t, error, match):
+    spline = TCBSpline(GOOD)
+    with pytest.raises(error, match=match):
+        spline(t)
+
+
+@pytest.mark.parametrize(
+    ("order", "error", "match"),
+    [
+        (4, ValueError, r"order must be 0, 1, 2 or 3; got 4"),
+        (-1, ValueError, r"got -1"),
+        (1.0, TypeError, r"order must be an integer"),
+        (True, TypeError, r"order must be an integer"),
+    ],
+)
+def test_bad_derivative_order(order, error, match):
+    with pytest.raises(error, match=match):
+        TCBSpline(GOOD).derivative(1.0, order=order)
+
+
+def test_no_nan_reaches_the_user_on_degenerate_but_valid_input():
+    """Coincident points and zero tangents are valid: the curve stays finite."""
+    spline = TCBSpline([[1.0, 1.0]] * 4, match_speed=True, continuity=0.5)
+    assert np.isfinite(spline(np.linspace(0, 3, 31))).all()
+    assert np.isfinite(spline.derivative(np.linspace(0, 3, 31), 3)).all()
