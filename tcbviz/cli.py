@@ -1,0 +1,288 @@
+"""The ``tcbviz`` command line: list the figures, regenerate them, plot a user's keys.
+
+Exit codes: 0 success, 1 a figure or file failed, 2 bad usage (as argparse gives).
+"""
+
+from __future__ import annotations
+
+import argparse
+import multiprocessing
+import os
+import signal
+import sys
+import time
+from collections.abc import Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from pathlib import Path
+from typing import Any, TextIO
+
+from tcbviz import END_CONDITIONS, RULES, __version__
+
+__all__ = ["build_parser", "main"]
+
+FORMATS = ("png", "svg", "pdf")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``tcbviz`` (also documented in the docs from this function)."""
+    parser = argparse.ArgumentParser(
+        prog="tcbviz",
+        description="Kochanek–Bartels (TCB) splines: regenerate the note's figures, plot keys.",
+    )
+    parser.add_argument("--version", action="version", version=f"tcbviz {__version__}")
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+
+    commands.add_parser(
+        "list",
+        help="list every figure: name, part of the note, caption",
+        description="List every figure with its name, the part of the note it shows and its caption.",
+    )
+
+    figures = commands.add_parser(
+        "figures",
+        help="regenerate figures into figures/ (or DIR)",
+        description="Regenerate all figures, or those named, with their regression layers "
+        "(graphics/NAME.png, data/NAME.json) and MANIFEST.json. Files are written atomically "
+        "and only when their bytes change.",
+    )
+    figures.add_argument("names", nargs="*", metavar="NAME", help="figures to make (default: all)")
+    figures.add_argument(
+        "--out", type=Path, default=Path("figures"), metavar="DIR", help="output folder (default: figures)"
+    )
+    figures.add_argument(
+        "--format",
+        dest="formats",
+        action="append",
+        choices=FORMATS,
+        metavar="FORMAT",
+        help="png (always made), svg or pdf; repeat for several",
+    )
+    figures.add_argument(
+        "--jobs",
+        "-j",
+        type=_positive,
+        default=min(2, os.cpu_count() or 1),
+        metavar="N",
+        help="figures rendered in parallel (default: 2 or cores)",
+    )
+    figures.add_argument(
+        "--accept",
+        action="store_true",
+        help="write only the figures whose regression check fails or that have "
+        "no baseline yet; leave every other baseline as it is",
+    )
+    figures.add_argument("--quiet", "-q", action="store_true", help="print only the summary")
+
+    plot = commands.add_parser(
+        "plot",
+        help="plot your own keys from a CSV or JSON file",
+        description="Plot key frames from a CSV file (header row: t,x,y[,z][,tension,"
+        'continuity,bias]) or a JSON file ({"points": [[x, y], ...], "times": [...], '
+        "...}). Options given here apply to every key and override the file.",
+    )
+    plot.add_argument("keys", type=Path, metavar="KEYS", help="a .csv or .json key file")
+    plot.add_argument(
+        "--out",
+        type=Path,
+        required=True,
+        metavar="FILE",
+        help="output image; its suffix (.png, .svg, .pdf) picks the format",
+    )
+    for name in ("tension", "continuity", "bias"):
+        plot.add_argument(f"--{name}", type=float, metavar="VALUE", help=f"{name} at every key, in [-1, 1]")
+    plot.add_argument("--rule", choices=tuple(RULES), help="non-uniform rule (default: eberly)")
+    plot.add_argument("--ends", choices=END_CONDITIONS, help="end condition (default: natural)")
+    plot.add_argument(
+        "--match-speed",
+        action="store_true",
+        default=None,
+        help="equalise tangent lengths at every key (eqs 12–13)",
+    )
+    plot.add_argument("--title", default="", help="title above the plot")
+    return parser
+
+
+def _positive(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected at least 1, got {value}")
+    return value
+
+
+def _error(message: str, stream: TextIO) -> None:
+    print(f"tcbviz: error: {message}", file=stream)
+
+
+def _terminate(signum: int, frame: Any) -> None:
+    """Turn SIGTERM into an exception so that atomic writes clean up their temporary files."""
+    raise SystemExit(128 + signum)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; return the exit code (0 ok, 1 failure, 2 usage)."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # argparse: --help and --version exit 0, usage errors 2
+        return int(exc.code or 0)
+    previous = signal.signal(signal.SIGTERM, _terminate)
+    try:
+        return {"list": _list, "figures": _figures, "plot": _plot}[args.command](args)
+    except KeyboardInterrupt:
+        _error("interrupted; every file already written is whole", sys.stderr)
+        return 130
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _list(args: argparse.Namespace) -> int:
+    from tcbviz.figures import REGISTRY
+
+    width = max(map(len, REGISTRY))
+    for spec in REGISTRY.values():
+        print(f"{spec.name:<{width}}  [{spec.kind}] {spec.source}")
+        print(f"{'':<{width}}  {spec.caption}")
+    return 0
+
+
+def _render_job(name: str, formats: tuple[str, ...]) -> Any:
+    from tcbviz.figures import REGISTRY, render
+
+    return render(REGISTRY[name], formats)
+
+
+class _Progress:
+    """One status line on a terminal; nothing when not a terminal or when quiet."""
+
+    def __init__(self, total: int, quiet: bool) -> None:
+        self.total, self.done = total, 0
+        self.live = sys.stderr.isatty() and not quiet
+
+    def step(self, name: str) -> None:
+        self.done += 1
+        if self.live:
+            sys.stderr.write(f"\r\033[K[{self.done:>2}/{self.total}] {name}")
+            sys.stderr.flush()
+
+    def close(self) -> None:
+        if self.live:
+            sys.stderr.write("\r\033[K")
+            sys.stderr.flush()
+
+
+def _figures(args: argparse.Namespace) -> int:
+    from tcbviz import baseline
+    from tcbviz.figures import UnknownFigureError, select
+
+    try:
+        specs = select(args.names)
+    except UnknownFigureError as exc:
+        _error(str(exc), sys.stderr)
+        return 2
+    formats = tuple(dict.fromkeys(["png", *(args.formats or [])]))
+    started = time.perf_counter()
+    # 3-D figures take longest: start them first so the 2-D ones fill the other workers
+    order = sorted(specs, key=lambda s: s.kind != "3d")
+    progress = _Progress(len(order), args.quiet)
+    rendered, failures, counts = [], [], {"new": 0, "changed": 0, "unchanged": 0, "kept": 0}
+    jobs = min(args.jobs, len(order)) or 1
+
+    def finish(result: Any) -> None:
+        if args.accept:
+            verdict = _accept_verdict(args.out, result)
+            if verdict is not None:
+                counts["kept"] += 1
+                progress.step(result.spec.name)
+                return
+        statuses = baseline.write(args.out, result)
+        png_status = statuses[baseline.paths(args.out, result.spec.name).png]
+        counts[png_status] += 1
+        rendered.append(result)
+        if png_status != "unchanged" and not args.quiet:
+            progress.close()
+            print(f"{png_status:>9}  {baseline.paths(args.out, result.spec.name).png}")
+        progress.step(result.spec.name)
+
+    if jobs == 1:
+        for spec in order:
+            try:
+                finish(_render_job(spec.name, formats))
+            except Exception as exc:  # report and go on with the other figures
+                failures.append((spec.name, exc))
+    else:
+        context = multiprocessing.get_context("fork" if sys.platform == "linux" else "spawn")
+        with ProcessPoolExecutor(jobs, mp_context=context) as pool:
+            futures = {pool.submit(_render_job, s.name, formats): s.name for s in order}
+            try:
+                for future in as_completed(futures):
+                    try:
+                        finish(future.result())
+                    except Exception as exc:
+                        failures.append((futures[future], exc))
+            except BaseException:
+                for future in futures:
+                    future.cancel()
+                raise
+    progress.close()
+    if rendered:
+        baseline.write_manifest(args.out, rendered)
+    for name, exc in failures:
+        _error(f"figure {name!r} failed: {type(exc).__name__}: {exc}", sys.stderr)
+    elapsed = time.perf_counter() - started
+    parts = [f"{counts[k]} {k}" for k in ("new", "changed", "unchanged") if counts[k]]
+    if args.accept:
+        parts.append(f"{counts['kept']} kept (pass their regression check)")
+    if failures:
+        parts.append(f"{len(failures)} failed")
+    print(
+        f"tcbviz: {len(order)} figure{'s' * (len(order) != 1)} in {elapsed:.1f} s with "
+        f"{jobs} job{'s' * (jobs != 1)} into {args.out}/: {', '.join(parts)}"
+    )
+    return 1 if failures else 0
+
+
+def _accept_verdict(root: Path, result: Any) -> Any:
+    """For ``--accept``: the passing comparison, or ``None`` if the figure must be written."""
+    from tcbviz.compare import check_figure
+
+    outcome = check_figure(root, result)
+    return outcome if outcome.passed else None
+
+
+def _plot(args: argparse.Namespace) -> int:
+    from tcbviz import render
+    from tcbviz.atomic import write_bytes_atomic
+    from tcbviz.keyfile import KeyFileError, read_keys
+    from tcbviz.plot import plot_spline
+    from tcbviz.spline import TCBSpline
+
+    fmt = args.out.suffix.lower().lstrip(".")
+    if fmt not in FORMATS:
+        _error(
+            f"--out {args.out}: unknown image format {args.out.suffix!r}; use "
+            f"{', '.join('.' + f for f in FORMATS)}",
+            sys.stderr,
+        )
+        return 2
+    try:
+        keys = read_keys(args.keys)
+    except KeyFileError as exc:
+        _error(str(exc), sys.stderr)
+        return 1
+    for name in ("tension", "continuity", "bias", "rule", "ends", "match_speed"):
+        value = getattr(args, name)
+        if value is not None:
+            keys[name] = value
+    try:
+        spline = TCBSpline(keys.pop("points"), keys.pop("times", None), **keys)
+        with render.style():
+            blob = render.save(plot_spline(spline, title=args.title), fmt)
+    except (ValueError, TypeError) as exc:
+        _error(f"{args.keys}: {exc}", sys.stderr)
+        return 1
+    write_bytes_atomic(args.out, blob)
+    print(f"tcbviz: {len(spline.points)} keys plotted into {args.out}")
+    return 0

@@ -1,0 +1,134 @@
+"""The figure registry: every figure tcbviz draws, as data.
+
+Each :class:`FigureSpec` names a figure, captions it, says which part of the note it shows
+and points to a builder with its parameters. Builders draw from :class:`~tcbviz.TCBSpline`
+only. Adding a figure is adding one entry to a family's ``FIGURES`` list.
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any, Literal
+
+__all__ = ["REGISTRY", "FigureSpec", "Rendered", "UnknownFigureError", "get", "render", "select"]
+
+
+@dataclass(frozen=True)
+class FigureSpec:
+    """One figure: what it is, where in the note it belongs, and how to draw it.
+
+    Attributes
+    ----------
+    name : str
+        Stable identifier; the baseline files are ``figures/<name>.png`` and friends.
+    caption : str
+        What the figure shows, in our words.
+    source : str
+        The part of the note it illustrates (``"Figure 3"``, ``"§4, eqs 8–13"``) or
+        ``"new"`` with the section it serves.
+    kind : {"2d", "3d"}
+        Drawn with matplotlib or with pyvista.
+    builder : callable
+        ``builder(**params)`` returns a matplotlib Figure (2-D) or a pyvista Plotter (3-D).
+    params : mapping
+        Keyword arguments of the builder: the figure's configuration.
+    tolerance : mapping
+        Image-comparison tolerances for the regression tests (see :mod:`tcbviz.compare`).
+    """
+
+    name: str
+    caption: str
+    source: str
+    kind: Literal["2d", "3d"]
+    builder: Callable[..., Any]
+    params: Mapping[str, Any] = field(default_factory=dict)
+    tolerance: Mapping[str, float] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Rendered:
+    """A rendered figure: its files by format, its text-free PNG layer and its data."""
+
+    spec: FigureSpec
+    files: dict[str, bytes]
+    graphics: bytes
+    data: dict[str, Any]
+
+
+class UnknownFigureError(ValueError):
+    """A figure name that is not in the registry; the message suggests the closest names."""
+
+
+def _collect() -> dict[str, FigureSpec]:
+    from tcbviz.figures import gallery, nonuniform, note, space
+
+    registry: dict[str, FigureSpec] = {}
+    for family in (note, nonuniform, gallery, space):
+        for spec in family.FIGURES:
+            if spec.name in registry:
+                raise RuntimeError(f"two figures are named {spec.name!r}")
+            registry[spec.name] = spec
+    return registry
+
+
+#: Every figure by name, in the order of the note.
+REGISTRY: Mapping[str, FigureSpec] = MappingProxyType(_collect())
+
+
+def get(name: str) -> FigureSpec:
+    """The figure called ``name``.
+
+    Raises
+    ------
+    UnknownFigureError
+        If there is none; the message lists the closest names.
+    """
+    try:
+        return REGISTRY[name]
+    except KeyError:
+        close = difflib.get_close_matches(name, list(REGISTRY), n=3, cutoff=0.4)
+        if not close:
+            close = [n for n in REGISTRY if name.lower() in n][:3]
+        hint = f"; did you mean {', '.join(map(repr, close))}?" if close else ""
+        raise UnknownFigureError(
+            f"no figure named {name!r}{hint} (`tcbviz list` shows all {len(REGISTRY)})"
+        ) from None
+
+
+def select(names: list[str] | None) -> list[FigureSpec]:
+    """The figures called ``names`` in registry order, or all of them for ``None``/``[]``."""
+    if not names:
+        return list(REGISTRY.values())
+    wanted = {get(name).name for name in names}
+    return [spec for spec in REGISTRY.values() if spec.name in wanted]
+
+
+def render(spec: FigureSpec, formats: tuple[str, ...] = ("png",)) -> Rendered:
+    """Draw a figure and encode it in ``formats``, with its graphics layer and data.
+
+    The PNG is always made (it is the baseline); SVG and PDF on request. A 3-D figure's SVG
+    and PDF embed its PNG.
+    """
+    from tcbviz import render as r2d
+
+    wanted = ("png", *(f for f in formats if f != "png"))
+    if spec.kind == "2d":
+        with r2d.style():
+            fig = spec.builder(**spec.params)
+            files = {fmt: r2d.save(fig, fmt) for fmt in wanted}
+            return Rendered(spec, files, r2d.graphics_png(fig), r2d.figure_data(fig))
+    from tcbviz import render3d
+
+    plotter = spec.builder(**spec.params)
+    try:
+        png = render3d.screenshot_png(plotter)
+        data = render3d.mesh_data(plotter)
+    finally:
+        plotter.close()
+    files = {"png": png}
+    if len(wanted) > 1:
+        files.update(r2d.embed_png(png, [f for f in wanted if f != "png"]))
+    return Rendered(spec, files, png, data)

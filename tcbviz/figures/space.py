@@ -1,0 +1,166 @@
+"""3-D figures with pyvista: a TCB space curve, and the surfaces swept by one parameter."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from tcbviz.figures import FigureSpec
+from tcbviz.figures._draw import sample
+from tcbviz.render3d import new_plotter
+from tcbviz.spline import TCBSpline
+
+#: Seven keys of a space curve, and the key the figures vary.
+KEYS = (
+    (0.0, 0.0, 0.0),
+    (1.5, 2.0, 0.8),
+    (3.5, 2.4, 2.2),
+    (5.0, 0.6, 2.6),
+    (6.8, 0.8, 1.0),
+    (8.0, 2.8, 0.6),
+    (9.5, 2.2, 2.4),
+)
+KEY = 3
+#: How far (in degrees) the camera tilts away from the normal of the scene's best-fit plane.
+TILT = 30.0
+TUBE = "#8fb3de"
+SPHERE = "#333333"
+RED = "#d62728"
+INCOMING = "#e07b00"
+OUTGOING = "#2a9d3f"
+
+
+def _frame(plotter: Any, points: np.ndarray, zoom: float = 1.2) -> None:
+    """Look at the scene across the best-fit plane of ``points``, tilted, fitted to its bounds.
+
+    The plane's normal (the least principal axis) shows a planar fan face-on; the tilt
+    toward the first principal axis keeps some depth. Deterministic: it depends only on the
+    points.
+    """
+    centred = points - points.mean(axis=0)
+    axes = np.linalg.svd(centred, full_matrices=False)[2]
+    along, across, normal = axes[0], axes[1], axes[2]
+    if np.dot(along, points[-1] - points[0]) < 0:  # the first key on the left
+        along = -along
+    if normal[2] < 0:  # look from above
+        normal = -normal
+    tilt = np.radians(TILT)
+    direction = np.cos(tilt) * normal - np.sin(tilt) * across
+    # screen-right is along - direction (direction . along): the curve reads left to right
+    plotter.view_vector(direction, viewup=np.cross(direction, along))
+    low, high = points.min(axis=0), points.max(axis=0)
+    plotter.reset_camera(bounds=np.column_stack([low, high]).ravel().tolist())
+    plotter.camera.zoom(zoom)
+
+
+def _keys(plotter: Any, points: np.ndarray, red: int, scale: float = 1.0) -> None:
+    import pyvista as pv
+
+    for i, p in enumerate(points):
+        plotter.add_mesh(
+            pv.Sphere(
+                radius=scale * (0.22 if i == red else 0.16), center=p, theta_resolution=24, phi_resolution=24
+            ),
+            color=RED if i == red else SPHERE,
+            smooth_shading=True,
+        )
+
+
+def _tube(plotter: Any, spline: TCBSpline, radius: float, color: str, opacity: float = 1.0) -> None:
+    import pyvista as pv
+
+    line = pv.lines_from_points(sample(spline, per_segment=40))
+    plotter.add_mesh(line.tube(radius=radius, n_sides=16), color=color, opacity=opacity, smooth_shading=True)
+
+
+def _arrow(plotter: Any, start: np.ndarray, vector: np.ndarray, color: str) -> None:
+    import pyvista as pv
+
+    length = float(np.linalg.norm(vector))
+    if length == 0.0:
+        return
+    plotter.add_mesh(
+        pv.Arrow(
+            start=start, direction=vector, scale=length, tip_length=0.22, tip_radius=0.1, shaft_radius=0.04
+        ),
+        color=color,
+    )
+
+
+def space_curve(points: tuple, key: int, continuity: float) -> Any:
+    """A space curve as a tube through its keys, with both tangents at one key as arrows."""
+    points_ = np.array(points)
+    continuity_ = np.zeros(len(points_))
+    continuity_[key] = continuity
+    spline = TCBSpline(points_, continuity=continuity_, ends="duplicate")
+    plotter = new_plotter()
+    _tube(plotter, spline, 0.07, TUBE)
+    _keys(plotter, points_, key)
+    scale = 1.0  # three times the Bézier handle Δ/3·T, for legibility
+    _arrow(plotter, points_[key] - scale * spline.incoming[key], scale * spline.incoming[key], INCOMING)
+    _arrow(plotter, points_[key], scale * spline.outgoing[key], OUTGOING)
+    _frame(plotter, sample(spline), zoom=1.1)
+    return plotter
+
+
+def parameter_sweep(points: tuple, key: int, parameter: str, steps: int) -> Any:
+    """The surface the curve sweeps as one key's parameter runs from −1 to 1."""
+    import pyvista as pv
+
+    points_ = np.array(points)
+    values = np.linspace(-1.0, 1.0, steps)
+    # a key's parameters change only the two segments that meet there: sweep those
+    t = np.linspace(key - 1, key + 1, 161)
+    curves = []
+    for value in values:
+        setting = np.zeros(len(points_))
+        setting[key] = value
+        curves.append(TCBSpline(points_, ends="duplicate", **{parameter: setting})(t))
+    grid = np.stack(curves)  # (steps, samples, 3)
+    surface = pv.StructuredGrid(*(np.ascontiguousarray(grid[..., k].T)[:, :, None] for k in range(3)))
+    surface.point_data[parameter] = np.repeat(values, grid.shape[1])
+    plotter = new_plotter()
+    plotter.add_mesh(
+        surface, scalars=parameter, cmap="coolwarm", clim=(-1, 1), show_scalar_bar=False, smooth_shading=True
+    )
+    _tube(plotter, TCBSpline(points_, ends="duplicate"), 0.025, "#222222")
+    _keys(plotter, points_, key, scale=0.5)
+    _frame(
+        plotter,
+        np.vstack([points_[key - 2 : key], grid.reshape(-1, 3), points_[key + 1 : key + 3]]),
+        zoom=1.1,
+    )
+    return plotter
+
+
+def _sweep(parameter: str, effect: str) -> FigureSpec:
+    return FigureSpec(
+        name=f"sweep-{parameter}",
+        caption=f"The surface swept by the curve as the {parameter} at the red key runs from −1 "
+        f"(blue) to +1 (red) in 21 steps, the default curve drawn dark. {effect}",
+        source="new: §3, eqs 3–7 in 3-D",
+        kind="3d",
+        builder=parameter_sweep,
+        params={"points": KEYS, "key": KEY, "parameter": parameter, "steps": 21},
+    )
+
+
+FIGURES = [
+    FigureSpec(
+        name="space-curve",
+        caption="A TCB space curve through seven keys, drawn as a tube; at the red key, "
+        "continuity −0.6 splits the incoming tangent (orange) from the outgoing one (green).",
+        source="new: Figure 1 in 3-D",
+        kind="3d",
+        builder=space_curve,
+        params={"points": KEYS, "key": KEY, "continuity": -0.6},
+    ),
+    _sweep(
+        "tension",
+        "Tension only changes the tangent's length: the surface is a fan in the "
+        "plane of the two neighbouring segments' tangents.",
+    ),
+    _sweep("continuity", "Continuity opens a corner that turns one way for γ < 0 and the other for γ > 0."),
+    _sweep("bias", "Bias turns the shared tangent from one chord's direction to the other's."),
+]

@@ -1,0 +1,188 @@
+"""Deterministic matplotlib rendering: the shared style, byte-stable saving, the data drawn.
+
+Figures are made with :class:`matplotlib.figure.Figure` directly (no pyplot, no global
+state) inside the package's style, laid out at fixed axes positions (no tight bounding box,
+so a font change cannot move the drawing), and saved with no timestamps, so the same figure
+on the same software stack is the same bytes in PNG, SVG and PDF.
+"""
+
+from __future__ import annotations
+
+import io
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from importlib.resources import files
+from typing import Any
+
+import numpy as np
+
+__all__ = [
+    "FORMATS",
+    "STYLE",
+    "figure_data",
+    "graphics_png",
+    "new_figure",
+    "save",
+    "style",
+]
+
+#: The shipped matplotlib style file that every 2-D figure is drawn in.
+STYLE = files("tcbviz") / "style" / "tcbviz.mplstyle"
+#: Output formats and the metadata that would otherwise make them differ from run to run.
+FORMATS: dict[str, dict[str, Any]] = {
+    "png": {"Software": None},
+    "svg": {"Date": None, "Creator": None},
+    "pdf": {"CreationDate": None, "ModDate": None, "Creator": None, "Producer": None},
+}
+
+
+@contextmanager
+def style() -> Iterator[None]:
+    """Draw and save inside the tcbviz style; nothing leaks into the caller's rcParams."""
+    import matplotlib as mpl
+    import matplotlib.style
+
+    with mpl.rc_context(), matplotlib.style.context(str(STYLE)):
+        yield
+
+
+def new_figure(width: float, height: float) -> Any:
+    """A pyplot-free figure of ``width`` × ``height`` inches, to be filled at fixed positions."""
+    from matplotlib.figure import Figure
+
+    return Figure(figsize=(width, height))
+
+
+def save(fig: Any, fmt: str) -> bytes:
+    """The figure's bytes in ``fmt`` ('png', 'svg' or 'pdf'), free of timestamps."""
+    if fmt not in FORMATS:
+        raise ValueError(f"format must be one of {', '.join(map(repr, FORMATS))}; got {fmt!r}")
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format=fmt, metadata=FORMATS[fmt])
+    return buffer.getvalue()
+
+
+def graphics_png(fig: Any) -> bytes:
+    """The figure as PNG with every text hidden: the layer font drift cannot touch."""
+    from matplotlib.text import Text
+
+    texts = [t for t in fig.findobj(Text) if t.get_visible()]
+    for text in texts:
+        text.set_visible(False)
+    try:
+        return save(fig, "png")
+    finally:
+        for text in texts:
+            text.set_visible(True)
+
+
+def _numbers(values: Any) -> list[Any]:
+    return np.asarray(values, dtype=np.float64).tolist()
+
+
+def _color(value: Any) -> list[float]:
+    from matplotlib.colors import to_rgba_array
+
+    return _numbers(to_rgba_array(value))
+
+
+def _line(line: Any) -> dict[str, Any]:
+    return {
+        "xy": _numbers(line.get_xydata()),
+        "color": _color(line.get_color()),
+        "width": float(line.get_linewidth()),
+        "style": str(line.get_linestyle()),
+        "marker": str(line.get_marker()),
+        "alpha": line.get_alpha(),
+        "zorder": float(line.get_zorder()),
+    }
+
+
+def _collection(collection: Any) -> dict[str, Any]:
+    paths = [_numbers(p.vertices) for p in collection.get_paths()]
+    return {
+        "type": type(collection).__name__,
+        "offsets": _numbers(collection.get_offsets()),
+        "paths": paths if len(paths) < 200 else paths[:: len(paths) // 100],
+        "facecolor": _color(collection.get_facecolor()) if len(collection.get_facecolor()) else [],
+        "edgecolor": _color(collection.get_edgecolor()) if len(collection.get_edgecolor()) else [],
+        "sizes": _numbers(collection.get_sizes()),
+        "zorder": float(collection.get_zorder()),
+    }
+
+
+def _patch(patch: Any) -> dict[str, Any]:
+    path = patch.get_path()
+    transform = patch.get_patch_transform() if hasattr(patch, "get_patch_transform") else None
+    vertices = path.vertices if transform is None else transform.transform(path.vertices)
+    return {
+        "type": type(patch).__name__,
+        "vertices": _numbers(vertices),
+        "facecolor": _color(patch.get_facecolor()),
+        "edgecolor": _color(patch.get_edgecolor()),
+    }
+
+
+def _text(text: Any) -> dict[str, Any]:
+    entry: dict[str, Any] = {
+        "text": text.get_text(),
+        "position": _numbers(text.get_position()),
+        "size": float(text.get_fontsize()),
+        "color": _color(text.get_color()),
+    }
+    if hasattr(text, "xyann"):  # annotations carry their arrows: record both ends
+        entry["xy"] = _numbers(text.xy)
+        entry["xytext"] = _numbers(text.xyann)
+    return entry
+
+
+def figure_data(fig: Any) -> dict[str, Any]:
+    """The numbers and strings a figure draws, read back from its artists.
+
+    Every axes' position and limits, every line's vertices, every collection's offsets and
+    paths, every patch's outline, every visible text with its position: what the data layer
+    of the regression tests compares. It is read from the finished figure, so it holds what
+    is drawn, not what a builder meant to draw.
+    """
+    from matplotlib.text import Text
+
+    fig.canvas.draw_idle()
+    axes = []
+    for ax in fig.axes:
+        entry: dict[str, Any] = {
+            "position": _numbers(ax.get_position().bounds),
+            "xlim": _numbers(ax.get_xlim()),
+            "ylim": _numbers(ax.get_ylim()),
+            "lines": [_line(line) for line in ax.lines],
+            "collections": [_collection(c) for c in ax.collections],
+            "patches": [_patch(p) for p in ax.patches],
+        }
+        if hasattr(ax, "get_zlim"):
+            entry["zlim"] = _numbers(ax.get_zlim())
+        axes.append(entry)
+    texts = [_text(t) for t in fig.findobj(Text) if t.get_visible() and t.get_text().strip()]
+    return {
+        "size": _numbers(fig.get_size_inches()),
+        "axes": axes,
+        "texts": texts,
+    }
+
+
+def draw(builder: Callable[..., Any], params: dict[str, Any]) -> Any:
+    """Call a figure builder inside the style (a 2-D builder returns a Figure)."""
+    with style():
+        return builder(**params)
+
+
+def embed_png(png: bytes, formats: list[str]) -> dict[str, bytes]:
+    """Wrap a raster image (a 3-D render) in a figure of its own pixel size, per format."""
+    from PIL import Image
+
+    image = np.asarray(Image.open(io.BytesIO(png)).convert("RGB"))
+    height, width = image.shape[:2]
+    with style():
+        fig = new_figure(width / 150, height / 150)
+        ax = fig.add_axes((0, 0, 1, 1))
+        ax.imshow(image, interpolation="nearest")
+        ax.set_axis_off()
+        return {fmt: save(fig, fmt) for fmt in formats}

@@ -1,0 +1,92 @@
+"""Every registry figure builds, looks like what its entry says, and renders reproducibly."""
+
+from __future__ import annotations
+
+import io
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from tcbviz.figures import REGISTRY, UnknownFigureError, get, render, select
+from tcbviz.render3d import WINDOW_SIZE
+
+NAMES = list(REGISTRY)
+
+
+def test_registry_covers_every_figure_of_the_note():
+    sources = {spec.source for spec in REGISTRY.values()}
+    assert {f"Figure {n}" for n in range(1, 7)} <= sources
+    assert sum(spec.kind == "3d" for spec in REGISTRY.values()) >= 4
+    for spec in REGISTRY.values():
+        assert spec.caption.strip() and spec.source.strip()
+        assert spec.kind in ("2d", "3d")
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_every_figure_builds(name):
+    """Each entry renders: a decodable PNG of the expected size, a graphics layer, data."""
+    spec = REGISTRY[name]
+    result = render(spec, ("png", "svg"))
+    image = Image.open(io.BytesIO(result.files["png"]))
+    graphics = Image.open(io.BytesIO(result.graphics))
+    assert image.size == graphics.size
+    if spec.kind == "3d":
+        assert image.size == WINDOW_SIZE
+        assert result.data["actors"], "a 3-D figure draws meshes"
+        pixels = np.asarray(image.convert("L"))
+        assert (pixels < 250).mean() > 0.01, "something besides background was drawn"
+    else:
+        assert result.data["axes"] and result.data["texts"]
+        assert any(ax["lines"] for ax in result.data["axes"])
+        assert result.files["png"] != result.graphics, "the graphics layer hides the text"
+    assert result.files["svg"].lstrip().startswith(b"<?xml")
+
+
+def test_unknown_name_suggests_the_closest():
+    with pytest.raises(
+        UnknownFigureError,
+        match=r"no figure named 'note-3-catmul'; did you mean "
+        r"'note-3-catmull-rom'",
+    ):
+        get("note-3-catmul")
+    with pytest.raises(UnknownFigureError, match=r"`tcbviz list` shows all"):
+        select(["zzzz"])
+
+
+RENDER_SCRIPT = """
+import hashlib, sys
+from tcbviz.figures import REGISTRY, render
+for name in sys.argv[1:]:
+    r = render(REGISTRY[name], ("png", "svg", "pdf"))
+    for fmt, blob in sorted(r.files.items()):
+        print(name, fmt, hashlib.sha256(blob).hexdigest())
+    print(name, "graphics", hashlib.sha256(r.graphics).hexdigest())
+"""
+
+
+def test_fresh_processes_give_identical_bytes_in_every_format():
+    """Reproducible: PNG, SVG and PDF are the same bytes from two separate processes."""
+    names = ["note-4-tension", "nonuniform-rules", "sweep-bias"]
+    runs = [
+        subprocess.run(
+            [sys.executable, "-c", RENDER_SCRIPT, *names], capture_output=True, text=True, check=True
+        ).stdout
+        for _ in range(2)
+    ]
+    assert runs[0] == runs[1]
+    assert len(runs[0].splitlines()) == 3 * 4
+
+
+def test_missing_gl_driver_is_a_clear_error_not_a_segfault():
+    """Without Mesa's driver VTK segfaults; tcbviz probes EGL first and names the package."""
+    env = {k: v for k, v in os.environ.items() if k != "VTK_DEFAULT_OPENGL_WINDOW"}
+    env["LIBGL_DRIVERS_PATH"] = "/nonexistent"
+    code = "from tcbviz.figures import REGISTRY, render\nrender(REGISTRY['space-curve'])\n"
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
+    assert done.returncode == 1, done.stderr[-2000:]
+    assert "HeadlessRenderingError" in done.stderr
+    assert "apt-get install libgl1-mesa-dri" in done.stderr
