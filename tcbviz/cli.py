@@ -198,12 +198,15 @@ def _figures(args: argparse.Namespace) -> int:
                 progress.step(result.spec.name)
                 return
         statuses = baseline.write(args.out, result)
-        png_status = statuses[baseline.paths(args.out, result.spec.name).png]
-        counts[png_status] += 1
+        # a figure is new if its PNG is, changed if any of its files is
+        status = max(statuses.values(), key=("unchanged", "changed", "new").index)
+        counts[status] += 1
         rendered.append(result)
-        if png_status != "unchanged" and not args.quiet:
-            progress.close()
-            print(f"{png_status:>9}  {baseline.paths(args.out, result.spec.name).png}")
+        if not args.quiet:
+            for path, state in statuses.items():
+                if state != "unchanged":
+                    progress.close()
+                    print(f"{state:>9}  {path}")
         progress.step(result.spec.name)
 
     if jobs == 1:

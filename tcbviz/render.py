@@ -9,7 +9,7 @@ on the same software stack is the same bytes in PNG, SVG and PDF.
 from __future__ import annotations
 
 import io
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from contextlib import contextmanager
 from importlib.resources import files
 from typing import Any
@@ -128,6 +128,8 @@ def _text(text: Any) -> dict[str, Any]:
         "text": text.get_text(),
         "position": _numbers(text.get_position()),
         "size": float(text.get_fontsize()),
+        "font": text.get_fontname(),
+        "weight": str(text.get_fontweight()),
         "color": _color(text.get_color()),
     }
     if hasattr(text, "xyann"):  # annotations carry their arrows: record both ends
@@ -142,11 +144,12 @@ def figure_data(fig: Any) -> dict[str, Any]:
     Every axes' position and limits, every line's vertices, every collection's offsets and
     paths, every patch's outline, every visible text with its position: what the data layer
     of the regression tests compares. It is read from the finished figure, so it holds what
-    is drawn, not what a builder meant to draw.
+    is drawn, not what a builder meant to draw. Call it right after the figure was saved as
+    PNG: drawing settles some positions (axes titles), and a later draw with other artists
+    hidden may move them.
     """
     from matplotlib.text import Text
 
-    fig.canvas.draw_idle()
     axes = []
     for ax in fig.axes:
         entry: dict[str, Any] = {
@@ -166,12 +169,6 @@ def figure_data(fig: Any) -> dict[str, Any]:
         "axes": axes,
         "texts": texts,
     }
-
-
-def draw(builder: Callable[..., Any], params: dict[str, Any]) -> Any:
-    """Call a figure builder inside the style (a 2-D builder returns a Figure)."""
-    with style():
-        return builder(**params)
 
 
 def embed_png(png: bytes, formats: list[str]) -> dict[str, bytes]:

@@ -55,3 +55,6 @@ def left_derivative(spline, i: int, order: int = 1):
     delta = spline.times[i] - spline.times[i - 1]
     by_order = {0: a + b + c + d, 1: (b + 2 * c + 3 * d) / delta, 2: (2 * c + 6 * d) / delta**2}
     return by_order[order]
+
+
+pytest_plugins = ["pytester"]

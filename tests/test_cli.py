@@ -134,3 +134,40 @@ def test_killed_run_leaves_every_existing_file_whole(tmp_path):
         for path, blob in originals.items():
             now = path.read_bytes()
             assert now in (blob, b"stale"), f"{path} is neither the old nor the new file"
+
+
+def test_accept_rewrites_only_failing_or_new_baselines(tmp_path, capsys):
+    """`tcbviz figures --accept` leaves passing baselines alone and rewrites the rest."""
+    import tcbviz.testing
+
+    assert (
+        main(["figures", "note-3-catmull-rom", "note-5-continuity", "--out", str(tmp_path), "-q", "-j", "1"])
+        == 0
+    )
+    capsys.readouterr()
+    before = {p: p.stat().st_mtime_ns for p in tmp_path.rglob("*") if p.is_file()}
+    # the sign error changes only figures with continuity != 0: note-5, not note-3
+    with tcbviz.testing.weight_sign_error():
+        assert (
+            main(
+                [
+                    "figures",
+                    "note-3-catmull-rom",
+                    "note-5-continuity",
+                    "note-4-tension",
+                    "--out",
+                    str(tmp_path),
+                    "--accept",
+                    "-j",
+                    "1",
+                ]
+            )
+            == 0
+        )
+    out = capsys.readouterr().out
+    assert "1 new, 1 changed, 1 kept (pass their regression check)" in out, out
+    for path in baseline.paths(tmp_path, "note-3-catmull-rom").all():
+        assert path.stat().st_mtime_ns == before[path]
+    for path in baseline.paths(tmp_path, "note-5-continuity").all()[::2]:  # png and data
+        assert path.stat().st_mtime_ns != before[path]
+    assert baseline.paths(tmp_path, "note-4-tension").png.exists()

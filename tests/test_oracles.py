@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-import splines  # the barry-goldman oracle: a test dependency, never skipped
-import vtk  # the span-rule oracle: ships with pyvista's VTK wheel
 from conftest import RULE_NAMES, key_frames, parameters
 from hypothesis import given
 from hypothesis import strategies as st
@@ -74,6 +72,10 @@ def test_matches_scipy_cubic_hermite_spline_where_tangents_agree():
 
 def vtk_span(points, times, tension, continuity, bias, t):
     """Oracle: one vtkKochanekSpline per coordinate with one global τ, γ, β."""
+    # imported here, not at module level, so that collecting the suite stays fast; VTK ships
+    # with pyvista's wheel and is a test dependency: a missing VTK fails, it is never skipped
+    import vtk
+
     columns = []
     for k in range(points.shape[1]):
         curve = vtk.vtkKochanekSpline()
@@ -121,6 +123,8 @@ def test_vtk_tells_the_rules_apart():
 @given(frames=key_frames(min_keys=3), data=st.data())
 def test_barry_goldman_rule_matches_splines_package(frames, data):
     """Oracle splines.KochanekBartels (natural ends): the barry-goldman rule to ~1e-10."""
+    import splines  # a test dependency (see vtk_span on why it is imported here)
+
     points, times = frames
     n = len(points)
     tau, gamma, beta = (data.draw(parameters(n)) for _ in range(3))

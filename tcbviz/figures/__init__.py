@@ -50,11 +50,14 @@ class FigureSpec:
 
 @dataclass(frozen=True)
 class Rendered:
-    """A rendered figure: its files by format, its text-free PNG layer and its data."""
+    """A rendered figure: its files by format, its text-free PNG layer and its data.
+
+    ``graphics`` is None when the figure was rendered without it (see :func:`render`).
+    """
 
     spec: FigureSpec
     files: dict[str, bytes]
-    graphics: bytes
+    graphics: bytes | None
     data: dict[str, Any]
 
 
@@ -106,11 +109,13 @@ def select(names: list[str] | None) -> list[FigureSpec]:
     return [spec for spec in REGISTRY.values() if spec.name in wanted]
 
 
-def render(spec: FigureSpec, formats: tuple[str, ...] = ("png",)) -> Rendered:
-    """Draw a figure and encode it in ``formats``, with its graphics layer and data.
+def render(spec: FigureSpec, formats: tuple[str, ...] = ("png",), *, graphics: bool = True) -> Rendered:
+    """Draw a figure and encode it in ``formats``, with its data and graphics layer.
 
     The PNG is always made (it is the baseline); SVG and PDF on request. A 3-D figure's SVG
-    and PDF embed its PNG.
+    and PDF embed its PNG, and its graphics layer is its PNG (it draws no text).
+    ``graphics=False`` skips the text-free PNG of a 2-D figure (one more rasterisation),
+    which a regression check needs only when the PNG differs from its baseline.
     """
     from tcbviz import render as r2d
 
@@ -118,8 +123,11 @@ def render(spec: FigureSpec, formats: tuple[str, ...] = ("png",)) -> Rendered:
     if spec.kind == "2d":
         with r2d.style():
             fig = spec.builder(**spec.params)
-            files = {fmt: r2d.save(fig, fmt) for fmt in wanted}
-            return Rendered(spec, files, r2d.graphics_png(fig), r2d.figure_data(fig))
+            files = {"png": r2d.save(fig, "png")}
+            data = r2d.figure_data(fig)  # read as the PNG was drawn, before any other draw
+            files.update({fmt: r2d.save(fig, fmt) for fmt in wanted[1:]})
+            layer = r2d.graphics_png(fig) if graphics else None
+            return Rendered(spec, files, layer, data)
     from tcbviz import render3d
 
     plotter = spec.builder(**spec.params)

@@ -144,3 +144,43 @@ def signed(value: float) -> str:
 def symbol(name: str) -> str:
     """The Greek letter the note uses for a parameter, as mathtext."""
     return {"tension": r"\tau", "continuity": r"\gamma", "bias": r"\beta"}[name]
+
+
+def fixed_legend(
+    ax: Any,
+    entries: list[tuple[str, str]],
+    x: float,
+    y: float,
+    *,
+    columns: int = 2,
+    column_width: float = 0.24,
+    row_height: float = 0.065,
+    size: float = 8,
+) -> None:
+    """A legend at fixed axes-fraction positions.
+
+    matplotlib's legend sizes its box from the text extents, so a font change would move
+    its handles; here every handle and label sits at a position that depends on nothing but
+    ``x``, ``y`` and the entry's index.
+    """
+    for k, (text, color) in enumerate(entries):
+        column, row = k % columns, k // columns
+        left, middle = x + column * column_width, y - row * row_height
+        ax.plot(
+            [left, left + 0.035],
+            [middle, middle],
+            color=color,
+            linewidth=1.6,
+            transform=ax.transAxes,
+            clip_on=False,
+        )
+        ax.text(
+            left + 0.045,
+            middle,
+            text,
+            transform=ax.transAxes,
+            fontsize=size,
+            va="center",
+            ha="left",
+            color="#222222",
+        )

@@ -17,6 +17,7 @@ from tcbviz.figures._draw import (
     canvas,
     draw_curve,
     draw_keys,
+    fixed_legend,
     note_spline,
     panel_grid,
     signed,
@@ -42,6 +43,7 @@ def parameter_grid(values: tuple[float, ...]) -> Any:
             ax.set_title(f"${symbol(parameter)} = {signed(value)}$", fontsize=9)
             if column == 0:
                 ax.set_ylabel(parameter, fontsize=10)
+                ax.yaxis.set_label_coords(-0.06, 0.5)
     return fig
 
 
@@ -74,10 +76,18 @@ def end_conditions(start_tangent: tuple[float, float], end_tangent: tuple[float,
     arrow(closed_ax, ring_[0], ring_[0] + loop.outgoing[0] / 3.0, OUTGOING, width=1.4)
     closed_ax.set_title("ends = closed", fontsize=10)
     canvas(overlay)
-    for (name, ends), color in zip(open_ends, colors):
-        draw_curve(overlay, TCBSpline(keys, ends=ends), color=color, linewidth=1.3, label=name)
+    for (_, ends), color in zip(open_ends, colors):
+        draw_curve(overlay, TCBSpline(keys, ends=ends), color=color, linewidth=1.3)
     draw_keys(overlay, keys)
-    overlay.legend(loc="upper center", ncol=2, fontsize=7)
+    fixed_legend(
+        overlay,
+        [(name, color) for (name, _), color in zip(open_ends, colors)],
+        0.14,
+        0.93,
+        column_width=0.4,
+        row_height=0.055,
+        size=7,
+    )
     overlay.set_title("open ends overlaid", fontsize=10)
     return fig
 
@@ -85,6 +95,7 @@ def end_conditions(start_tangent: tuple[float, float], end_tangent: tuple[float,
 FIGURES = [
     FigureSpec(
         name="parameter-grid",
+        tolerance={"image_unexplained": 0.01},
         caption="Tension, continuity and bias (rows) at the red key, each at −1, −½, 0, ½ and 1 "
         "(columns), the Catmull–Rom curve in grey behind. Tension scales the tangent, "
         "continuity splits it into a corner, bias turns it toward one chord.",
@@ -95,6 +106,7 @@ FIGURES = [
     ),
     FigureSpec(
         name="end-conditions",
+        tolerance={"image_unexplained": 0.015},
         caption="The six keys under each end condition; arrows are the end tangents (as Bézier "
         "handles). natural: zero curvature at the ends; duplicate: a phantom key on the end key "
         "(half-chord tangent); reflect: a phantom key mirrored through the end key (whole-chord "

@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 
 from tcbviz.figures import FigureSpec
-from tcbviz.figures._draw import INK, draw_keys
+from tcbviz.figures._draw import INK, draw_keys, fixed_legend
 from tcbviz.render import new_figure
 from tcbviz.spline import TCBSpline
 
@@ -33,13 +33,13 @@ def rules_and_speed(points: tuple, times: tuple, variants: tuple, title: str) ->
     fig = new_figure(8.0, 7.2)
     top = fig.add_axes((0.09, 0.56, 0.86, 0.37))
     bottom = fig.add_axes((0.09, 0.07, 0.86, 0.38))
-    for (name, kwargs), color in zip(variants, COLORS):
+    for (_, kwargs), color in zip(variants, COLORS):
         spline = TCBSpline(points_, times_, **kwargs)
         xy = spline(np.linspace(times_[0], times_[-1], 600))
-        top.plot(xy[:, 0], xy[:, 1], color=color, label=name, linewidth=1.6)
+        top.plot(xy[:, 0], xy[:, 1], color=color, linewidth=1.6)
         pieces = one_sided(spline)
-        for k, (t, speed) in enumerate(pieces):
-            bottom.plot(t, speed, color=color, linewidth=1.6, label=name if k == 0 else None)
+        for t, speed in pieces:
+            bottom.plot(t, speed, color=color, linewidth=1.6)
         for k in range(1, len(pieces)):  # the two one-sided speeds at each interior key
             bottom.plot(
                 [times_[k]] * 2,
@@ -70,13 +70,18 @@ def rules_and_speed(points: tuple, times: tuple, variants: tuple, title: str) ->
     bottom.set_ylim(0, 1.3 * bottom.get_ylim()[1])
     bottom.set_xlabel("time t")
     bottom.set_ylabel("speed |dX/dt|")
-    bottom.legend(loc="upper right", ncol=2)
+    # fixed label positions: matplotlib would place them from the tick labels' text extents
+    bottom.xaxis.set_label_coords(0.5, -0.09)
+    bottom.yaxis.set_label_coords(-0.065, 0.5)
+    entries = [(name, color) for (name, _), color in zip(variants, COLORS)]
+    fixed_legend(bottom, entries, 0.46, 0.93, column_width=0.27)
     return fig
 
 
 FIGURES = [
     FigureSpec(
         name="nonuniform-rules",
+        tolerance={"image_unexplained": 0.025},
         caption="Five keys with time steps 1, 3, 1, 2 and τ = γ = β = 0, under each rule for "
         "non-uniform times. Eqs 8–9 read literally (kochanek-bartels) leave a speed jump by a "
         "factor (Δ₋/Δ₊)² = 1/9 at t = 1 and 9 at t = 4; the note's eqs 10–11 (eberly), the span "
@@ -98,6 +103,7 @@ FIGURES = [
     ),
     FigureSpec(
         name="nonuniform-match-speed",
+        tolerance={"image_unexplained": 0.02},
         caption="Continuity γ = −0.7 at the key at t = 4 (eberly rule) gives a corner and a speed "
         "jump there; matching the speeds with eqs 12–13 keeps the corner but makes the speed "
         "continuous, at the harmonic mean of the two one-sided speeds.",

@@ -109,6 +109,7 @@ def red_key_pair(parameter: str, values: tuple[float, float] = (1.0, -1.0)) -> A
 FIGURES = [
     FigureSpec(
         name="note-1-key-tangents",
+        tolerance={"image_unexplained": 0.015},
         caption="A key P where two cubic segments meet: the segment arriving (orange) ends "
         "with the incoming tangent Tᴵ, the one leaving (green) starts with the outgoing tangent "
         "Tᴼ. Here continuity −0.6 and bias 0.3 make the two differ, so the curve has a corner.",
@@ -124,6 +125,7 @@ FIGURES = [
     ),
     FigureSpec(
         name="note-2-catmull-rom-tangent",
+        tolerance={"image_unexplained": 0.03},
         caption="Catmull–Rom (τ = γ = β = 0, eq 2): the tangent at Pᵢ is half the secant from "
         "Pᵢ₋₁ to Pᵢ₊₁ (dashed), per unit of time.",
         source="Figure 2",
@@ -133,6 +135,7 @@ FIGURES = [
     ),
     FigureSpec(
         name="note-3-catmull-rom",
+        tolerance={"image_unexplained": 0.02},
         caption="The Catmull–Rom spline through six keys at uniform times, C¹ everywhere. The "
         "red key is the one Figures 4–6 change.",
         source="Figure 3",
@@ -141,6 +144,7 @@ FIGURES = [
     ),
     FigureSpec(
         name="note-4-tension",
+        tolerance={"image_unexplained": 0.015},
         caption="Tension at the red key (eq 3), the Catmull–Rom curve in grey behind. τ = +1 "
         "(left) shrinks the tangent to zero and pulls the curve tight at the key; τ = −1 "
         "(right) doubles it and lets the curve go slack.",
@@ -151,6 +155,7 @@ FIGURES = [
     ),
     FigureSpec(
         name="note-5-continuity",
+        tolerance={"image_unexplained": 0.015},
         caption="Continuity at the red key (eq 4). γ = +1 (left) and γ = −1 (right) make the "
         "incoming and outgoing tangents differ: the curve has a corner, neither C¹ nor G¹.",
         source="Figure 5",
@@ -160,6 +165,7 @@ FIGURES = [
     ),
     FigureSpec(
         name="note-6-bias",
+        tolerance={"image_unexplained": 0.015},
         caption="Bias at the red key (eq 5). β = +1 (left) takes the direction from the chord "
         "arriving at the key (overshoot); β = −1 (right) from the chord leaving it (undershoot).",
         source="Figure 6",

@@ -28,6 +28,9 @@ TUBE = "#8fb3de"
 SPHERE = "#333333"
 RED = "#d62728"
 INCOMING = "#e07b00"
+#: 3-D figures draw no text and llvmpipe without anti-aliasing is bit-identical across runs
+#: (and, per the reference sheet, across Mesa 22-25): any differing pixel is a change.
+STRICT = {"image_unexplained": 0.0, "graphics_pixels": 0}
 OUTGOING = "#2a9d3f"
 
 
@@ -141,6 +144,7 @@ def _sweep(parameter: str, effect: str) -> FigureSpec:
         f"(blue) to +1 (red) in 21 steps, the default curve drawn dark. {effect}",
         source="new: §3, eqs 3–7 in 3-D",
         kind="3d",
+        tolerance=STRICT,
         builder=parameter_sweep,
         params={"points": KEYS, "key": KEY, "parameter": parameter, "steps": 21},
     )
@@ -153,6 +157,7 @@ FIGURES = [
         "continuity −0.6 splits the incoming tangent (orange) from the outgoing one (green).",
         source="new: Figure 1 in 3-D",
         kind="3d",
+        tolerance=STRICT,
         builder=space_curve,
         params={"points": KEYS, "key": KEY, "continuity": -0.6},
     ),

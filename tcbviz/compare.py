@@ -1,0 +1,409 @@
+"""Pure comparison of figures: images, the data behind them, and the verdict for one figure.
+
+A figure passes its regression check when three layers agree with the baseline:
+
+1. **data**: the numbers and strings it draws (:func:`compare_data`), to a tight float
+   tolerance. It catches changes far too small to see (a tension change of 0.01) and
+   changes of content that font rendering cannot fake (a label's text).
+2. **graphics**: the figure with all text hidden, compared strictly. Font drift cannot
+   touch it; a moved, recoloured or thickened curve or a shifted axes box fails here.
+3. **image**: the whole figure, with an anti-aliasing-aware measure
+   (:attr:`ImageDiff.unexplained`) that forgives pixels a neighbour explains. It absorbs
+   text re-rasterisation (hinting, anti-aliasing) and catches gross damage.
+
+When the PNG bytes equal the baseline's, layers 2 and 3 are equal by construction and the
+graphics layer is not rendered at all; that fast path is what a clean run takes.
+"""
+
+from __future__ import annotations
+
+import io
+import math
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = [
+    "DEFAULT_TOLERANCE",
+    "DataDiff",
+    "FigureCheck",
+    "FigureMismatch",
+    "ImageComparisonError",
+    "ImageDiff",
+    "Tolerance",
+    "check_figure",
+    "compare_data",
+    "compare_images",
+    "diff_image",
+    "load_image",
+]
+
+
+class ImageComparisonError(ValueError):
+    """An image that is missing, unreadable, or of another size than its counterpart."""
+
+
+class FigureMismatch(AssertionError):
+    """A figure that differs from its baseline (an AssertionError, so pytest reports a failure)."""
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    """How far a figure may drift from its baseline and still pass.
+
+    Attributes
+    ----------
+    data_rtol, data_atol : float
+        Per-number tolerance of the data layer: ``|a - b| <= atol + rtol * |b|``. Data
+        coordinates are in the figure's own units (a 300-unit canvas, seconds).
+    graphics_pixels : int
+        Pixels of the text-free layer allowed to differ by more than ``channel`` levels.
+    image_unexplained : float
+        Fraction of the full image's pixels allowed to be unexplained (see
+        :attr:`ImageDiff.unexplained`).
+    channel : int
+        Channel difference (0–255) below which a pixel counts as equal.
+    """
+
+    data_rtol: float = 1e-9
+    data_atol: float = 1e-9
+    graphics_pixels: int = 0
+    image_unexplained: float = 0.002
+    channel: int = 2
+
+
+DEFAULT_TOLERANCE = Tolerance()
+
+
+@dataclass(frozen=True)
+class ImageDiff:
+    """How two images of the same size differ.
+
+    Attributes
+    ----------
+    size : (int, int)
+        Width and height.
+    rms : float
+        Root-mean-square difference over all channels, on the 0–255 scale.
+    max_difference : int
+        Largest difference of any channel of any pixel.
+    differing : int
+        Pixels whose largest channel difference exceeds the tolerance's ``channel``.
+    unexplained : int
+        Differing pixels that are not anti-aliasing: a pixel is explained when each of
+        its channels lies within the range of the other image's 3×3 neighbourhood around
+        it, in both directions (an edge moved by less than a pixel, a glyph re-hinted).
+    """
+
+    size: tuple[int, int]
+    rms: float
+    max_difference: int
+    differing: int
+    unexplained: int
+
+    @property
+    def pixels(self) -> int:
+        return self.size[0] * self.size[1]
+
+    @property
+    def identical(self) -> bool:
+        return self.max_difference == 0
+
+
+def load_image(source: bytes | str | Path, what: str = "image") -> np.ndarray:
+    """Decode a PNG (bytes or a path) into an ``(height, width, 3)`` uint8 RGB array.
+
+    Raises
+    ------
+    ImageComparisonError
+        If the file is missing or is not a readable image.
+    """
+    from PIL import Image, UnidentifiedImageError
+
+    try:
+        stream = io.BytesIO(source) if isinstance(source, bytes) else open(source, "rb")  # noqa: SIM115
+    except FileNotFoundError:
+        raise ImageComparisonError(f"{what} {source} does not exist") from None
+    try:
+        with stream, Image.open(stream) as image:
+            return np.asarray(image.convert("RGB"))
+    except (UnidentifiedImageError, OSError, SyntaxError) as exc:
+        label = "bytes" if isinstance(source, bytes) else str(source)
+        raise ImageComparisonError(f"{what} {label} is not a readable image: {exc}") from None
+
+
+def _neighbourhood_range(image: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per-channel minimum and maximum over every pixel's 3×3 neighbourhood."""
+    padded = np.pad(image, ((1, 1), (1, 1), (0, 0)), mode="edge")
+    height, width = image.shape[:2]
+    shifted = [padded[dy : dy + height, dx : dx + width] for dy in range(3) for dx in range(3)]
+    stack = np.stack(shifted)
+    return stack.min(axis=0), stack.max(axis=0)
+
+
+def compare_images(
+    expected: bytes | str | Path | np.ndarray,
+    actual: bytes | str | Path | np.ndarray,
+    channel: int = DEFAULT_TOLERANCE.channel,
+) -> ImageDiff:
+    """Compare two images pixel by pixel.
+
+    Parameters
+    ----------
+    expected, actual : bytes, path or ndarray
+        PNG bytes, a path to an image file, or decoded ``(h, w, 3)`` uint8 arrays.
+    channel : int
+        Channel difference at or below which a pixel counts as equal.
+
+    Returns
+    -------
+    ImageDiff
+
+    Raises
+    ------
+    ImageComparisonError
+        If an image is missing or unreadable, or the sizes differ.
+    """
+    a = expected if isinstance(expected, np.ndarray) else load_image(expected, "expected image")
+    b = actual if isinstance(actual, np.ndarray) else load_image(actual, "actual image")
+    if a.shape != b.shape:
+        raise ImageComparisonError(
+            f"images differ in size: expected {a.shape[1]}×{a.shape[0]}, got {b.shape[1]}×{b.shape[0]}"
+        )
+    difference = np.abs(a.astype(np.int16) - b.astype(np.int16))
+    per_pixel = difference.max(axis=2)
+    differing = per_pixel > channel
+    unexplained = 0
+    if differing.any():
+        low_a, high_a = _neighbourhood_range(a)
+        low_b, high_b = _neighbourhood_range(b)
+        slack = channel
+        b_in_a = ((b.astype(np.int16) >= low_a - slack) & (b.astype(np.int16) <= high_a + slack)).all(2)
+        a_in_b = ((a.astype(np.int16) >= low_b - slack) & (a.astype(np.int16) <= high_b + slack)).all(2)
+        unexplained = int((differing & ~(b_in_a & a_in_b)).sum())
+    return ImageDiff(
+        size=(a.shape[1], a.shape[0]),
+        rms=float(np.sqrt(np.mean(difference.astype(np.float64) ** 2))),
+        max_difference=int(difference.max()),
+        differing=int(differing.sum()),
+        unexplained=unexplained,
+    )
+
+
+def diff_image(expected: bytes | np.ndarray, actual: bytes | np.ndarray) -> bytes:
+    """A PNG showing where two images differ: the baseline faded, differences in magenta."""
+    from PIL import Image
+
+    a = expected if isinstance(expected, np.ndarray) else load_image(expected)
+    b = actual if isinstance(actual, np.ndarray) else load_image(actual)
+    if a.shape != b.shape:
+        raise ImageComparisonError("images differ in size; no diff image")
+    difference = np.abs(a.astype(np.int16) - b.astype(np.int16)).max(axis=2)
+    faded = (255 - (255 - a.mean(axis=2)) * 0.25).astype(np.uint8)
+    out = np.stack([faded] * 3, axis=2)
+    strength = np.clip(difference * 4, 0, 255).astype(np.float64) / 255.0
+    magenta = np.array([255, 0, 200], dtype=np.float64)
+    out = (out * (1 - strength[..., None]) + magenta * strength[..., None]).astype(np.uint8)
+    buffer = io.BytesIO()
+    Image.fromarray(out).save(buffer, format="png")
+    return buffer.getvalue()
+
+
+@dataclass(frozen=True)
+class DataDiff:
+    """How the data behind two renderings differ.
+
+    Attributes
+    ----------
+    compared : int
+        Numbers and strings compared.
+    mismatches : int
+        How many of them differ beyond the tolerance (structure changes count once each).
+    max_abs : float
+        Largest absolute difference among the numbers.
+    details : list of str
+        The first differences, each as ``path: baseline -> result``.
+    """
+
+    compared: int
+    mismatches: int
+    max_abs: float
+    details: list[str] = field(default_factory=list)
+
+    @property
+    def equal(self) -> bool:
+        return self.mismatches == 0
+
+
+def _walk(expected: Any, actual: Any, path: str) -> Iterator[tuple[str, Any, Any]]:
+    """Pairs of leaves (or mismatched structure) of two JSON-like trees."""
+    if isinstance(expected, dict) and isinstance(actual, dict):
+        for key in sorted(set(expected) | set(actual)):
+            sub = f"{path}.{key}" if path else key
+            if key not in expected or key not in actual:
+                yield sub, expected.get(key, "<absent>"), actual.get(key, "<absent>")
+            else:
+                yield from _walk(expected[key], actual[key], sub)
+    elif isinstance(expected, list) and isinstance(actual, list):
+        numeric = _as_numeric(expected), _as_numeric(actual)
+        if numeric[0] is not None and numeric[1] is not None:
+            yield path, numeric[0], numeric[1]
+        elif len(expected) != len(actual):
+            yield path, f"<{len(expected)} items>", f"<{len(actual)} items>"
+        else:
+            for i, (e, a) in enumerate(zip(expected, actual)):
+                yield from _walk(e, a, f"{path}[{i}]")
+    else:
+        yield path, expected, actual
+
+
+def _as_numeric(values: list[Any]) -> np.ndarray | None:
+    """A list of numbers (or of equal-length lists of numbers) as an array, else None."""
+    if not values:
+        return np.zeros(0)
+    try:
+        array = np.asarray(values, dtype=np.float64)
+    except (TypeError, ValueError):
+        return None
+    return array if array.dtype == np.float64 else None
+
+
+def compare_data(
+    expected: dict[str, Any],
+    actual: dict[str, Any],
+    rtol: float = DEFAULT_TOLERANCE.data_rtol,
+    atol: float = DEFAULT_TOLERANCE.data_atol,
+    limit: int = 20,
+) -> DataDiff:
+    """Compare two figures' data: numbers to ``atol + rtol * |expected|``, the rest exactly."""
+    compared = mismatches = 0
+    max_abs = 0.0
+    details: list[str] = []
+    for path, e, a in _walk(expected, actual, ""):
+        if isinstance(e, np.ndarray) and isinstance(a, np.ndarray):
+            if e.shape != a.shape:
+                mismatches += 1
+                compared += 1
+                details.append(f"{path}: shape {e.shape} -> {a.shape}")
+                continue
+            compared += e.size
+            if not e.size:
+                continue
+            delta = np.abs(e - a)
+            bad = delta > atol + rtol * np.abs(e)
+            max_abs = max(max_abs, float(delta.max()))
+            if bad.any():
+                mismatches += int(bad.sum())
+                for index in np.argwhere(bad)[: max(0, limit - len(details))]:
+                    where = "".join(f"[{i}]" for i in index)
+                    details.append(f"{path}{where}: {e[tuple(index)]!r} -> {a[tuple(index)]!r}")
+            continue
+        compared += 1
+        same = e == a
+        if isinstance(e, float) and isinstance(a, (int, float)):
+            same = math.isclose(e, a, rel_tol=rtol, abs_tol=atol)
+        if not same:
+            mismatches += 1
+            if len(details) < limit:
+                details.append(f"{path}: {e!r} -> {a!r}")
+    return DataDiff(compared, mismatches, max_abs, details)
+
+
+@dataclass(frozen=True)
+class FigureCheck:
+    """The verdict on one figure against its baseline.
+
+    Attributes
+    ----------
+    name : str
+    passed : bool
+    reasons : list of str
+        Why it failed (empty when it passed).
+    missing : list of Path
+        Baseline files that do not exist.
+    data, image, graphics : DataDiff, ImageDiff or None
+        The comparisons that ran; ``image`` and ``graphics`` are None when the PNG bytes
+        equal the baseline's (the images are then identical).
+    results : dict
+        What this run rendered, by layer (``"png"``, ``"graphics"``, ``"data"``), for the
+        review page and for accepting.
+    """
+
+    name: str
+    passed: bool
+    reasons: list[str]
+    missing: list[Path]
+    data: DataDiff | None
+    image: ImageDiff | None
+    graphics: ImageDiff | None
+    results: dict[str, Any]
+
+
+def check_figure(root: Path | str, rendered: Any, tolerance: Tolerance | None = None) -> FigureCheck:
+    """Compare a rendered figure with its baseline under ``root``.
+
+    Parameters
+    ----------
+    root : path
+        The baseline folder (``figures/``).
+    rendered : tcbviz.figures.Rendered
+    tolerance : Tolerance, optional
+        Default: the figure's own (its registry entry's ``tolerance``) over
+        :data:`DEFAULT_TOLERANCE`.
+
+    Returns
+    -------
+    FigureCheck
+        ``passed`` is False when a baseline file is missing: a comparison that did not run
+        is not a pass.
+    """
+    from dataclasses import replace
+
+    from tcbviz import baseline
+
+    spec = rendered.spec
+    tol = tolerance or replace(DEFAULT_TOLERANCE, **dict(spec.tolerance))
+    where = baseline.paths(root, spec.name)
+    results = {"png": rendered.files["png"], "graphics": rendered.graphics, "data": rendered.data}
+    missing = [p for p in where.all() if not p.exists()]
+    if missing:
+        return FigureCheck(
+            spec.name, False, [f"no baseline {p}" for p in missing], missing, None, None, None, results
+        )
+    reasons = []
+    data = compare_data(baseline.load_data(where.data), rendered.data, tol.data_rtol, tol.data_atol)
+    if not data.equal:
+        reasons.append(
+            f"data: {data.mismatches} of {data.compared} values differ "
+            f"(largest by {data.max_abs:.3g}); first: {data.details[0]}"
+        )
+    expected_png = where.png.read_bytes()
+    if expected_png == rendered.files["png"]:  # the fast path of every clean run
+        return FigureCheck(spec.name, not reasons, reasons, [], data, None, None, results)
+    try:
+        image = compare_images(expected_png, rendered.files["png"], tol.channel)
+    except ImageComparisonError as exc:
+        reasons.append(f"image: {exc}")
+        return FigureCheck(spec.name, False, reasons, [], data, None, None, results)
+    graphics = None
+    if not image.identical:
+        if rendered.graphics is None:
+            from tcbviz.figures import render
+
+            results["graphics"] = render(spec).graphics
+        graphics = compare_images(where.graphics.read_bytes(), results["graphics"], tol.channel)
+        if graphics.differing > tol.graphics_pixels:
+            reasons.append(
+                f"graphics (text hidden): {graphics.differing} pixels differ, "
+                f"{tol.graphics_pixels} allowed; RMS {graphics.rms:.2f}"
+            )
+        allowed = int(tol.image_unexplained * image.pixels)
+        if image.unexplained > allowed:
+            reasons.append(
+                f"image: {image.unexplained} pixels differ beyond anti-aliasing, "
+                f"{allowed} allowed; RMS {image.rms:.2f}"
+            )
+    return FigureCheck(spec.name, not reasons, reasons, [], data, image, graphics, results)

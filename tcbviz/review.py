@@ -1,0 +1,157 @@
+"""What a failed figure check leaves behind: result files, diffs and an offline review page.
+
+For each failed figure ``NAME`` the results folder gets ``NAME/result.png``,
+``NAME/baseline.png``, ``NAME/diff.png`` (and the same three for the text-free graphics
+layer), ``NAME/data-diff.txt`` and ``NAME/result-data.json``; ``index.html`` shows them all,
+side by side, with a slider and a blink view. The page embeds its images and scripts, so it
+works offline and can be mailed around as one file.
+"""
+
+from __future__ import annotations
+
+import base64
+import contextlib
+import html
+import json
+from pathlib import Path
+from typing import Any
+
+from tcbviz import baseline
+from tcbviz.atomic import write_bytes_atomic
+from tcbviz.compare import ImageComparisonError, diff_image
+
+__all__ = ["write_failure", "write_review"]
+
+
+def write_failure(results: Path, baselines: Path, outcome: Any) -> Path:
+    """Write one failed figure's result, baseline copy, diffs and data difference."""
+    folder = Path(results) / outcome.name
+    where = baseline.paths(baselines, outcome.name)
+    layers = {
+        "": (where.png, outcome.results["png"]),
+        "graphics-": (where.graphics, outcome.results.get("graphics")),
+    }
+    for prefix, (expected_path, result) in layers.items():
+        if result is None:
+            continue
+        write_bytes_atomic(folder / f"{prefix}result.png", result)
+        if expected_path.exists():
+            expected = expected_path.read_bytes()
+            write_bytes_atomic(folder / f"{prefix}baseline.png", expected)
+            with contextlib.suppress(ImageComparisonError):  # sizes differ: no pixel diff
+                write_bytes_atomic(folder / f"{prefix}diff.png", diff_image(expected, result))
+    write_bytes_atomic(folder / "result-data.json", baseline.data_bytes(outcome.results["data"]))
+    lines = list(outcome.reasons)
+    if outcome.data is not None:
+        lines += [
+            f"data: {outcome.data.mismatches} of {outcome.data.compared} values differ, "
+            f"largest by {outcome.data.max_abs:.6g}",
+            *outcome.data.details,
+        ]
+    write_bytes_atomic(folder / "data-diff.txt", ("\n".join(lines) + "\n").encode())
+    return folder
+
+
+def _uri(path: Path) -> str:
+    return "data:image/png;base64," + base64.b64encode(path.read_bytes()).decode()
+
+
+def _numbers(outcome: Any) -> str:
+    rows = []
+    if outcome.data is not None:
+        rows.append(("data values differing", f"{outcome.data.mismatches} / {outcome.data.compared}"))
+        rows.append(("largest data difference", f"{outcome.data.max_abs:.6g}"))
+    for label, diff in (("image", outcome.image), ("graphics (text hidden)", outcome.graphics)):
+        if diff is not None:
+            rows.append((f"{label}: RMS", f"{diff.rms:.3f}"))
+            rows.append((f"{label}: largest channel difference", str(diff.max_difference)))
+            rows.append((f"{label}: pixels differing", f"{diff.differing} of {diff.pixels}"))
+            rows.append((f"{label}: beyond anti-aliasing", str(diff.unexplained)))
+    return "".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(v)}</td></tr>" for k, v in rows)
+
+
+_STYLE = """
+body{font-family:system-ui,sans-serif;margin:2em;color:#222}
+h2{border-top:1px solid #ccc;padding-top:1em}
+.row{display:flex;gap:1em;flex-wrap:wrap}
+figure{margin:0}figure img{max-width:32vw;border:1px solid #ddd}
+figcaption{font-size:.9em;color:#555}
+.slider{position:relative;display:inline-block}
+.slider img{display:block;max-width:60vw;border:1px solid #ddd}
+.slider .over{position:absolute;top:0;left:0}
+table{border-collapse:collapse}th,td{text-align:left;padding:.2em .8em;border-bottom:1px solid #eee}
+pre{background:#f6f6f6;padding:1em;overflow:auto;max-height:20em}
+"""
+
+_SCRIPT = """
+document.querySelectorAll('.slider').forEach(function (box) {
+  var over = box.querySelector('.over'), range = box.parentNode.querySelector('input[type=range]');
+  function show() { over.style.clipPath = 'inset(0 ' + (100 - range.value) + '% 0 0)'; }
+  range.addEventListener('input', show); show();
+});
+document.querySelectorAll('.blink').forEach(function (box) {
+  var img = box.querySelector('img'), toggle = box.querySelector('input'), a = img.dataset.a,
+      b = img.dataset.b, on = false, timer = null;
+  toggle.addEventListener('change', function () {
+    if (toggle.checked) { timer = setInterval(function () { on = !on; img.src = on ? b : a; }, 600); }
+    else { clearInterval(timer); img.src = a; }
+  });
+});
+"""
+
+
+def _section(folder: Path, outcome: Any) -> str:
+    name = html.escape(outcome.name)
+    parts = [
+        f'<h2 id="{name}">{name}</h2>',
+        "<ul>" + "".join(f"<li>{html.escape(r)}</li>" for r in outcome.reasons) + "</ul>",
+        f"<table>{_numbers(outcome)}</table>",
+    ]
+    result, base, diff = folder / "result.png", folder / "baseline.png", folder / "diff.png"
+    images = [
+        (p, label) for p, label in ((base, "baseline"), (result, "result"), (diff, "diff")) if p.exists()
+    ]
+    parts.append(
+        '<div class="row">'
+        + "".join(
+            f'<figure><img alt="{label}" src="{_uri(p)}"><figcaption>{label}</figcaption></figure>'
+            for p, label in images
+        )
+        + "</div>"
+    )
+    if base.exists():
+        a, b = _uri(base), _uri(result)
+        parts.append(
+            '<h3>slider: baseline | result</h3><input type="range" min="0" max="100" value="50">'
+            f'<div class="slider"><img alt="baseline" src="{a}">'
+            f'<img class="over" alt="result" src="{b}"></div>'
+            f'<h3>blink</h3><div class="blink"><label><input type="checkbox"> blink between '
+            f'baseline and result</label><br><img alt="blink" src="{a}" data-a="{a}" data-b="{b}">'
+            "</div>"
+        )
+    data_diff = folder / "data-diff.txt"
+    if data_diff.exists():
+        parts.append(f"<h3>data difference</h3><pre>{html.escape(data_diff.read_text())}</pre>")
+    return "\n".join(parts)
+
+
+def write_review(results: Path, baselines: Path, failures: list[Any]) -> Path:
+    """Write ``index.html`` for the failed figures under ``results``; return its path."""
+    results = Path(results)
+    names = [f.name for f in failures]
+    toc = "".join(f'<li><a href="#{html.escape(n)}">{html.escape(n)}</a></li>' for n in names)
+    body = "\n".join(_section(results / f.name, f) for f in failures)
+    page = (
+        "<!doctype html><html lang='en'><head><meta charset='utf-8'>"
+        f"<title>tcbviz: {len(failures)} figure(s) differ</title><style>{_STYLE}</style></head>"
+        f"<body><h1>{len(failures)} figure(s) differ from their baselines</h1>"
+        f"<p>Baselines: <code>{html.escape(str(baselines))}</code>. To approve a change "
+        f"(rewrites only the failing baselines): <code>tcbviz figures --accept "
+        f"{html.escape(' '.join(names))}</code></p><ul>{toc}</ul>{body}"
+        f"<script>{_SCRIPT}</script>"
+        f"<script type='application/json' id='summary'>{html.escape(json.dumps(names))}</script>"
+        "</body></html>"
+    )
+    path = results / "index.html"
+    write_bytes_atomic(path, page.encode())
+    return path

@@ -1,0 +1,28 @@
+"""Figure regression checks: every registry figure against its committed baseline.
+
+``pytest -m figures`` runs exactly these. Each check re-renders the figure and compares its
+data (tight float tolerance), its text-free graphics layer (strict) and its full image
+(anti-aliasing-aware, per-figure tolerance); see tcbviz.compare and the docs' regression guide.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from tcbviz import baseline
+from tcbviz.figures import REGISTRY
+
+pytestmark = pytest.mark.figures
+
+
+@pytest.mark.parametrize("name", list(REGISTRY))
+def test_figure_matches_its_baseline(figure_regression, name):
+    figure_regression.check(name)
+
+
+def test_every_baseline_belongs_to_a_figure(figure_regression):
+    """A baseline file that no registry figure owns is an error, not litter."""
+    root = figure_regression.baselines
+    owned = {p for name in REGISTRY for p in baseline.paths(root, name).all()}
+    found = {*root.glob("*.png"), *root.glob("graphics/*.png"), *root.glob("data/*.json")}
+    assert sorted(map(str, found - owned)) == []

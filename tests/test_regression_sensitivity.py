@@ -1,0 +1,134 @@
+"""The figure checks themselves: they fail on real changes and pass on re-render noise.
+
+Every change here is a mutation of a real code path (tcbviz.testing), never an edited image.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import pytest
+
+from tcbviz.compare import check_figure
+from tcbviz.figures import REGISTRY, render
+from tcbviz.testing import MUTATIONS, font_drift
+
+BASELINES = "figures"
+TWO_D = [name for name, spec in REGISTRY.items() if spec.kind == "2d"]
+#: Figures whose maths a mutation must change. Swapping tangents or the sign error in weight
+#: b changes nothing where continuity is 0 (Tᴵ = Tᴼ there), so only figures with γ ≠ 0 count.
+WITH_CONTINUITY = [
+    "note-1-key-tangents",
+    "note-5-continuity",
+    "nonuniform-match-speed",
+    "parameter-grid",
+    "space-curve",
+    "sweep-continuity",
+]
+MUST_FAIL = {
+    "tension +0.01 at key 3": list(REGISTRY),
+    # eqs 8–9 give Tᴵ ≠ Tᴼ even where γ = 0: the rules figure sees a swap too
+    "incoming and outgoing swapped": [*WITH_CONTINUITY, "nonuniform-rules"],
+    "sign error in weight b": WITH_CONTINUITY,
+    "drawing shifted by 1 px": TWO_D,
+}
+
+
+def failures(names, context):
+    """The figures among ``names`` that fail their check while ``context`` is active."""
+    failed = {}
+    for name in names:
+        with context():  # the graphics layer, if needed, renders inside check_figure
+            outcome = check_figure(BASELINES, render(REGISTRY[name], graphics=False))
+        if not outcome.passed:
+            failed[name] = outcome
+    return failed
+
+
+@pytest.mark.parametrize("mutation", list(MUTATIONS))
+def test_every_mutation_fails_the_figures_it_changes(mutation):
+    failed = failures(MUST_FAIL[mutation], MUTATIONS[mutation])
+    assert sorted(failed) == sorted(MUST_FAIL[mutation])
+
+
+def test_a_shift_fails_the_strict_graphics_layer_not_only_the_data():
+    """A one-pixel shift is caught by the pixels too, not just the axes position in data."""
+    failed = failures(["note-3-catmull-rom"], MUTATIONS["drawing shifted by 1 px"])
+    outcome = failed["note-3-catmull-rom"]
+    assert outcome.graphics is not None and outcome.graphics.differing > 1000
+    assert any(r.startswith("graphics") for r in outcome.reasons)
+
+
+def test_tension_change_of_a_hundredth_is_caught_by_the_data_layer():
+    """Too small for pixel metrics (REFERENCE §7); the data layer names the values."""
+    outcome = failures(["note-4-tension"], MUTATIONS["tension +0.01 at key 3"])["note-4-tension"]
+    assert outcome.data.mismatches > 100
+    assert outcome.reasons[0].startswith("data:")
+
+
+def test_font_drift_passes_every_2d_figure():
+    """Other text hinting (a stand-in for a FreeType change) is re-render noise: all pass."""
+    assert failures(TWO_D, font_drift) == {}
+
+
+def test_fresh_process_rerender_passes_every_figure():
+    code = textwrap.dedent("""
+        from tcbviz.compare import check_figure
+        from tcbviz.figures import REGISTRY, render
+        bad = [n for n, s in REGISTRY.items()
+               if not check_figure("figures", render(s, graphics=False)).passed]
+        print("FAILED", bad)
+        raise SystemExit(1 if bad else 0)
+    """)
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout + done.stderr[-3000:]
+
+
+CONFTEST_MUTATED = """
+import tcbviz.testing
+_mutation = tcbviz.testing.swapped_tangents()
+_mutation.__enter__()
+"""
+
+
+def _run_figures(pytester, *args):
+    pytester.makeini(f"[pytest]\ntcbviz_baselines = {pytester.path / 'figures'}\n")
+    here = Path(__file__).parent
+    (pytester.path / "test_figs.py").write_text((here / "test_figure_regression.py").read_text())
+    if not (pytester.path / "figures").exists():
+        subprocess.run(["cp", "-r", str(here.parent / "figures"), str(pytester.path)], check=True)
+    return pytester.runpytest_subprocess("-m", "figures", "-p", "no:cacheprovider", *args)
+
+
+def test_pytest_m_figures_fails_under_a_mutation_and_writes_the_review_page(pytester):
+    pytester.makeconftest(CONFTEST_MUTATED)
+    result = _run_figures(pytester, "-k", "note-5 or note-3")
+    result.assert_outcomes(failed=1, passed=1)
+    result.stdout.fnmatch_lines(
+        [
+            "*figure 'note-5-continuity' differs from its baseline*",
+            "*2 figures checked against*, 1 failed*",
+            "*tcbviz figures --accept note-5-continuity*",
+        ]
+    )
+    page = pytester.path / ".tcbviz-results" / "index.html"
+    assert "note-5-continuity" in page.read_text()
+    assert (pytester.path / ".tcbviz-results" / "note-5-continuity" / "diff.png").exists()
+
+
+def test_pytest_m_figures_passes_untouched_and_flags_missing_and_orphan_baselines(pytester):
+    result = _run_figures(pytester, "-k", "note-3")
+    result.assert_outcomes(passed=1)
+    (pytester.path / "figures" / "note-3-catmull-rom.png").unlink()
+    (pytester.path / "figures" / "retired-figure.png").write_bytes(b"x")
+    result = _run_figures(pytester, "-k", "note-3 or every_baseline")
+    result.assert_outcomes(failed=2)
+    result.stdout.fnmatch_lines(
+        [
+            "*has no baseline*create it with: tcbviz figures --accept note-3-catmull-rom*",
+            "*baseline without a figure: *retired-figure.png*",
+        ]
+    )
