@@ -35,6 +35,7 @@ def hermite_basis(s: ArrayLike) -> FloatArray:
 
     Examples
     --------
+    >>> from tcbviz.hermite import hermite_basis
     >>> hermite_basis(0.5).tolist()
     [0.5, 0.5, 0.125, -0.125]
     """

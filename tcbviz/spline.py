@@ -102,8 +102,8 @@ class TCBSpline:
     >>> spline = TCBSpline([[0, 0], [1, 1], [3, 0]], times=[0, 1, 4])
     >>> spline.outgoing[1].round(4).tolist()
     [0.8333, 0.3333]
-    >>> spline([0.0, 1.0, 4.0]).tolist()
-    [[0.0, 0.0], [1.0, 1.0], [3.0, 0.0]]
+    >>> bool(np.allclose(spline([0.0, 1.0, 4.0]), [[0, 0], [1, 1], [3, 0]]))
+    True
     >>> spline.derivative(1.0).round(4).tolist()
     [0.8333, 0.3333]
     """

@@ -73,6 +73,7 @@ def tcb_weights(tension: FloatArray, continuity: FloatArray, bias: FloatArray) -
     Examples
     --------
     >>> import numpy as np
+    >>> from tcbviz.tangents import tcb_weights
     >>> w = tcb_weights(np.array([0.0]), np.array([0.5]), np.array([0.0]))
     >>> float(w.a[0, 0]), float(w.b[0, 0]), float(w.c[0, 0]), float(w.d[0, 0])
     (1.5, 0.5, 0.5, 1.5)
