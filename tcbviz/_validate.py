@@ -126,11 +126,14 @@ def as_times(times: ArrayLike | None, length: int, *, hint: str = "") -> FloatAr
 def as_parameter(value: ArrayLike, name: str, length: int) -> FloatArray:
     """Validate a tension, continuity or bias: a scalar or one value per key, in [-1, 1]."""
     array = _real_array(value, name)
-    if array.ndim == 0:
-        array = np.full(length, float(array))
-        if not np.isfinite(array[0]):
-            raise ValueError(f"{name} must be finite; got {float(value)!r}")  # type: ignore[arg-type]
-    elif array.shape != (length,):
+    if array.ndim == 0:  # one value for every key: report it without an index
+        scalar = float(array)
+        if not np.isfinite(scalar):
+            raise ValueError(f"{name} must be finite; got {scalar!r}")
+        if not -1.0 <= scalar <= 1.0:
+            raise ValueError(f"{name}={scalar!r} is outside the valid range [-1, 1]")
+        return np.full(length, scalar)
+    if array.shape != (length,):
         raise ValueError(
             f"{name} must be a scalar or have one value per key, shape ({length},); got shape {array.shape}"
         )

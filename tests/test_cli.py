@@ -88,7 +88,7 @@ def test_plot_csv_and_json(tmp_path, capsys):
         ("k.csv", "t,x,x\n0,0,0\n1,1,1\n", r"column 'x' appears twice"),
         ("k.csv", "t,x,y\n0,0,0\n1,1,nan\n", r"column 'y' is nan, not finite"),
         ("k.csv", "t,x,y\n0,0,0\n0,1,1\n", r"times\[1\]=0.0 is not greater than times\[0\]=0.0"),
-        ("k.json", '{"points": [[0, 0], [1, 1]],\n "bias": 2}', r"bias\[0\]=2.0 is outside"),
+        ("k.json", '{"points": [[0, 0], [1, 1]],\n "bias": 2}', r"bias=2.0 is outside"),
         ("k.json", '{"points": [[0, 0], [1, 1]]\n "x": 1}', r"k.json line 2 column 2: not valid JSON"),
         ("k.json", '{"times": [0, 1]}', r"field 'points' is missing"),
         ("k.json", '{"points": [[0, 0], [1, 1]], "tensoin": 0}', r"unknown field 'tensoin'"),
@@ -171,3 +171,12 @@ def test_accept_rewrites_only_failing_or_new_baselines(tmp_path, capsys):
     for path in baseline.paths(tmp_path, "note-5-continuity").all()[::2]:  # png and data
         assert path.stat().st_mtime_ns != before[path]
     assert baseline.paths(tmp_path, "note-4-tension").png.exists()
+
+
+def test_list_into_a_closed_pipe_exits_quietly():
+    """`tcbviz list | head -1`: no BrokenPipeError traceback, exit 0."""
+    done = subprocess.run(
+        f"{sys.executable} -m tcbviz list | head -1", shell=True, capture_output=True, text=True
+    )
+    assert "Traceback" not in done.stderr, done.stderr
+    assert done.stdout.startswith("note-1-key-tangents")

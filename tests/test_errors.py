@@ -59,7 +59,7 @@ def test_non_numeric_times():
 @pytest.mark.parametrize(
     ("value", "error", "match"),
     [
-        (1.5, ValueError, r"{name}\[0\]=1.5 is outside the valid range \[-1, 1\]"),
+        (1.5, ValueError, r"{name}=1.5 is outside the valid range \[-1, 1\]"),
         ([0, -1.01, 0], ValueError, r"{name}\[1\]=-1.01 is outside the valid range \[-1, 1\]"),
         (
             [0, 0],

@@ -106,6 +106,20 @@ def red_key_pair(parameter: str, values: tuple[float, float] = (1.0, -1.0)) -> A
     return fig
 
 
+def _red_key_figure(number: int, parameter: str, caption: str) -> FigureSpec:
+    """The note's Figures 4–6: one parameter at the red key, +1 left and −1 right."""
+    return FigureSpec(
+        name=f"note-{number}-{parameter}",
+        # measured hinting drift 0.50–0.60 % of pixels (docs/tolerance-evidence.txt)
+        tolerance={"image_unexplained": 0.015},
+        caption=caption,
+        source=f"Figure {number}",
+        kind="2d",
+        builder=red_key_pair,
+        params={"parameter": parameter},
+    )
+
+
 FIGURES = [
     FigureSpec(
         name="note-1-key-tangents",
@@ -142,35 +156,23 @@ FIGURES = [
         kind="2d",
         builder=catmull_rom_six_keys,
     ),
-    FigureSpec(
-        name="note-4-tension",
-        tolerance={"image_unexplained": 0.015},
-        caption="Tension at the red key (eq 3), the Catmull–Rom curve in grey behind. τ = +1 "
-        "(left) shrinks the tangent to zero and pulls the curve tight at the key; τ = −1 "
-        "(right) doubles it and lets the curve go slack.",
-        source="Figure 4",
-        kind="2d",
-        builder=red_key_pair,
-        params={"parameter": "tension"},
+    _red_key_figure(
+        4,
+        "tension",
+        "Tension at the red key (eq 3), the Catmull–Rom curve in grey behind. τ = +1 (left) "
+        "shrinks the tangent to zero and pulls the curve tight at the key; τ = −1 (right) "
+        "doubles it and lets the curve go slack.",
     ),
-    FigureSpec(
-        name="note-5-continuity",
-        tolerance={"image_unexplained": 0.015},
-        caption="Continuity at the red key (eq 4). γ = +1 (left) and γ = −1 (right) make the "
-        "incoming and outgoing tangents differ: the curve has a corner, neither C¹ nor G¹.",
-        source="Figure 5",
-        kind="2d",
-        builder=red_key_pair,
-        params={"parameter": "continuity"},
+    _red_key_figure(
+        5,
+        "continuity",
+        "Continuity at the red key (eq 4). γ = +1 (left) and γ = −1 (right) make the incoming "
+        "and outgoing tangents differ: the curve has a corner, neither C¹ nor G¹.",
     ),
-    FigureSpec(
-        name="note-6-bias",
-        tolerance={"image_unexplained": 0.015},
-        caption="Bias at the red key (eq 5). β = +1 (left) takes the direction from the chord "
-        "arriving at the key (overshoot); β = −1 (right) from the chord leaving it (undershoot).",
-        source="Figure 6",
-        kind="2d",
-        builder=red_key_pair,
-        params={"parameter": "bias"},
+    _red_key_figure(
+        6,
+        "bias",
+        "Bias at the red key (eq 5). β = +1 (left) takes the direction from the chord arriving "
+        "at the key (overshoot); β = −1 (right) from the chord leaving it (undershoot).",
     ),
 ]
