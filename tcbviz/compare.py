@@ -299,7 +299,7 @@ def compare_data(
                 mismatches += int(bad.sum())
                 for index in np.argwhere(bad)[: max(0, limit - len(details))]:
                     where = "".join(f"[{i}]" for i in index)
-                    details.append(f"{path}{where}: {e[tuple(index)]!r} -> {a[tuple(index)]!r}")
+                    details.append(f"{path}{where}: {float(e[tuple(index)])!r} -> {float(a[tuple(index)])!r}")
             continue
         compared += 1
         same = e == a

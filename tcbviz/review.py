@@ -86,7 +86,8 @@ pre{background:#f6f6f6;padding:1em;overflow:auto;max-height:20em}
 _SCRIPT = """
 document.querySelectorAll('.slider').forEach(function (box) {
   var over = box.querySelector('.over'), range = box.parentNode.querySelector('input[type=range]');
-  function show() { over.style.clipPath = 'inset(0 ' + (100 - range.value) + '% 0 0)'; }
+  // the result covers the part right of the handle: baseline | result
+  function show() { over.style.clipPath = 'inset(0 0 0 ' + range.value + '%)'; }
   range.addEventListener('input', show); show();
 });
 document.querySelectorAll('.blink').forEach(function (box) {

@@ -150,18 +150,30 @@ class TCBSpline:
         self.continuity = _frozen(_validate.as_parameter(continuity, "continuity", n))
         self.bias = _frozen(_validate.as_parameter(bias, "bias", n))
 
-        incoming, outgoing = self._tangents(points_, times_, end_tangents)
-        loop = np.vstack([points_, points_[:1]]) if closed else points_
-        arriving = np.vstack([incoming, incoming[:1]]) if closed else incoming
         delta = np.diff(times_)
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            incoming, outgoing = self._tangents(points_, times_, end_tangents)
+            loop = np.vstack([points_, points_[:1]]) if closed else points_
+            arriving = np.vstack([incoming, incoming[:1]]) if closed else incoming
+            coefficients = hermite_coefficients(
+                loop[:-1], loop[1:], outgoing[: len(delta)], arriving[1:], delta
+            )
+            power = power_coefficients(coefficients, delta)
+        for what, values in (
+            ("tangents", np.concatenate([incoming, outgoing])),
+            ("segment coefficients", power),
+        ):
+            if not np.isfinite(values).all():  # finite input can still overflow float64
+                raise ValueError(
+                    f"the {what} overflow float64: points up to {np.abs(points_).max():.3g} over "
+                    f"time steps as short as {delta.min():.3g}; rescale the points or the times"
+                )
         self.points = _frozen(points_)
         self.times = _frozen(times_)
         self.incoming = _frozen(incoming)
         self.outgoing = _frozen(outgoing)
-        self.coefficients = _frozen(
-            hermite_coefficients(loop[:-1], loop[1:], outgoing[: len(delta)], arriving[1:], delta)
-        )
-        self._ppoly = _packed_ppoly(power_coefficients(self.coefficients, delta), times_)
+        self.coefficients = _frozen(coefficients)
+        self._ppoly = _packed_ppoly(power, times_)
 
     def _tangents(
         self,

@@ -125,6 +125,7 @@ def test_killed_run_leaves_every_existing_file_whole(tmp_path):
             [sys.executable, "-m", "tcbviz", "figures", "--out", str(tmp_path), "-j", "1", "-q"]
         )
         time.sleep(2.0)
+        assert process.poll() is None, "the run finished before it could be interrupted"
         process.send_signal(sig)
         process.wait(timeout=60)
         assert process.returncode != 0 or sig == signal.SIGTERM

@@ -117,7 +117,8 @@ CHECK_PAGE = """async () => {
 def test_every_page_in_a_real_browser(site, served, tmp_path_factory):
     """Headless Chromium opens every page: images load, maths is typeset, no error logged,
     and nothing is fetched from outside this machine. Screenshots go beside the site."""
-    playwright = pytest.importorskip("playwright.sync_api", reason="playwright drives Chromium")
+    from playwright import sync_api as playwright  # a test dependency: missing means failed
+
     assert Path(CHROMIUM).exists(), "Debian's chromium is needed (bash .ci/setup installs it)"
     shots = site.parent / "screenshots"
     shots.mkdir(exist_ok=True)

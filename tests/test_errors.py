@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from tcbviz import TCBSpline
 
@@ -143,3 +145,54 @@ def test_no_nan_reaches_the_user_on_degenerate_but_valid_input():
     spline = TCBSpline([[1.0, 1.0]] * 4, match_speed=True, continuity=0.5)
     assert np.isfinite(spline(np.linspace(0, 3, 31))).all()
     assert np.isfinite(spline.derivative(np.linspace(0, 3, 31), 3)).all()
+
+
+@pytest.mark.parametrize(
+    ("points", "times"),
+    [
+        ([[0.0, 0.0], [1e308, -1e308], [-1e308, 1e308]], None),
+        ([[0.0, 0.0], [1.0, 1.0], [2.0, 0.0]], [0.0, 1e-300, 1.0]),
+    ],
+)
+def test_overflow_is_an_error_not_a_nan(points, times):
+    """Finite input whose tangents overflow float64 is refused, with no numpy warning."""
+    with pytest.raises(ValueError, match=r"overflow float64: .*rescale the points or the times"):
+        TCBSpline(points, times)
+
+
+JUNK = st.one_of(
+    st.none(),
+    st.booleans(),
+    st.text(max_size=3),
+    st.floats(allow_nan=True),
+    st.lists(st.floats(allow_nan=True, allow_infinity=True), max_size=4),
+    st.lists(st.lists(st.floats(allow_nan=True, allow_infinity=True), max_size=3), max_size=5),
+    st.lists(st.one_of(st.none(), st.text(max_size=2), st.integers()), max_size=4),
+)
+
+
+@given(
+    points=JUNK,
+    times=JUNK,
+    tension=JUNK,
+    ends=st.one_of(JUNK, st.sampled_from(["natural", "closed", "reflect"])),
+    t=JUNK,
+)
+def test_any_input_gives_a_curve_or_a_clear_error(points, times, tension, ends, t):
+    """Property: junk of any shape, kind or value gives a result or a ValueError/TypeError,
+    never an IndexError, a ZeroDivisionError, a warning or a NaN."""
+    try:
+        spline = TCBSpline(
+            points,
+            times,
+            tension=0.0 if tension is None else tension,
+            ends="natural" if ends is None else ends,
+        )
+    except (ValueError, TypeError):
+        return
+    assert np.isfinite(spline.coefficients).all()
+    try:
+        value = spline(spline.domain[0] if t is None else t)
+    except (ValueError, TypeError):
+        return
+    assert np.isfinite(value).all()

@@ -283,3 +283,36 @@ def test_builds_a_million_keys_vectorised():
     )
     assert spline.coefficients.shape == (4, 999_999, 2)
     np.testing.assert_allclose(spline(spline.times[::1000]), points[::1000], atol=1e-9)
+
+
+@given(
+    frames=key_frames(min_keys=3),
+    rule=st.sampled_from(RULE_NAMES),
+    ends=st.sampled_from(["duplicate", "reflect"]),
+    data=st.data(),
+)
+def test_match_speed_matches_end_keys_with_phantom_neighbours(frames, rule, ends, data):
+    """Issue spec: under duplicate/reflect an end key's pair is matched like any other key."""
+    points, times = frames
+    n = len(points)
+    spline = TCBSpline(
+        points, times, rule=rule, ends=ends, match_speed=True, continuity=data.draw(parameters(n))
+    )
+    for i in (0, n - 1):
+        assert np.linalg.norm(spline.incoming[i]) == pytest.approx(
+            np.linalg.norm(spline.outgoing[i]), rel=1e-9, abs=1e-9
+        )
+
+
+def test_natural_end_uses_the_already_matched_neighbour():
+    """Issue spec: natural end tangents come from the neighbour's tangent after eqs 12–13."""
+    from tcbviz.ends import natural_start
+
+    points = np.array([[0.0, 0.0], [1.0, 2.0], [3.0, 1.0], [4.0, 3.0]])
+    times = np.array([0.0, 1.0, 3.0, 4.0])
+    spline = TCBSpline(points, times, continuity=[0, 0.7, 0, 0], match_speed=True)
+    assert np.linalg.norm(spline.incoming[1]) == pytest.approx(np.linalg.norm(spline.outgoing[1]))
+    expected = natural_start(points[0], points[1], 1.0, spline.incoming[1])
+    np.testing.assert_allclose(spline.outgoing[0], expected, atol=1e-14)
+    unmatched = TCBSpline(points, times, continuity=[0, 0.7, 0, 0])
+    assert not np.allclose(unmatched.outgoing[0], spline.outgoing[0])
