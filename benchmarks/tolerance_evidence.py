@@ -41,7 +41,11 @@ def main(argv: list[str]) -> int:
     )
     for name in names:
         for case, context in cases.items():
-            if REGISTRY[name].kind == "3d" and case in ("hinting change (drift)", "drawing shifted by 1 px"):
+            if REGISTRY[name].kind == "3d" and case in (
+                "hinting change (drift)",
+                "drawing shifted by 1 px",
+                "math typeset in another font",
+            ):
                 continue  # 3-D figures draw no text and no matplotlib axes
             data, graphics, rms, unexplained = measure(name, context)
             tol = replace(DEFAULT_TOLERANCE, **dict(REGISTRY[name].tolerance))

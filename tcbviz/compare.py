@@ -173,16 +173,16 @@ def compare_images(
         raise ImageComparisonError(
             f"images differ in size: expected {a.shape[1]}×{a.shape[0]}, got {b.shape[1]}×{b.shape[0]}"
         )
-    difference = np.abs(a.astype(np.int16) - b.astype(np.int16))
-    per_pixel = difference.max(axis=2)
-    differing = per_pixel > channel
+    # int16 before any arithmetic: uint8 would wrap (0 - 2 = 254)
+    a16, b16 = a.astype(np.int16), b.astype(np.int16)
+    difference = np.abs(a16 - b16)
+    differing = difference.max(axis=2) > channel
     unexplained = 0
     if differing.any():
-        low_a, high_a = _neighbourhood_range(a)
-        low_b, high_b = _neighbourhood_range(b)
-        slack = channel
-        b_in_a = ((b.astype(np.int16) >= low_a - slack) & (b.astype(np.int16) <= high_a + slack)).all(2)
-        a_in_b = ((a.astype(np.int16) >= low_b - slack) & (a.astype(np.int16) <= high_b + slack)).all(2)
+        low_a, high_a = _neighbourhood_range(a16)
+        low_b, high_b = _neighbourhood_range(b16)
+        b_in_a = ((b16 >= low_a - channel) & (b16 <= high_a + channel)).all(axis=2)
+        a_in_b = ((a16 >= low_b - channel) & (a16 <= high_b + channel)).all(axis=2)
         unexplained = int((differing & ~(b_in_a & a_in_b)).sum())
     return ImageDiff(
         size=(a.shape[1], a.shape[0]),

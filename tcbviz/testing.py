@@ -15,6 +15,7 @@ from unittest import mock
 __all__ = [
     "MUTATIONS",
     "font_drift",
+    "math_font_changed",
     "perturbed_parameter",
     "shifted_drawing",
     "swapped_tangents",
@@ -89,22 +90,36 @@ def shifted_drawing(pixels: int = 1) -> Iterator[None]:
 
 
 @contextlib.contextmanager
-def font_drift() -> Iterator[None]:
-    """Re-rasterise every text with other hinting: a stand-in for a FreeType upgrade."""
+def _styled(**rc: Any) -> Iterator[None]:
+    """Draw inside the tcbviz style with some rcParams changed."""
     from tcbviz import render
 
     original = render.style
 
     @contextlib.contextmanager
-    def drifted() -> Iterator[None]:
+    def changed() -> Iterator[None]:
         import matplotlib as mpl
 
         with original():
-            mpl.rcParams["text.hinting"] = "no_hinting"
+            mpl.rcParams.update(rc)
             yield
 
-    with mock.patch.object(render, "style", drifted):
+    with mock.patch.object(render, "style", changed):
         yield
+
+
+def math_font_changed() -> contextlib.AbstractContextManager[None]:
+    """Typeset maths in Computer Modern instead of DejaVu Sans: same strings, other glyphs.
+
+    A real change that only the full-image layer can see: the data layer holds the strings
+    (unchanged) and the graphics layer hides all text.
+    """
+    return _styled(**{"mathtext.fontset": "cm"})
+
+
+def font_drift() -> contextlib.AbstractContextManager[None]:
+    """Re-rasterise every text with other hinting: a stand-in for a FreeType upgrade."""
+    return _styled(**{"text.hinting": "no_hinting"})
 
 
 #: Real changes a figure regression check must catch, by name.
@@ -113,4 +128,5 @@ MUTATIONS = {
     "incoming and outgoing swapped": swapped_tangents,
     "sign error in weight b": weight_sign_error,
     "drawing shifted by 1 px": shifted_drawing,
+    "math typeset in another font": math_font_changed,
 }

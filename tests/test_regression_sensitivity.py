@@ -34,6 +34,9 @@ MUST_FAIL = {
     "incoming and outgoing swapped": [*WITH_CONTINUITY, "nonuniform-rules"],
     "sign error in weight b": WITH_CONTINUITY,
     "drawing shifted by 1 px": TWO_D,
+    # only the full-image layer sees it (same strings, text hidden in the graphics layer);
+    # in note-1 and note-2 hinting drift moves as many pixels, so it is not told apart there
+    "math typeset in another font": ["note-4-tension", "note-5-continuity", "note-6-bias", "parameter-grid"],
 }
 
 

@@ -95,7 +95,7 @@ def end_conditions(start_tangent: tuple[float, float], end_tangent: tuple[float,
 FIGURES = [
     FigureSpec(
         name="parameter-grid",
-        tolerance={"image_unexplained": 0.01},
+        tolerance={"image_unexplained": 0.0006},
         caption="Tension, continuity and bias (rows) at the red key, each at −1, −½, 0, ½ and 1 "
         "(columns), the Catmull–Rom curve in grey behind. Tension scales the tangent, "
         "continuity splits it into a corner, bias turns it toward one chord.",
@@ -106,7 +106,7 @@ FIGURES = [
     ),
     FigureSpec(
         name="end-conditions",
-        tolerance={"image_unexplained": 0.015},
+        tolerance={"image_unexplained": 0.002},
         caption="The six keys under each end condition; arrows are the end tangents (as Bézier "
         "handles). natural: zero curvature at the ends; duplicate: a phantom key on the end key "
         "(half-chord tangent); reflect: a phantom key mirrored through the end key (whole-chord "

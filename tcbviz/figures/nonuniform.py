@@ -81,7 +81,7 @@ def rules_and_speed(points: tuple, times: tuple, variants: tuple, title: str) ->
 FIGURES = [
     FigureSpec(
         name="nonuniform-rules",
-        tolerance={"image_unexplained": 0.025},
+        tolerance={"image_unexplained": 0.0075},
         caption="Five keys with time steps 1, 3, 1, 2 and τ = γ = β = 0, under each rule for "
         "non-uniform times. Eqs 8–9 read literally (kochanek-bartels) leave a speed jump by a "
         "factor (Δ₋/Δ₊)² = 1/9 at t = 1 and 9 at t = 4; the note's eqs 10–11 (eberly), the span "
@@ -103,7 +103,7 @@ FIGURES = [
     ),
     FigureSpec(
         name="nonuniform-match-speed",
-        tolerance={"image_unexplained": 0.02},
+        tolerance={"image_unexplained": 0.0055},
         caption="Continuity γ = −0.7 at the key at t = 4 (eberly rule) gives a corner and a speed "
         "jump there; matching the speeds with eqs 12–13 keeps the corner but makes the speed "
         "continuous, at the harmonic mean of the two one-sided speeds.",

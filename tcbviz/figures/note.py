@@ -110,8 +110,9 @@ def _red_key_figure(number: int, parameter: str, caption: str) -> FigureSpec:
     """The note's Figures 4–6: one parameter at the red key, +1 left and −1 right."""
     return FigureSpec(
         name=f"note-{number}-{parameter}",
-        # measured hinting drift 0.50–0.60 % of pixels (docs/tolerance-evidence.txt)
-        tolerance={"image_unexplained": 0.015},
+        # measured hinting drift 0.02 % of pixels, math in another font 0.5–0.6 %
+        # (docs/tolerance-evidence.txt)
+        tolerance={"image_unexplained": 0.001},
         caption=caption,
         source=f"Figure {number}",
         kind="2d",
@@ -123,7 +124,7 @@ def _red_key_figure(number: int, parameter: str, caption: str) -> FigureSpec:
 FIGURES = [
     FigureSpec(
         name="note-1-key-tangents",
-        tolerance={"image_unexplained": 0.015},
+        tolerance={"image_unexplained": 0.001},
         caption="A key P where two cubic segments meet: the segment arriving (orange) ends "
         "with the incoming tangent Tᴵ, the one leaving (green) starts with the outgoing tangent "
         "Tᴼ. Here continuity −0.6 and bias 0.3 make the two differ, so the curve has a corner.",
@@ -139,7 +140,7 @@ FIGURES = [
     ),
     FigureSpec(
         name="note-2-catmull-rom-tangent",
-        tolerance={"image_unexplained": 0.03},
+        tolerance={"image_unexplained": 0.008},
         caption="Catmull–Rom (τ = γ = β = 0, eq 2): the tangent at Pᵢ is half the secant from "
         "Pᵢ₋₁ to Pᵢ₊₁ (dashed), per unit of time.",
         source="Figure 2",
@@ -149,7 +150,7 @@ FIGURES = [
     ),
     FigureSpec(
         name="note-3-catmull-rom",
-        tolerance={"image_unexplained": 0.02},
+        tolerance={"image_unexplained": 0.006},
         caption="The Catmull–Rom spline through six keys at uniform times, C¹ everywhere. The "
         "red key is the one Figures 4–6 change.",
         source="Figure 3",
