@@ -15,6 +15,7 @@ from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
     "as_choice",
+    "as_ends",
     "as_parameter",
     "as_points",
     "as_query_times",
@@ -162,6 +163,24 @@ def as_choice(value: object, name: str, choices: Sequence[str]) -> str:
     if value not in choices:
         raise ValueError(f"{name} must be one of {listed}; got {value!r}")
     return value
+
+
+def as_ends(ends: object, names: Sequence[str], dim: int) -> tuple[str, tuple[FloatArray, FloatArray] | None]:
+    """Validate an end condition: a name, or a pair of tangent vectors of shape ``(dim,)``.
+
+    Returns ``(name, None)`` for a named condition and ``("tangents", (start, end))`` for a
+    pair.
+    """
+    if isinstance(ends, str) or not isinstance(ends, (Sequence, np.ndarray)):
+        return as_choice(ends, "ends", names), None
+    if len(ends) != 2:
+        raise ValueError(
+            f"ends given as tangents must be a pair (start_tangent, end_tangent); got {len(ends)} items"
+        )
+    return "tangents", (
+        as_vector(ends[0], "ends[0] (start tangent)", dim),
+        as_vector(ends[1], "ends[1] (end tangent)", dim),
+    )
 
 
 def as_query_times(t: ArrayLike, start: float, stop: float) -> FloatArray:

@@ -206,11 +206,16 @@ def _figures(args: argparse.Namespace) -> int:
         status = max(statuses.values(), key=("unchanged", "changed", "new").index)
         counts[status] += 1
         rendered.append(result)
-        if not args.quiet:
-            for path, state in statuses.items():
-                if state != "unchanged":
-                    progress.close()
-                    print(f"{state:>9}  {path}")
+        if status != "unchanged" and not args.quiet:
+            where = baseline.paths(args.out, result.spec.name)
+            layers = {where.png: "image", where.graphics: "graphics", where.data: "data"}
+            touched = [
+                layers.get(path, path.suffix.lstrip("."))
+                for path, state in statuses.items()
+                if state != "unchanged"
+            ]
+            progress.close()
+            print(f"{status:>9}  {where.png}  ({', '.join(touched)})")
         progress.step(result.spec.name)
 
     if jobs == 1:

@@ -18,13 +18,13 @@ graphics layer is not rendered at all; that fast path is what a clean run takes.
 from __future__ import annotations
 
 import io
-import math
-from collections.abc import Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from tcbviz.datadiff import ATOL, RTOL, DataDiff, compare_data
 
 __all__ = [
     "DEFAULT_TOLERANCE",
@@ -68,8 +68,8 @@ class Tolerance:
         Channel difference (0–255) below which a pixel counts as equal.
     """
 
-    data_rtol: float = 1e-9
-    data_atol: float = 1e-9
+    data_rtol: float = RTOL
+    data_atol: float = ATOL
     graphics_pixels: int = 0
     image_unexplained: float = 0.002
     channel: int = 2
@@ -210,106 +210,6 @@ def diff_image(expected: bytes | np.ndarray, actual: bytes | np.ndarray) -> byte
     buffer = io.BytesIO()
     Image.fromarray(out).save(buffer, format="png")
     return buffer.getvalue()
-
-
-@dataclass(frozen=True)
-class DataDiff:
-    """How the data behind two renderings differ.
-
-    Attributes
-    ----------
-    compared : int
-        Numbers and strings compared.
-    mismatches : int
-        How many of them differ beyond the tolerance (structure changes count once each).
-    max_abs : float
-        Largest absolute difference among the numbers.
-    details : list of str
-        The first differences, each as ``path: baseline -> result``.
-    """
-
-    compared: int
-    mismatches: int
-    max_abs: float
-    details: list[str] = field(default_factory=list)
-
-    @property
-    def equal(self) -> bool:
-        return self.mismatches == 0
-
-
-def _walk(expected: Any, actual: Any, path: str) -> Iterator[tuple[str, Any, Any]]:
-    """Pairs of leaves (or mismatched structure) of two JSON-like trees."""
-    if isinstance(expected, dict) and isinstance(actual, dict):
-        for key in sorted(set(expected) | set(actual)):
-            sub = f"{path}.{key}" if path else key
-            if key not in expected or key not in actual:
-                yield sub, expected.get(key, "<absent>"), actual.get(key, "<absent>")
-            else:
-                yield from _walk(expected[key], actual[key], sub)
-    elif isinstance(expected, list) and isinstance(actual, list):
-        numeric = _as_numeric(expected), _as_numeric(actual)
-        if numeric[0] is not None and numeric[1] is not None:
-            yield path, numeric[0], numeric[1]
-        elif len(expected) != len(actual):
-            yield path, f"<{len(expected)} items>", f"<{len(actual)} items>"
-        else:
-            for i, (e, a) in enumerate(zip(expected, actual)):
-                yield from _walk(e, a, f"{path}[{i}]")
-    else:
-        yield path, expected, actual
-
-
-def _as_numeric(values: list[Any]) -> np.ndarray | None:
-    """A list of numbers (or of equal-length lists of numbers) as an array, else None."""
-    if not values:
-        return np.zeros(0)
-    try:
-        array = np.asarray(values, dtype=np.float64)
-    except (TypeError, ValueError):
-        return None
-    return array if array.dtype == np.float64 else None
-
-
-def compare_data(
-    expected: dict[str, Any],
-    actual: dict[str, Any],
-    rtol: float = DEFAULT_TOLERANCE.data_rtol,
-    atol: float = DEFAULT_TOLERANCE.data_atol,
-    limit: int = 20,
-) -> DataDiff:
-    """Compare two figures' data: numbers to ``atol + rtol * |expected|``, the rest exactly."""
-    compared = mismatches = 0
-    max_abs = 0.0
-    details: list[str] = []
-    for path, e, a in _walk(expected, actual, ""):
-        if isinstance(e, np.ndarray) and isinstance(a, np.ndarray):
-            if e.shape != a.shape:
-                mismatches += 1
-                compared += 1
-                details.append(f"{path}: shape {e.shape} -> {a.shape}")
-                continue
-            compared += e.size
-            if not e.size:
-                continue
-            delta = np.abs(e - a)
-            bad = delta > atol + rtol * np.abs(e)
-            max_abs = max(max_abs, float(delta.max()))
-            if bad.any():
-                mismatches += int(bad.sum())
-                for index in np.argwhere(bad)[: max(0, limit - len(details))]:
-                    where = "".join(f"[{i}]" for i in index)
-                    details.append(f"{path}{where}: {float(e[tuple(index)])!r} -> {float(a[tuple(index)])!r}")
-            continue
-        compared += 1
-        same = e == a
-        if isinstance(e, float) and isinstance(a, (int, float)):
-            same = math.isclose(e, a, rel_tol=rtol, abs_tol=atol)
-        if not same:
-            mismatches += 1
-            if len(details) < limit:
-                details.append(f"{path}: {e!r} -> {a!r}")
-    return DataDiff(compared, mismatches, max_abs, details)
 
 
 @dataclass(frozen=True)

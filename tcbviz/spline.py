@@ -2,8 +2,6 @@ r"""The Kochanek–Bartels (TCB) spline: validation, tangents, Hermite segments,
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.interpolate import PPoly
@@ -128,20 +126,7 @@ class TCBSpline:
         self.match_speed = bool(match_speed)
         points_ = _validate.as_points(points)
         n, dim = points_.shape
-        end_tangents = None
-        if isinstance(ends, str) or not isinstance(ends, (Sequence, np.ndarray)):
-            self.ends = _validate.as_choice(ends, "ends", END_CONDITIONS)
-        else:
-            if len(ends) != 2:
-                raise ValueError(
-                    "ends given as tangents must be a pair (start_tangent, end_tangent); "
-                    f"got {len(ends)} items"
-                )
-            end_tangents = (
-                _validate.as_vector(ends[0], "ends[0] (start tangent)", dim),
-                _validate.as_vector(ends[1], "ends[1] (end tangent)", dim),
-            )
-            self.ends = "tangents"
+        self.ends, end_tangents = _validate.as_ends(ends, END_CONDITIONS, dim)
         closed = self.ends == "closed"
         times_ = _validate.as_times(
             times, n + 1 if closed else n, hint=" (n + 1 entries for a closed curve)" * closed
