@@ -83,9 +83,10 @@ FIGURES = [
         name="nonuniform-rules",
         tolerance={"image_unexplained": 0.0075},
         caption="Five keys with time steps 1, 3, 1, 2 and τ = γ = β = 0, under each rule for "
-        "non-uniform times. Eqs 8–9 read literally (kochanek-bartels) leave a speed jump by a "
-        "factor (Δ₋/Δ₊)² = 1/9 at t = 1 and 9 at t = 4; the note's eqs 10–11 (eberly), the span "
-        "rule and barry-goldman are continuous. Dots mark the two one-sided speeds at each key.",
+        "non-uniform times. Eqs 8–9 read literally (kochanek-bartels) make the speed jump by a "
+        "factor (Δ₋/Δ₊)² at every key: 1/9 at t = 1, 9 at t = 4 and 1/4 at t = 5; the note's "
+        "eqs 10–11 (eberly), the span rule and barry-goldman are continuous. Dots mark the two "
+        "one-sided speeds at each key.",
         source="new: §4, eqs 8–11",
         kind="2d",
         builder=rules_and_speed,
