@@ -163,8 +163,9 @@ FIGURES = [
     ),
     _sweep(
         "tension",
-        "Tension only changes the tangent's length: the surface is a fan in the "
-        "plane of the two neighbouring segments' tangents.",
+        "Tension only changes the tangent's length, and each point of the two segments is "
+        "affine in it, so every point moves along the key's tangent direction: the surface is "
+        "ruled by lines parallel to that tangent.",
     ),
     _sweep("continuity", "Continuity opens a corner that turns one way for γ < 0 and the other for γ > 0."),
     _sweep("bias", "Bias turns the shared tangent from one chord's direction to the other's."),
