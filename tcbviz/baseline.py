@@ -32,6 +32,7 @@ __all__ = [
     "BaselinePaths",
     "data_bytes",
     "load_data",
+    "orphans",
     "paths",
     "read_manifest",
     "stack",
@@ -61,6 +62,14 @@ def paths(root: Path | str, name: str) -> BaselinePaths:
     return BaselinePaths(
         root / f"{name}.png", root / "graphics" / f"{name}.png", root / "data" / f"{name}.json"
     )
+
+
+def orphans(root: Path | str) -> list[Path]:
+    """Baseline files under ``root`` that no registry figure owns."""
+    root = Path(root)
+    owned = {p for name in REGISTRY for p in paths(root, name).all()}
+    found = [*root.glob("*.png"), *root.glob("graphics/*.png"), *root.glob("data/*.json")]
+    return sorted(p for p in found if p not in owned)
 
 
 def data_bytes(data: dict[str, Any]) -> bytes:

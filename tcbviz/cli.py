@@ -17,10 +17,11 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from tcbviz import END_CONDITIONS, RULES, __version__
+from tcbviz.render import FORMATS as _RENDER_FORMATS
 
 __all__ = ["build_parser", "main"]
 
-FORMATS = ("png", "svg", "pdf")
+FORMATS = tuple(_RENDER_FORMATS)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -179,6 +180,7 @@ class _Progress:
 
 def _figures(args: argparse.Namespace) -> int:
     from tcbviz import baseline
+    from tcbviz.compare import check_figure
     from tcbviz.figures import UnknownFigureError, select
 
     try:
@@ -195,12 +197,10 @@ def _figures(args: argparse.Namespace) -> int:
     jobs = min(args.jobs, len(order)) or 1
 
     def finish(result: Any) -> None:
-        if args.accept:
-            verdict = _accept_verdict(args.out, result)
-            if verdict is not None:
-                counts["kept"] += 1
-                progress.step(result.spec.name)
-                return
+        if args.accept and check_figure(args.out, result).passed:  # leave passing ones alone
+            counts["kept"] += 1
+            progress.step(result.spec.name)
+            return
         statuses = baseline.write(args.out, result)
         # a figure is new if its PNG is, changed if any of its files is
         status = max(statuses.values(), key=("unchanged", "changed", "new").index)
@@ -254,14 +254,6 @@ def _figures(args: argparse.Namespace) -> int:
         f"{jobs} job{'s' * (jobs != 1)} into {args.out}/: {', '.join(parts)}"
     )
     return 1 if failures else 0
-
-
-def _accept_verdict(root: Path, result: Any) -> Any:
-    """For ``--accept``: the passing comparison, or ``None`` if the figure must be written."""
-    from tcbviz.compare import check_figure
-
-    outcome = check_figure(root, result)
-    return outcome if outcome.passed else None
 
 
 def _plot(args: argparse.Namespace) -> int:

@@ -104,19 +104,6 @@ def figure_regression(request: pytest.FixtureRequest) -> FigureRegression:
     return FigureRegression(request.config.stash[_SESSION])
 
 
-def _orphans(session: _Session) -> list[Path]:
-    from tcbviz.figures import REGISTRY
-
-    if not session.baselines.is_dir():
-        return []
-    found = [
-        *session.baselines.glob("*.png"),
-        *session.baselines.glob("graphics/*.png"),
-        *session.baselines.glob("data/*.json"),
-    ]
-    return sorted(p for p in found if p.stem not in REGISTRY)
-
-
 def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
     state = session.config.stash.get(_SESSION, None)
     if state is not None and state.failed:
@@ -136,5 +123,7 @@ def pytest_terminal_summary(terminalreporter: Any, exitstatus: int, config: pyte
         names = " ".join(outcome.name for outcome in state.failed)
         write(f"review page: {state.results / 'index.html'}")
         write(f"approve the changes (only these baselines are rewritten): tcbviz figures --accept {names}")
-    for orphan in _orphans(state):
+    from tcbviz.baseline import orphans
+
+    for orphan in orphans(state.baselines):
         write(f"baseline without a figure: {orphan}")

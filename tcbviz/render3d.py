@@ -126,14 +126,14 @@ def screenshot_png(plotter: Any) -> bytes:
 
 def mesh_data(plotter: Any, max_points: int = 1500) -> dict[str, Any]:
     """The geometry a 3-D figure draws: every actor's points (thinned), bounds and colour."""
+    import pyvista as pv
+
     actors = []
     for actor in plotter.actors.values():
         mapper = actor.GetMapper()
         dataset = mapper.GetInput() if mapper is not None else None
         if dataset is None or not dataset.GetNumberOfPoints():
             continue
-        import pyvista as pv
-
         points = np.asarray(pv.wrap(dataset).points, dtype=np.float64)
         step = max(1, len(points) // max_points)
         actors.append(

@@ -22,7 +22,4 @@ def test_figure_matches_its_baseline(figure_regression, name):
 
 def test_every_baseline_belongs_to_a_figure(figure_regression):
     """A baseline file that no registry figure owns is an error, not litter."""
-    root = figure_regression.baselines
-    owned = {p for name in REGISTRY for p in baseline.paths(root, name).all()}
-    found = {*root.glob("*.png"), *root.glob("graphics/*.png"), *root.glob("data/*.json")}
-    assert sorted(map(str, found - owned)) == []
+    assert [str(p) for p in baseline.orphans(figure_regression.baselines)] == []
