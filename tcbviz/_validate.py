@@ -55,10 +55,23 @@ def _real_array(value: object, name: str) -> FloatArray:
     """Convert ``value`` to a float64 array, rejecting non-real kinds with ``TypeError``."""
     if isinstance(value, (str, bytes)):
         raise TypeError(f"{name} must be real numbers, not {type(value).__name__} {value!r}")
+    if isinstance(value, np.ma.MaskedArray):
+        # A mask hides a sentinel (-999, 0) that would otherwise silently become a key.
+        masked = np.ma.getmaskarray(value)
+        if masked.any():
+            index = tuple(np.argwhere(masked)[0]) if masked.ndim else ()
+            raise ValueError(
+                f"{name} is a masked array with masked entries, first {_where(name, index)}; "
+                "tcbviz does not guess what a masked key means: drop those keys or fill them "
+                "(e.g. with .compressed() or .filled(value)) before passing them"
+            )
+        value = np.ma.getdata(value)
     try:
         array = np.asarray(value)
     except ValueError as exc:  # ragged nested sequences
         raise ValueError(f"{name} must be a rectangular array{_first_ragged_row(value)}") from exc
+    except (OverflowError, RecursionError) as exc:
+        raise ValueError(f"{name} cannot be read as an array of numbers: {exc}") from None
     kind = array.dtype.kind
     if kind == "O":
         flat = array.ravel()
@@ -68,7 +81,18 @@ def _real_array(value: object, name: str) -> FloatArray:
                 raise TypeError(
                     f"{name} must be real numbers; {_where(name, index)}={item!r} is {type(item).__name__}"
                 )
-        return array.astype(np.float64)
+        converted = np.empty(flat.shape, dtype=np.float64)
+        for i, item in enumerate(flat):
+            try:
+                converted[i] = float(item)
+            except OverflowError:  # an int or Fraction beyond float64, e.g. 10**400
+                index = np.unravel_index(i, array.shape) if array.ndim else ()
+                digits = len(str(abs(int(item)))) if isinstance(item, int) else None
+                shown = f"an integer of {digits} digits" if digits else repr(item)
+                raise ValueError(
+                    f"{name} must fit in float64 (magnitude below 1.8e308); {_where(name, index)} is {shown}"
+                ) from None
+        return converted.reshape(array.shape)
     if kind == "b":
         raise TypeError(f"{name} must be real numbers, not booleans")
     if kind == "c":
@@ -114,7 +138,14 @@ def as_times(times: ArrayLike | None, length: int, *, hint: str = "") -> FloatAr
     if array.shape != (length,):
         raise ValueError(f"times must have shape ({length},){hint}; got shape {array.shape}")
     _check_finite(array, "times")
-    steps = np.diff(array)
+    with np.errstate(over="ignore", invalid="ignore"):
+        steps = np.diff(array)
+    if not np.isfinite(steps).all():
+        i = int(np.flatnonzero(~np.isfinite(steps))[0]) + 1
+        raise ValueError(
+            f"times[{i}] - times[{i - 1}] = {float(array[i])!r} - {float(array[i - 1])!r} "
+            "overflows float64; shift or rescale the times"
+        )
     if (steps <= 0).any():
         i = int(np.flatnonzero(steps <= 0)[0]) + 1
         raise ValueError(

@@ -102,4 +102,6 @@ def power_coefficients(coefficients: FloatArray, delta: FloatArray) -> FloatArra
     """
     a, b, c, d = coefficients
     inv = (1.0 / delta)[:, None]
-    return np.stack([d * inv**3, c * inv**2, b * inv, a])
+    # one division at a time: inv**3 alone overflows for steps below 1e-103 even where
+    # D / Δ³ is representable
+    return np.stack([d * inv * inv * inv, c * inv * inv, b * inv, a])

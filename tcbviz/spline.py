@@ -22,19 +22,42 @@ def _frozen(array: FloatArray) -> FloatArray:
     return array
 
 
-def _packed_ppoly(power: FloatArray, breakpoints: FloatArray) -> PPoly:
-    """scipy's compiled piecewise-polynomial evaluator over pairs of coordinates.
+#: Points whose largest magnitude lies within 2**±256, and time steps within 2**±64, are used
+#: as given; others are first scaled by a power of two (exact), so that no chord, tangent or
+#: power coefficient (D/Δ³ with Δ up to 1e300 underflowed to 0, and gave NaN) leaves float64.
+_POINT_LIMIT = 256
+_STEP_LIMIT = 64
 
-    Coordinates ``(x0, x1), (x2, x3), ...`` are packed as the real and imaginary parts of
-    complex coefficients, so that scipy finds each time's segment and runs the Horner loop
-    once for every two coordinates; the time is real, so each product is just two real ones.
-    The complex result viewed as float64 is the coordinates again, without a copy.
+
+def _binary_exponent(values: FloatArray, limit: int) -> int:
+    """The power of two by which to divide ``values`` so that their largest magnitude is ~1.
+
+    Zero when it already lies within ``2**±limit``: a power of two commutes exactly with
+    every operation of the evaluator, so the result is the same to the last bit either way,
+    but skipping it saves a multiplication on every evaluation.
     """
-    m, dim = power.shape[1:]
-    if dim % 2:
-        power = np.concatenate([power, np.zeros((4, m, 1))], axis=2)
-    packed = power[..., 0::2] + 1j * power[..., 1::2]
-    return PPoly(packed, breakpoints, extrapolate=False)
+    largest = float(np.abs(values).max())
+    exponent = int(np.frexp(largest)[1]) if largest > 0.0 else 0
+    return exponent if abs(exponent) > limit else 0
+
+
+def _derivative_bounds(power: FloatArray, delta: FloatArray) -> FloatArray:
+    """For orders 0–3, an upper bound of |derivative| on every segment (any coordinate).
+
+    Horner's partial sums are bounded by the same sums of absolute values, so an order whose
+    bound is finite cannot overflow during evaluation either.
+    """
+    magnitude = np.abs(power)  # (4, m, d), highest power first: c3 x^3 + c2 x^2 + c1 x + c0
+    h = delta[:, None]
+    with np.errstate(over="ignore", invalid="ignore"):
+        c3, c2, c1, c0 = magnitude
+        bounds = [
+            c0 + h * (c1 + h * (c2 + h * c3)),
+            c1 + h * (2 * c2 + h * 3 * c3),
+            2 * c2 + h * 6 * c3,
+            6 * c3,
+        ]
+    return np.array([np.nan_to_num(b, nan=np.inf).max() for b in bounds])
 
 
 class TCBSpline:
@@ -136,17 +159,27 @@ class TCBSpline:
         self.bias = _frozen(_validate.as_parameter(bias, "bias", n))
 
         delta = np.diff(times_)
-        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-            incoming, outgoing = self._tangents(points_, times_, end_tangents)
-            loop = np.vstack([points_, points_[:1]]) if closed else points_
+        # Work on points scaled by 2**-exponent and times by 2**-time_exponent (both exact), so
+        # that nothing overflows or underflows where the curve itself is representable; the
+        # tangents and coefficients reported are scaled back.
+        self._exponent = _binary_exponent(points_, _POINT_LIMIT)
+        self._time_exponent = _binary_exponent(delta, _STEP_LIMIT)
+        unit = np.ldexp(points_, -self._exponent)
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore", under="ignore"):
+            incoming, outgoing = self._tangents(unit, times_, end_tangents, self._exponent)
+            loop = np.vstack([unit, unit[:1]]) if closed else unit
             arriving = np.vstack([incoming, incoming[:1]]) if closed else incoming
             coefficients = hermite_coefficients(
                 loop[:-1], loop[1:], outgoing[: len(delta)], arriving[1:], delta
             )
-            power = power_coefficients(coefficients, delta)
+            unit_delta = np.ldexp(delta, -self._time_exponent)
+            power = power_coefficients(coefficients, unit_delta)
+            incoming, outgoing, coefficients = (
+                np.ldexp(x, self._exponent) for x in (incoming, outgoing, coefficients)
+            )
         for what, values in (
             ("tangents", np.concatenate([incoming, outgoing])),
-            ("segment coefficients", power),
+            ("segment coefficients", np.concatenate([coefficients.ravel(), power.ravel()])),
         ):
             if not np.isfinite(values).all():  # finite input can still overflow float64
                 raise ValueError(
@@ -158,15 +191,32 @@ class TCBSpline:
         self.incoming = _frozen(incoming)
         self.outgoing = _frozen(outgoing)
         self.coefficients = _frozen(coefficients)
-        self._ppoly = _packed_ppoly(power, times_)
+        # Which derivative orders can overflow float64 on evaluation (checked only for those).
+        with np.errstate(over="ignore"):
+            self._may_overflow = tuple(
+                bool(not np.isfinite(np.ldexp(bound, self._scale(order))))
+                for order, bound in enumerate(_derivative_bounds(power, unit_delta))
+            )
+        # Two real coordinates per point in one PPoly: scipy finds each time's segment once
+        # and runs its compiled loop over the columns (measured faster than complex packing).
+        self._ppoly = PPoly(power, np.ldexp(times_, -self._time_exponent), extrapolate=False)
+
+    def _scale(self, order: int) -> int:
+        """The power of two that maps the internal PPoly's derivative of ``order`` to ours."""
+        return self._exponent - self._time_exponent * order
 
     def _tangents(
         self,
         points: FloatArray,
         times: FloatArray,
         end_tangents: tuple[FloatArray, FloatArray] | None,
+        exponent: int = 0,
     ) -> tuple[FloatArray, FloatArray]:
-        """Tangents at every key: the rule, then eqs (12)–(13), then the end condition."""
+        """Tangents at every key: the rule, then eqs (12)–(13), then the end condition.
+
+        ``points`` are the key positions divided by ``2**exponent``; so are the tangents
+        returned, and given end tangents are scaled alike.
+        """
         around = neighbours(points, times, self.ends)
         weights = tcb_weights(self.tension, self.continuity, self.bias)
         incoming, outgoing = RULES[self.rule](*around, weights)
@@ -181,8 +231,8 @@ class TCBSpline:
                 incoming[-1] = natural_end(points[-2], points[-1], delta[-1], outgoing[-2])
             incoming[0], outgoing[-1] = outgoing[0], incoming[-1]
         elif end_tangents is not None:
-            incoming[0] = outgoing[0] = end_tangents[0]
-            incoming[-1] = outgoing[-1] = end_tangents[1]
+            incoming[0] = outgoing[0] = np.ldexp(end_tangents[0], -exponent)
+            incoming[-1] = outgoing[-1] = np.ldexp(end_tangents[1], -exponent)
         return incoming, outgoing
 
     @property
@@ -235,8 +285,9 @@ class TCBSpline:
         Raises
         ------
         ValueError
-            If ``order`` is not 0, 1, 2 or 3, or a time is not finite or outside
-            :attr:`domain`.
+            If ``order`` is not 0, 1, 2 or 3, a time is not finite or outside
+            :attr:`domain`, or the derivative exceeds float64 there (finite input never
+            gives ``inf``).
         TypeError
             If ``order`` is not an integer or ``t`` is not real numbers.
         """
@@ -245,8 +296,22 @@ class TCBSpline:
         if not 0 <= order <= 3:
             raise ValueError(f"order must be 0, 1, 2 or 3; got {order}")
         t_ = _validate.as_query_times(t, float(self.times[0]), float(self.times[-1]))
-        packed = self._ppoly(t_, nu=int(order))
-        return packed.view(np.float64)[..., : self.dim]
+        if self._time_exponent:
+            values = self._ppoly(np.ldexp(t_, -self._time_exponent), nu=int(order))
+        else:
+            values = self._ppoly(t_, nu=int(order))
+        if self._scale(order):
+            with np.errstate(over="ignore"):
+                values = np.ldexp(values, self._scale(order))
+        if self._may_overflow[order] and not np.isfinite(values).all():
+            what = ("position", "velocity", "acceleration", "jerk")[order]
+            index = tuple(np.argwhere(~np.isfinite(values).all(axis=-1))[0]) if t_.ndim else ()
+            at = f"t[{', '.join(map(str, index))}]" if index else "t"
+            raise ValueError(
+                f"the {what} (order {order}) overflows float64 at {at}={float(t_[index])!r}; "
+                f"rescale the points or the times"
+            )
+        return values
 
     def __repr__(self) -> str:
         n, d = self.points.shape

@@ -23,6 +23,7 @@ __all__ = [
     "barry_goldman",
     "eberly",
     "kochanek_bartels",
+    "lengths",
     "match_speed",
     "span",
     "tcb_weights",
@@ -89,6 +90,25 @@ def tcb_weights(tension: FloatArray, continuity: FloatArray, bias: FloatArray) -
     )
 
 
+def _velocities(
+    chord_prev: FloatArray, chord_next: FloatArray, delta_prev: FloatArray, delta_next: FloatArray
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    r"""One-sided velocities and each step's share of the span, free of spurious overflow.
+
+    Returns :math:`v_{i-1} = (P_i - P_{i-1})/\Delta_{i-1}`, :math:`v_i = (P_{i+1} - P_i)/\Delta_i`
+    and the shares :math:`\Delta_{i-1}/(\Delta_{i-1} + \Delta_i)` and
+    :math:`\Delta_i/(\Delta_{i-1} + \Delta_i)`, shaped ``(n, 1)``. The shares are formed from
+    the ratio of the steps, never from their sum, and lie in [0, 1], so every rule below is
+    a sum of velocities times factors of at most 1: no intermediate overflows or underflows
+    where the tangent itself is representable.
+    """
+    v_prev = chord_prev / delta_prev[:, None]
+    v_next = chord_next / delta_next[:, None]
+    share_prev = (1.0 / (1.0 + delta_next / delta_prev))[:, None]
+    share_next = (1.0 / (1.0 + delta_prev / delta_next))[:, None]
+    return v_prev, v_next, share_prev, share_next
+
+
 def eberly(
     chord_prev: FloatArray,
     chord_next: FloatArray,
@@ -134,10 +154,10 @@ def kochanek_bartels(
     The note's objection holds: with γ = 0 the outgoing speed is :math:`(\Delta_{i-1} /
     \Delta_i)^2` times the incoming one, so the speed jumps wherever the steps differ.
     """
-    span_ = (delta_prev + delta_next)[:, None]
+    v_prev, v_next, share_prev, share_next = _velocities(chord_prev, chord_next, delta_prev, delta_next)
     ratio = (delta_next / delta_prev)[:, None]
-    incoming = ratio * (w.c * chord_prev + w.d * chord_next) / span_
-    outgoing = (w.a * chord_prev + w.b * chord_next) / (ratio * span_)
+    incoming = share_next * (w.c * v_prev + w.d * ratio * v_next)
+    outgoing = share_prev * (w.a * v_prev / ratio + w.b * v_next)
     return incoming, outgoing
 
 
@@ -158,10 +178,10 @@ def span(
     The chords are divided by the whole span ``t[i+1] - t[i-1]``. Used by the LightWave SDK,
     VTK's ``vtkKochanekSpline`` and Doom 3.
     """
-    span_ = (delta_prev + delta_next)[:, None]
+    v_prev, v_next, share_prev, share_next = _velocities(chord_prev, chord_next, delta_prev, delta_next)
     return (
-        (w.c * chord_prev + w.d * chord_next) / span_,
-        (w.a * chord_prev + w.b * chord_next) / span_,
+        w.c * share_prev * v_prev + w.d * share_next * v_next,
+        w.a * share_prev * v_prev + w.b * share_next * v_next,
     )
 
 
@@ -184,12 +204,10 @@ def barry_goldman(
     With τ = γ = β = 0 this is the tangent that the Barry–Goldman pyramid gives a
     non-uniform Catmull–Rom spline. Used by the ``splines`` package.
     """
-    span_ = (delta_prev + delta_next)[:, None]
-    weighted_prev = chord_prev * (delta_next / delta_prev)[:, None]
-    weighted_next = chord_next * (delta_prev / delta_next)[:, None]
+    v_prev, v_next, share_prev, share_next = _velocities(chord_prev, chord_next, delta_prev, delta_next)
     return (
-        (w.c * weighted_prev + w.d * weighted_next) / span_,
-        (w.a * weighted_prev + w.b * weighted_next) / span_,
+        w.c * share_next * v_prev + w.d * share_prev * v_next,
+        w.a * share_next * v_prev + w.b * share_prev * v_next,
     )
 
 
@@ -225,8 +243,21 @@ def match_speed(incoming: FloatArray, outgoing: FloatArray) -> Tangents:
     (ndarray, ndarray)
         The matched ``(incoming, outgoing)``, shape ``(n, d)`` each.
     """
-    len_in = np.linalg.norm(incoming, axis=1, keepdims=True)
-    len_out = np.linalg.norm(outgoing, axis=1, keepdims=True)
-    total = len_in + len_out
-    safe = np.where(total > 0.0, total, 1.0)
-    return 2.0 * len_out / safe * incoming, 2.0 * len_in / safe * outgoing
+    len_in, len_out = lengths(incoming), lengths(outgoing)
+    longest = np.maximum(len_in, len_out)
+    scale = np.where(longest > 0.0, longest, 1.0)  # a pair of zero vectors stays zero
+    rel_in, rel_out = len_in / scale, len_out / scale  # in [0, 1]: the sum cannot overflow
+    total = np.where(longest > 0.0, rel_in + rel_out, 2.0)
+    return 2.0 * rel_out / total * incoming, 2.0 * rel_in / total * outgoing
+
+
+def lengths(vectors: FloatArray) -> FloatArray:
+    """Euclidean length of each row, shape ``(n, 1)``, exact to rounding across the float range.
+
+    ``np.linalg.norm`` squares the components, so rows near 1e-170 underflow to length 0 and
+    rows near 1e155 overflow to inf. Dividing each row by its largest component first keeps
+    the squares in [0, d] (the scaled norm of LAPACK's ``dnrm2``).
+    """
+    largest = np.abs(vectors).max(axis=1, keepdims=True)
+    safe = np.where(largest > 0.0, largest, 1.0)
+    return largest * np.sqrt(np.sum((vectors / safe) ** 2, axis=1, keepdims=True))
