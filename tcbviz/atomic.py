@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
+import stat
 import tempfile
 from pathlib import Path
 
@@ -16,12 +18,30 @@ def _umask() -> int:
     return mask
 
 
+def _refuse(code: int, what: str, path: Path) -> OSError:
+    return OSError(code, what, str(path))
+
+
+def _prepare_parent(target: Path) -> None:
+    """Create the missing parent folders, or say clearly why the path cannot be a file."""
+    for parent in reversed([target.parent, *target.parent.parents]):
+        if parent.exists() and not parent.is_dir():
+            raise _refuse(errno.ENOTDIR, "a parent on the path is not a folder", parent)
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise _refuse(exc.errno or errno.EIO, exc.strerror or str(exc), target.parent) from None
+
+
 def write_bytes_atomic(path: str | os.PathLike[str], data: bytes) -> bool:
     """Write ``data`` to ``path`` through a temporary file in the same folder and a rename.
 
     An interrupted write (an exception, Ctrl-C, a kill) leaves any existing file whole: the
     bytes go to a hidden temporary file that is flushed to disk and then renamed over the
     target in one step (:func:`os.replace`). The temporary file is removed on failure.
+
+    As editors do, a symbolic link is written through (its target is replaced, the link
+    stays), and an existing file keeps its permission bits; a new file gets the umask's.
 
     Parameters
     ----------
@@ -34,22 +54,41 @@ def write_bytes_atomic(path: str | os.PathLike[str], data: bytes) -> bool:
     bool
         ``False`` if the file already held exactly ``data`` (it is then left untouched,
         keeping its timestamp), ``True`` if it was written.
+
+    Raises
+    ------
+    OSError
+        If the file cannot be written (a read-only or full file system, a folder of that
+        name, a file where a folder should be); ``filename`` is the path asked for, never
+        the temporary file.
     """
-    target = Path(path)
+    asked = Path(path)
+    target = Path(os.path.realpath(asked)) if asked.is_symlink() else asked
     with contextlib.suppress(OSError):
         if target.stat().st_size == len(data) and target.read_bytes() == data:
             return False
-    target.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
+    if target.is_dir():
+        raise _refuse(errno.EISDIR, "a folder of that name exists", asked)
+    _prepare_parent(target)
     try:
-        os.chmod(temporary, 0o666 & ~_umask())  # mkstemp makes files private; honour the umask
+        mode = stat.S_IMODE(target.stat().st_mode)
+    except OSError:
+        mode = 0o666 & ~_umask()  # mkstemp makes files private; honour the umask
+    try:
+        handle, temporary = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
+    except OSError as exc:
+        raise _refuse(exc.errno or errno.EIO, exc.strerror or str(exc), asked) from None
+    try:
+        os.chmod(temporary, mode)
         with os.fdopen(handle, "wb") as stream:
             stream.write(data)
             stream.flush()
             os.fsync(stream.fileno())
         os.replace(temporary, target)
-    except BaseException:
+    except BaseException as exc:
         with contextlib.suppress(OSError):
             os.unlink(temporary)
+        if isinstance(exc, OSError):
+            raise _refuse(exc.errno or errno.EIO, exc.strerror or str(exc), asked) from None
         raise
     return True

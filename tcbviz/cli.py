@@ -99,7 +99,14 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="equalise tangent lengths at every key (eqs 12–13)",
     )
-    plot.add_argument("--title", default="", help="title above the plot")
+    plot.add_argument(
+        "--period",
+        type=float,
+        metavar="DURATION",
+        help="with --ends closed: how long the loop takes, so the closing time is the first "
+        "time plus DURATION (or end the keys with a row that repeats the first point)",
+    )
+    plot.add_argument("--title", default="", help="title above the plot ($...$ is mathtext)")
     return parser
 
 
@@ -115,6 +122,13 @@ def _positive(text: str) -> int:
 
 def _error(message: str, stream: TextIO) -> None:
     print(f"tcbviz: error: {message}", file=stream)
+
+
+def _os_error(exc: OSError, path: object) -> str:
+    """One line for a file that could not be written: the path and the system's reason."""
+    reason = exc.strerror or type(exc).__name__
+    target = exc.filename if exc.filename is not None else path
+    return f"cannot write {target}: {reason}" + (f" (writing {path})" if str(target) != str(path) else "")
 
 
 def _terminate(signum: int, frame: Any) -> None:
@@ -179,6 +193,14 @@ class _Progress:
 
 
 def _figures(args: argparse.Namespace) -> int:
+    try:
+        return _figures_into(args)
+    except OSError as exc:  # read-only, full, a file where a folder should be, ...
+        _error(_os_error(exc, args.out), sys.stderr)
+        return 1
+
+
+def _figures_into(args: argparse.Namespace) -> int:
     from tcbviz import baseline
     from tcbviz.compare import check_figure
     from tcbviz.figures import UnknownFigureError, select
@@ -222,6 +244,8 @@ def _figures(args: argparse.Namespace) -> int:
         for spec in order:
             try:
                 finish(_render_job(spec.name, formats))
+            except OSError:  # the output cannot be written: no use going on
+                raise
             except Exception as exc:  # report and go on with the other figures
                 failures.append((spec.name, exc))
     else:
@@ -232,6 +256,8 @@ def _figures(args: argparse.Namespace) -> int:
                 for future in as_completed(futures):
                     try:
                         finish(future.result())
+                    except OSError:
+                        raise
                     except Exception as exc:
                         failures.append((futures[future], exc))
             except BaseException:
@@ -259,7 +285,7 @@ def _figures(args: argparse.Namespace) -> int:
 def _plot(args: argparse.Namespace) -> int:
     from tcbviz import render
     from tcbviz.atomic import write_bytes_atomic
-    from tcbviz.keyfile import KeyFileError, read_keys
+    from tcbviz.keyfile import KeyFileError, close_loop, read_keys
     from tcbviz.plot import plot_spline
     from tcbviz.spline import TCBSpline
 
@@ -281,12 +307,29 @@ def _plot(args: argparse.Namespace) -> int:
         if value is not None:
             keys[name] = value
     try:
+        if keys.get("ends") == "closed":
+            keys = close_loop(keys, args.period, str(args.keys))
+        elif args.period is not None:
+            raise KeyFileError("--period applies to closed curves only (--ends closed)")
         spline = TCBSpline(keys.pop("points"), keys.pop("times", None), **keys)
-        with render.style():
-            blob = render.save(plot_spline(spline, title=args.title), fmt)
+        if spline.dim > 3:
+            raise ValueError(f"plot draws keys of 1, 2 or 3 coordinates; these have {spline.dim}")
+    except KeyFileError as exc:
+        _error(str(exc), sys.stderr)
+        return 1
     except (ValueError, TypeError) as exc:
         _error(f"{args.keys}: {exc}", sys.stderr)
         return 1
-    write_bytes_atomic(args.out, blob)
+    try:
+        with render.style():
+            blob = render.save(plot_spline(spline, title=args.title), fmt)
+    except ValueError as exc:  # the only user text drawn is the title: bad mathtext
+        _error(f"--title {args.title!r}: {' '.join(str(exc).split())}", sys.stderr)
+        return 1
+    try:
+        write_bytes_atomic(args.out, blob)
+    except OSError as exc:
+        _error(_os_error(exc, args.out), sys.stderr)
+        return 1
     print(f"tcbviz: {len(spline.points)} keys plotted into {args.out}")
     return 0

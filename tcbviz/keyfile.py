@@ -2,9 +2,11 @@
 
 CSV
     A header row naming the columns, then one key per row. ``t`` (or ``time``) is the key
-    time; ``tension``, ``continuity`` and ``bias`` are per-key parameters; every other
-    column is a coordinate, in the order given (``x,y`` or ``x,y,z``). Lines starting with
-    ``#`` and blank lines are skipped. Example::
+    time; ``x``, ``x,y`` or ``x,y,z`` are the coordinates; ``tension``, ``continuity`` and
+    ``bias`` are per-key parameters. Column names are case-insensitive and may come in any
+    order; any other name is an error (never a column silently dropped or taken for a
+    coordinate). Lines starting with ``#`` and blank lines are skipped. The file may start
+    with a UTF-8 byte-order mark, as spreadsheet programs write it. Example::
 
         t,x,y,tension
         0,14,256,0
@@ -17,6 +19,11 @@ JSON
     ``match_speed``, named as :class:`~tcbviz.TCBSpline` names them. Example::
 
         {"points": [[14, 256], [14, 86], [142, 86]], "times": [0, 1, 3], "bias": 0.5}
+
+Closed curves
+    A closed curve needs one time more than it has keys: when the loop returns to the first
+    key. In either format, end the keys with a row that repeats the first point, at that
+    time (:func:`close_loop` turns it into the closing time), or give the loop's period.
 """
 
 from __future__ import annotations
@@ -27,10 +34,14 @@ import math
 from pathlib import Path
 from typing import Any
 
-__all__ = ["KeyFileError", "read_keys"]
+import numpy as np
+
+__all__ = ["KeyFileError", "close_loop", "read_keys"]
 
 PARAMETERS = ("tension", "continuity", "bias")
 TIME_COLUMNS = ("t", "time")
+COORDINATES = ("x", "y", "z")
+COLUMNS = (*TIME_COLUMNS, *COORDINATES, *PARAMETERS)
 JSON_FIELDS = ("points", "times", *PARAMETERS, "rule", "ends", "match_speed")
 
 
@@ -59,7 +70,7 @@ def read_keys(path: str | Path) -> dict[str, Any]:
     """
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        text = path.read_text(encoding="utf-8-sig")  # a spreadsheet's byte-order mark is no column
     except FileNotFoundError:
         raise KeyFileError(f"{path}: no such file") from None
     except (OSError, UnicodeDecodeError) as exc:
@@ -72,41 +83,82 @@ def read_keys(path: str | Path) -> dict[str, Any]:
     raise KeyFileError(f"{path}: unknown kind of key file {suffix!r}; use .csv or .json")
 
 
+def _csv_rows(path: Path, text: str) -> list[tuple[int, list[str]]]:
+    """The non-blank, non-comment rows with their line numbers."""
+    reader = csv.reader(text.splitlines())
+    rows = []
+    try:
+        for row in reader:
+            first = row[0].lstrip() if row else ""
+            if first[:1] != "#" and (first or "".join(row).strip()):
+                rows.append((reader.line_num, row))
+    except csv.Error as exc:  # e.g. a field longer than the csv module's limit
+        raise KeyFileError(f"{path} line {reader.line_num}: not valid CSV: {exc}") from None
+    return rows
+
+
+def _check_header(path: Path, line: int, names: list[str]) -> list[str]:
+    """The coordinate columns of a header, after checking every name is known and unique."""
+    for i, name in enumerate(names):
+        if not name:
+            raise KeyFileError(f"{path} line {line}: column {i + 1} of the header has no name")
+        if names.index(name) != i:
+            raise KeyFileError(f"{path} line {line}: column {name!r} appears twice")
+        if name not in COLUMNS:
+            raise KeyFileError(
+                f"{path} line {line}: unknown column {name!r} (column {i + 1}); the columns are "
+                "t (or time), x, y, z, tension, continuity and bias"
+            )
+    if all(n in names for n in TIME_COLUMNS):
+        raise KeyFileError(
+            f"{path} line {line}: both 't' and 'time' are given; which is the key time is ambiguous, keep one"
+        )
+    coordinates = [n for n in COORDINATES if n in names]
+    if not coordinates:
+        raise KeyFileError(f"{path} line {line}: no coordinate columns in the header; expected e.g. 't,x,y'")
+    if coordinates != list(COORDINATES[: len(coordinates)]):
+        raise KeyFileError(
+            f"{path} line {line}: coordinates {', '.join(coordinates)} without "
+            f"{', '.join(c for c in COORDINATES[: len(coordinates)] if c not in coordinates)}; "
+            "use x, x,y or x,y,z"
+        )
+    return coordinates
+
+
+def _locate_bad_cell(path: Path, name: str, texts: list[str], lines: list[int]) -> None:
+    """Raise for the first cell of a column that is not a finite number."""
+    for number, cell in zip(lines, texts):
+        try:
+            value = float(cell)
+        except ValueError:
+            raise KeyFileError(
+                f"{path} line {number}: column {name!r} is {cell.strip()[:40]!r}, not a number"
+            ) from None
+        if not math.isfinite(value):
+            raise KeyFileError(f"{path} line {number}: column {name!r} is {value}, not finite")
+
+
 def _read_csv(path: Path, text: str) -> dict[str, Any]:
-    rows = [
-        (number, row)
-        for number, row in enumerate(csv.reader(text.splitlines()), start=1)
-        if row and not row[0].lstrip().startswith("#") and any(c.strip() for c in row)
-    ]
+    rows = _csv_rows(path, text)
     if not rows:
         raise KeyFileError(f"{path}: empty: expected a header row such as 't,x,y'")
     header_line, header = rows[0]
     names = [c.strip().lower() for c in header]
-    for i, name in enumerate(names):
-        if not name:
-            raise KeyFileError(f"{path} line {header_line}: column {i + 1} of the header has no name")
-        if names.index(name) != i:
-            raise KeyFileError(f"{path} line {header_line}: column {name!r} appears twice")
-    coordinates = [n for n in names if n not in (*TIME_COLUMNS, *PARAMETERS)]
-    if not coordinates:
-        raise KeyFileError(
-            f"{path} line {header_line}: no coordinate columns in the header {header!r}; "
-            "expected e.g. 't,x,y'"
-        )
-    columns: dict[str, list[float]] = {n: [] for n in names}
+    coordinates = _check_header(path, header_line, names)
     for number, row in rows[1:]:
         if len(row) != len(names):
             raise KeyFileError(f"{path} line {number}: {len(row)} fields, but the header has {len(names)}")
-        for name, cell in zip(names, row):
-            try:
-                value = float(cell)
-            except ValueError:
-                raise KeyFileError(
-                    f"{path} line {number}: column {name!r} is {cell.strip()!r}, not a number"
-                ) from None
-            if not math.isfinite(value):
-                raise KeyFileError(f"{path} line {number}: column {name!r} is {value}, not finite")
-            columns[name].append(value)
+    cells = [row for _, row in rows[1:]]
+    columns: dict[str, list[float]] = {}
+    for i, name in enumerate(names):
+        texts = [row[i] for row in cells]
+        try:  # one conversion in C for the whole column; the slow search only on failure
+            values = np.asarray(texts, dtype=np.str_).astype(np.float64)
+        except ValueError:
+            values = None
+        if values is None or not np.isfinite(values).all():
+            _locate_bad_cell(path, name, texts, [number for number, _ in rows[1:]])
+        columns[name] = values.tolist()  # type: ignore[union-attr]
     if len(rows) - 1 < 2:
         raise KeyFileError(f"{path}: {len(rows) - 1} key rows; a spline needs at least 2")
     keys: dict[str, Any] = {"points": [list(p) for p in zip(*(columns[n] for n in coordinates))]}
@@ -126,6 +178,10 @@ def _read_json(path: Path, text: str) -> dict[str, Any]:
         raise KeyFileError(
             f"{path} line {exc.lineno} column {exc.colno}: not valid JSON: {exc.msg}"
         ) from None
+    except RecursionError:
+        raise KeyFileError(f"{path}: not valid key JSON: nested too deeply") from None
+    except ValueError as exc:  # an integer of more digits than Python converts (4,300)
+        raise KeyFileError(f"{path}: not valid key JSON: {exc}") from None
     if not isinstance(document, dict):
         raise KeyFileError(
             f"{path}: expected a JSON object with a 'points' field, got a {type(document).__name__}"
@@ -138,3 +194,45 @@ def _read_json(path: Path, text: str) -> dict[str, Any]:
     if not isinstance(document["points"], list):
         raise KeyFileError(f"{path}: field 'points' must be a list of coordinate lists")
     return dict(document)
+
+
+def close_loop(keys: dict[str, Any], period: float | None, where: str) -> dict[str, Any]:
+    """Give keys read for a closed curve the ``n + 1`` times it needs.
+
+    If the last point repeats the first, that row is the loop's return: its time becomes
+    the closing time and the row (with its parameters) is dropped. Otherwise ``period``,
+    if given, sets the closing time ``times[0] + period``. Keys without times get the
+    default ``0, 1, ..., n`` from :class:`~tcbviz.TCBSpline`.
+
+    Raises
+    ------
+    KeyFileError
+        If the keys have times, no repeated final row and no period; or the period is not
+        a positive finite number.
+    """
+    keys = dict(keys)
+    points = keys["points"]
+    if period is not None and not (math.isfinite(period) and period > 0):
+        raise KeyFileError(f"--period must be a positive number of time units; got {period!r}")
+    if len(points) > 2 and points[-1] == points[0]:
+        keys["points"] = points[:-1]
+        for name in PARAMETERS:
+            if isinstance(keys.get(name), list):
+                keys[name] = keys[name][:-1]
+        if "times" not in keys and period is not None:
+            keys["times"] = [i * period / (len(points) - 1) for i in range(len(points))]
+        return keys
+    if "times" not in keys:
+        if period is not None:
+            keys["times"] = [i * period / len(points) for i in range(len(points) + 1)]
+        return keys
+    if period is None:
+        raise KeyFileError(
+            f"{where}: a closed curve needs one time more than its {len(points)} keys: when "
+            "the loop returns to the first key. End the keys with a row that repeats the "
+            "first point at that time, or give --period"
+        )
+    times = keys["times"]
+    if isinstance(times, list) and times and isinstance(times[0], (int, float)):
+        keys["times"] = [*times, times[0] + period]
+    return keys

@@ -6,22 +6,59 @@ from typing import Any
 
 import numpy as np
 
-from tcbviz.figures._draw import CURVE, INCOMING, OUTGOING, draw_keys, sample
+from tcbviz.figures._draw import CURVE, INCOMING, INK, OUTGOING, SAMPLES_PER_SEGMENT, sample_times
 from tcbviz.render import new_figure
 from tcbviz.spline import TCBSpline
 
-__all__ = ["plot_spline"]
+__all__ = ["HANDLE_LIMIT", "SAMPLE_BUDGET", "handle_segments", "plot_spline"]
+
+#: At most this many curve samples are drawn: a 6 × 5 inch figure at 100 dpi is 600 pixels
+#: wide, so more would only cost time and memory (10⁶ keys × 80 samples was 29 GB).
+SAMPLE_BUDGET = 200_000
+#: Tangent handles are drawn for at most this many keys; beyond, they would be a smear.
+HANDLE_LIMIT = 2_000
+
+
+def handle_segments(spline: TCBSpline) -> tuple[np.ndarray, np.ndarray]:
+    """The Bézier handles of every key: ``P - Δ_in/3 · T^I`` to ``P`` and ``P`` to ``P + Δ_out/3 · T^O``.
+
+    ``Δ_in`` is the step of the segment arriving at the key and ``Δ_out`` of the one leaving
+    it; on a closed curve key 0's arriving segment is the closing one, ``times[n] - times[n-1]``.
+    An end key of an open curve gets the step of its only segment on both sides.
+
+    Returns
+    -------
+    (ndarray, ndarray)
+        Incoming and outgoing handles, each of shape ``(n, 2, d)``.
+    """
+    n = len(spline.points)
+    steps = np.diff(spline.times)  # n - 1 steps, or n when closed
+    if spline.ends == "closed":
+        before, after = np.roll(steps, 1), steps
+    else:
+        before = np.concatenate([steps[:1], steps])
+        after = np.concatenate([steps, steps[-1:]])
+    p = spline.points
+    incoming = np.stack([p - (before[:n, None] / 3) * spline.incoming, p], axis=1)
+    outgoing = np.stack([p, p + (after[:n, None] / 3) * spline.outgoing], axis=1)
+    return incoming, outgoing
 
 
 def plot_spline(spline: TCBSpline, *, title: str = "", tangents: bool = True) -> Any:
     """A figure of ``spline``: 1-D keys against time, 2-D in the plane, 3-D in perspective.
 
+    Every sample is drawn at its own time, so the curve passes through every key. Large
+    curves are drawn at the figure's resolution: at most :data:`SAMPLE_BUDGET` samples (never
+    fewer than the keys themselves), and handles only up to :data:`HANDLE_LIMIT` keys.
+
     Parameters
     ----------
     spline : TCBSpline
     title : str
+        Title above the plot; ``$...$`` is mathtext.
     tangents : bool
-        Draw each key's incoming and outgoing tangents as Bézier handles (Δ/3 · T).
+        Draw each key's incoming and outgoing tangents as Bézier handles (Δ/3 · T), see
+        :func:`handle_segments`.
 
     Returns
     -------
@@ -32,35 +69,38 @@ def plot_spline(spline: TCBSpline, *, title: str = "", tangents: bool = True) ->
     ValueError
         If the keys have more than 3 coordinates.
     """
+    from matplotlib.collections import LineCollection
+
     dim = spline.dim
     if dim > 3:
         raise ValueError(f"plot draws keys of 1, 2 or 3 coordinates; these have {dim}")
+    segments = len(spline.times) - 1
+    per_segment = int(np.clip(SAMPLE_BUDGET // segments, 1, SAMPLES_PER_SEGMENT))
+    t = sample_times(spline.times, per_segment)
+    xy = spline(t)
+    keys = spline.points
+    if spline.ends == "closed":  # the loop returns to key 0 at the last time
+        keys = np.vstack([keys, keys[:1]])
+    key_style = {"color": INK, "linestyle": "none", "marker": "o", "markersize": 4 if len(keys) < 500 else 1}
     fig = new_figure(6.0, 5.0)
-    xy = sample(spline)
     if dim == 1:
         ax = fig.add_axes((0.12, 0.1, 0.83, 0.8))
-        t = np.linspace(*spline.domain, len(xy))
         ax.plot(t, xy[:, 0], color=CURVE)
-        ax.scatter(spline.times[: len(spline.points)], spline.points[:, 0], s=24, color="#222222", zorder=4)
+        ax.plot(spline.times, keys[:, 0], zorder=4, **key_style)
         ax.set_xlabel("time t")
         ax.set_ylabel("x")
     elif dim == 2:
         ax = fig.add_axes((0.1, 0.08, 0.85, 0.82))
         ax.plot(xy[:, 0], xy[:, 1], color=CURVE)
-        draw_keys(ax, spline.points)
-        if tangents:
-            steps = np.diff(spline.times)
-            before = np.concatenate([[steps[0]], steps])[: len(spline.points)]
-            after = np.concatenate([steps, [steps[-1]]])[: len(spline.points)]
-            for p, t_in, t_out, d_in, d_out in zip(
-                spline.points, spline.incoming, spline.outgoing, before, after
-            ):
-                ax.plot(*np.stack([p - d_in / 3 * t_in, p]).T, color=INCOMING, linewidth=1)
-                ax.plot(*np.stack([p, p + d_out / 3 * t_out]).T, color=OUTGOING, linewidth=1)
+        ax.plot(keys[:, 0], keys[:, 1], zorder=4, **key_style)
+        if tangents and len(spline.points) <= HANDLE_LIMIT:
+            incoming, outgoing = handle_segments(spline)
+            ax.add_collection(LineCollection(incoming, colors=INCOMING, linewidths=1, zorder=3))
+            ax.add_collection(LineCollection(outgoing, colors=OUTGOING, linewidths=1, zorder=3))
         ax.set_aspect("equal", adjustable="datalim")
     else:
         ax = fig.add_axes((0.02, 0.02, 0.96, 0.9), projection="3d")
         ax.plot(xy[:, 0], xy[:, 1], xy[:, 2], color=CURVE)
-        ax.scatter(*spline.points.T, s=20, color="#222222")
+        ax.plot(keys[:, 0], keys[:, 1], keys[:, 2], **key_style)
     ax.set_title(title or f"{len(spline.points)} keys, rule {spline.rule}, ends {spline.ends}", fontsize=10)
     return fig

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from itertools import pairwise
 from typing import Any
 
 import numpy as np
@@ -24,13 +23,21 @@ OUTGOING = "#2a9d3f"
 SAMPLES_PER_SEGMENT = 80
 
 
+def sample_times(times: np.ndarray, per_segment: int = SAMPLES_PER_SEGMENT) -> np.ndarray:
+    """``per_segment`` evenly spaced times on every segment, starting at its key; the last key too.
+
+    Every key time is among them, so a curve drawn through the samples passes through
+    every key exactly.
+    """
+    times = np.asarray(times, dtype=np.float64)
+    # the arithmetic of np.linspace(a, b, per_segment, endpoint=False), for all segments at once
+    inner = np.arange(per_segment) * (np.diff(times) / per_segment)[:, None] + times[:-1, None]
+    return np.concatenate([inner.ravel(), times[-1:]])
+
+
 def sample(spline: TCBSpline, per_segment: int = SAMPLES_PER_SEGMENT) -> np.ndarray:
     """Positions at ``per_segment`` evenly spaced times on every segment, ends included."""
-    times = spline.times
-    t = np.concatenate(
-        [np.linspace(a, b, per_segment, endpoint=False) for a, b in pairwise(times)] + [times[-1:]]
-    )
-    return spline(t)
+    return spline(sample_times(spline.times, per_segment))
 
 
 def panel_grid(
