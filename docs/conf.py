@@ -21,7 +21,7 @@ extensions = [
     "tcbviz.sphinxext",
 ]
 
-exclude_patterns = ["_build", "_figures", "tolerance-evidence.txt"]
+exclude_patterns = ["_build", "tolerance-evidence.txt"]
 templates_path: list[str] = []
 html_theme = "furo"
 html_title = f"tcbviz {release}"

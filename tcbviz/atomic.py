@@ -9,7 +9,7 @@ import stat
 import tempfile
 from pathlib import Path
 
-__all__ = ["write_bytes_atomic"]
+__all__ = ["ensure_folder", "write_bytes_atomic"]
 
 
 def _umask() -> int:
@@ -22,15 +22,24 @@ def _refuse(code: int, what: str, path: Path) -> OSError:
     return OSError(code, what, str(path))
 
 
-def _prepare_parent(target: Path) -> None:
-    """Create the missing parent folders, or say clearly why the path cannot be a file."""
-    for parent in reversed([target.parent, *target.parent.parents]):
-        if parent.exists() and not parent.is_dir():
-            raise _refuse(errno.ENOTDIR, "a parent on the path is not a folder", parent)
+def ensure_folder(folder: str | os.PathLike[str]) -> Path:
+    """Create ``folder`` and its parents, or say clearly why it cannot be a folder.
+
+    Raises
+    ------
+    OSError
+        Naming the first component that is a file (``ENOTDIR``), or the folder with the
+        system's reason (read-only, no space, ...).
+    """
+    folder = Path(folder)
+    for part in reversed([folder, *folder.parents]):
+        if part.exists() and not part.is_dir():
+            raise _refuse(errno.ENOTDIR, "a parent on the path is not a folder", part)
     try:
-        target.parent.mkdir(parents=True, exist_ok=True)
+        folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise _refuse(exc.errno or errno.EIO, exc.strerror or str(exc), target.parent) from None
+        raise _refuse(exc.errno or errno.EIO, exc.strerror or str(exc), folder) from None
+    return folder
 
 
 def write_bytes_atomic(path: str | os.PathLike[str], data: bytes) -> bool:
@@ -69,7 +78,7 @@ def write_bytes_atomic(path: str | os.PathLike[str], data: bytes) -> bool:
             return False
     if target.is_dir():
         raise _refuse(errno.EISDIR, "a folder of that name exists", asked)
-    _prepare_parent(target)
+    ensure_folder(target.parent)
     try:
         mode = stat.S_IMODE(target.stat().st_mode)
     except OSError:

@@ -7,41 +7,52 @@ For a figure ``NAME`` the folder (``figures/`` by default) holds
   font rendering cannot change it;
 - ``data/NAME.json``: the numbers and strings it draws, compared with a tight tolerance;
 - ``NAME.svg`` / ``NAME.pdf`` when asked for (not baselines);
-- ``MANIFEST.json``: the software stack that made them and a SHA-256 of every file, so that a
-  mismatch can be told apart from a regression.
+- ``MANIFEST.json``: for every figure, the software stack that rendered it and a SHA-256 of
+  each of its files, so that a mismatch can be told apart from a regression.
 
-Every file is written atomically (:func:`tcbviz.atomic.write_bytes_atomic`).
+Every file is written atomically (:func:`tcbviz.atomic.write_bytes_atomic`). The manifest is
+changed under a lock on the folder, so that two runs into one folder merge their entries,
+and a figure's entry is removed before its files are rewritten and restored after: however
+a run is interrupted, every entry describes the files present.
 """
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import hashlib
 import json
-import platform
+import os
+from collections.abc import Iterator
 from dataclasses import dataclass
-from functools import cache
-from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 from typing import Any
 
-from tcbviz.atomic import write_bytes_atomic
+from tcbviz.atomic import ensure_folder, write_bytes_atomic
+from tcbviz.datadiff import canonical, compare_data
 from tcbviz.figures import REGISTRY, Rendered
+from tcbviz.stacks import for_kind, stack
 
 __all__ = [
     "DEFAULT_ROOT",
+    "BaselineError",
     "BaselinePaths",
     "data_bytes",
+    "figure_stack",
     "load_data",
     "orphans",
     "paths",
     "read_manifest",
     "stack",
     "write",
-    "write_manifest",
 ]
 
 DEFAULT_ROOT = Path("figures")
 MANIFEST = "MANIFEST.json"
+
+
+class BaselineError(ValueError):
+    """A baseline file that exists but cannot be read; the message names the file."""
 
 
 @dataclass(frozen=True)
@@ -73,104 +84,141 @@ def orphans(root: Path | str) -> list[Path]:
 
 
 def data_bytes(data: dict[str, Any]) -> bytes:
-    """Canonical JSON of a figure's data: sorted keys, exact float repr, compact, one line."""
-    text = json.dumps(data, sort_keys=True, separators=(",", ":"), allow_nan=False)
+    """Canonical JSON of a figure's data: rounded (:func:`tcbviz.datadiff.canonical`), sorted
+    keys, compact, one line."""
+    text = json.dumps(canonical(data), sort_keys=True, separators=(",", ":"), allow_nan=False)
     return (text + "\n").encode()
 
 
 def load_data(path: Path) -> dict[str, Any]:
-    """Read a figure's data file."""
-    return json.loads(path.read_text())
+    """Read a figure's data file.
 
-
-def _version(package: str) -> str:
+    Raises
+    ------
+    BaselineError
+        If it is not a JSON object (truncated, edited, binary junk).
+    """
     try:
-        return version(package)
-    except PackageNotFoundError:
-        return "not installed"
+        data = json.loads(Path(path).read_text(encoding="utf-8"))
+    except (ValueError, UnicodeDecodeError, RecursionError) as exc:
+        raise BaselineError(f"baseline {path} is not readable data: {exc}") from None
+    if not isinstance(data, dict):
+        raise BaselineError(f"baseline {path} is not readable data: a JSON {type(data).__name__}")
+    return data
 
 
-@cache
-def stack(with_3d: bool = True) -> dict[str, str]:
-    """The versions that decide the pixels: tcbviz, Python, numpy, matplotlib, FreeType, VTK,
-    pyvista, Pillow and the OpenGL renderer."""
-    import matplotlib.ft2font
+def read_manifest(root: Path | str) -> dict[str, Any]:
+    """The manifest under ``root`` (``{"figures": {name: entry}}``), or an empty one.
 
-    info = {
-        "tcbviz": _version("tcbviz"),
-        "python": platform.python_version(),
-        "numpy": _version("numpy"),
-        "scipy": _version("scipy"),
-        "matplotlib": _version("matplotlib"),
-        "freetype": str(matplotlib.ft2font.__freetype_version__),
-        "pillow": _version("pillow"),
-        "vtk": _version("vtk"),
-        "pyvista": _version("pyvista"),
-        "machine": platform.machine(),
-    }
-    if with_3d:
-        from tcbviz.render3d import renderer_info
-
-        info.update(renderer_info())
-    return info
+    An unreadable manifest counts as empty: it only describes the files, and is rebuilt
+    figure by figure as they are written.
+    """
+    path = Path(root) / MANIFEST
+    try:
+        manifest = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return {"figures": {}}
+    if not isinstance(manifest, dict) or not isinstance(manifest.get("figures"), dict):
+        return {"figures": {}}
+    return {"figures": manifest["figures"]}
 
 
-def write(root: Path | str, rendered: Rendered) -> dict[Path, str]:
-    """Write a rendered figure's files under ``root``.
+def figure_stack(root: Path | str, name: str) -> dict[str, Any] | None:
+    """The stack recorded for figure ``name``'s baselines, or None when none is recorded."""
+    entry = read_manifest(root)["figures"].get(name)
+    recorded = entry.get("stack") if isinstance(entry, dict) else None
+    return recorded if isinstance(recorded, dict) else None
+
+
+@contextlib.contextmanager
+def _locked(root: Path) -> Iterator[None]:
+    """An exclusive lock on the folder itself (no lock file is left behind)."""
+    descriptor = os.open(ensure_folder(root), os.O_RDONLY)
+    try:
+        fcntl.flock(descriptor, fcntl.LOCK_EX)
+        yield
+    finally:
+        os.close(descriptor)  # closing releases the lock
+
+
+def _update_manifest(root: Path, name: str, entry: dict[str, Any] | None) -> None:
+    """Set (or with None remove) one figure's entry, merging with what other runs wrote."""
+    with _locked(root):
+        figures = read_manifest(root)["figures"]
+        if entry is None:
+            figures.pop(name, None)
+        else:
+            figures[name] = entry
+        order = list(REGISTRY)
+        kept = sorted((n for n in figures if n in REGISTRY), key=order.index)
+        blob = (json.dumps({"figures": {n: figures[n] for n in kept}}, indent=1) + "\n").encode()
+        write_bytes_atomic(root / MANIFEST, blob)
+
+
+def _digest(path: Path) -> str | None:
+    try:
+        return hashlib.sha256(path.read_bytes()).hexdigest()
+    except OSError:
+        return None
+
+
+def _same_data(path: Path, data: dict[str, Any]) -> bool:
+    """Whether the data file already holds ``data`` within the data layer's tolerance, in the
+    recorded (rounded) form."""
+    try:
+        recorded = load_data(path)
+    except (OSError, BaselineError):
+        return False
+    return canonical(recorded) == recorded and compare_data(recorded, data).equal
+
+
+def write(root: Path | str, rendered: Rendered, *, restamp: bool = False) -> dict[Path, str]:
+    """Write a rendered figure's files under ``root`` and its manifest entry.
+
+    A data file that already holds the same numbers within the data layer's tolerance is
+    left as it is, so that a re-render whose last bits differ (another CPU) changes no file.
+    The entry's stack stays the one that rendered the files, unless a file changed or
+    ``restamp`` says this run's stack reproduced them all.
 
     Returns
     -------
     dict
-        Each path written, mapped to ``"new"``, ``"changed"`` or ``"unchanged"``.
+        Each path, mapped to ``"new"``, ``"changed"`` or ``"unchanged"``.
     """
-    where = paths(root, rendered.spec.name)
-    contents = {
-        where.png: rendered.files["png"],
-        where.graphics: rendered.graphics,
-        where.data: data_bytes(rendered.data),
-    }
+    root = Path(root)
+    name = rendered.spec.name
+    where = paths(root, name)
+    contents = {where.png: rendered.files["png"], where.graphics: rendered.graphics_layer()}
+    if not _same_data(where.data, rendered.data):
+        contents[where.data] = data_bytes(rendered.data)
     for fmt, blob in rendered.files.items():
         if fmt != "png":
-            contents[Path(root) / f"{rendered.spec.name}.{fmt}"] = blob
-    status = {}
-    for path, blob in contents.items():
+            contents[root / f"{name}.{fmt}"] = blob
+    status = {where.data: "unchanged"}
+    pending = {p: b for p, b in contents.items() if not (p.exists() and p.read_bytes() == b)}
+    files = {"png": where.png, "graphics": where.graphics, "data": where.data}
+    entry = read_manifest(root)["figures"].get(name)
+    recorded = entry.get("sha256") if isinstance(entry, dict) else None
+    if pending:
+        _update_manifest(root, name, None)  # until the files are whole again
+    for path in contents:
         existed = path.exists()
-        written = write_bytes_atomic(path, blob)
+        written = path in pending and write_bytes_atomic(path, contents[path])
         status[path] = "unchanged" if not written else ("changed" if existed else "new")
-    return status
-
-
-def read_manifest(root: Path | str) -> dict[str, Any]:
-    """The manifest under ``root``, or an empty one."""
-    path = Path(root) / MANIFEST
-    if not path.exists():
-        return {"stack": {}, "figures": {}}
-    return json.loads(path.read_text())
-
-
-def write_manifest(root: Path | str, rendered: list[Rendered]) -> bool:
-    """Record the stack and the files' hashes for the figures just written.
-
-    Entries of figures not rendered this time are kept; entries of figures no longer in the
-    registry are dropped. Returns whether the manifest changed.
-    """
-    manifest = read_manifest(root)
-    needs_3d = any(r.spec.kind == "3d" for r in rendered) or any(
-        REGISTRY[n].kind == "3d" for n in manifest["figures"] if n in REGISTRY
-    )
-    manifest["stack"] = stack(with_3d=needs_3d)
-    figures = {n: e for n, e in manifest["figures"].items() if n in REGISTRY}
-    for item in rendered:
-        spec = item.spec
-        figures[spec.name] = {
-            "source": spec.source,
-            "kind": spec.kind,
-            "sha256": {
-                "png": hashlib.sha256(item.files["png"]).hexdigest(),
-                "graphics": hashlib.sha256(item.graphics).hexdigest(),
-                "data": hashlib.sha256(data_bytes(item.data)).hexdigest(),
+    digests = {layer: _digest(path) for layer, path in files.items()}
+    known = entry.get("stack") if isinstance(entry, dict) else None
+    if pending or restamp or recorded != digests or not isinstance(known, dict):
+        # the stack that rendered these files: the running one, unless no file changed
+        keep = isinstance(known, dict) and not pending and not restamp
+        rendered_by = known if keep else for_kind(rendered.spec.kind)
+        _update_manifest(
+            root,
+            name,
+            {
+                "source": rendered.spec.source,
+                "kind": rendered.spec.kind,
+                "stack": rendered_by,
+                "sha256": digests,
             },
-        }
-    manifest["figures"] = dict(sorted(figures.items(), key=lambda kv: list(REGISTRY).index(kv[0])))
-    blob = (json.dumps(manifest, indent=1) + "\n").encode()
-    return write_bytes_atomic(Path(root) / MANIFEST, blob)
+        )
+    return status

@@ -72,6 +72,13 @@ def build_parser() -> argparse.ArgumentParser:
         help="write only the figures whose regression check fails or that have "
         "no baseline yet; leave every other baseline as it is",
     )
+    figures.add_argument(
+        "--accept-stack",
+        action="store_true",
+        help="re-render every baseline on this software stack and record it, when the "
+        "baselines were rendered with another (matplotlib, FreeType, VTK, ...); --accept "
+        "refuses then, so that the baselines never mix stacks",
+    )
     figures.add_argument("--quiet", "-q", action="store_true", help="print only the summary")
 
     plot = commands.add_parser(
@@ -210,12 +217,20 @@ def _figures_into(args: argparse.Namespace) -> int:
     except UnknownFigureError as exc:
         _error(str(exc), sys.stderr)
         return 2
+    if args.accept_stack and args.names:
+        _error("--accept-stack re-renders every baseline; name no figures", sys.stderr)
+        return 2
+    if args.accept and not args.accept_stack:
+        refusal = _stack_refusal(args.out, specs)
+        if refusal:
+            _error(refusal, sys.stderr)
+            return 1
     formats = tuple(dict.fromkeys(["png", *(args.formats or [])]))
     started = time.perf_counter()
     # 3-D figures take longest: start them first so the 2-D ones fill the other workers
     order = sorted(specs, key=lambda s: s.kind != "3d")
     progress = _Progress(len(order), args.quiet)
-    rendered, failures, counts = [], [], {"new": 0, "changed": 0, "unchanged": 0, "kept": 0}
+    failures, counts = [], {"new": 0, "changed": 0, "unchanged": 0, "kept": 0}
     jobs = min(args.jobs, len(order)) or 1
 
     def finish(result: Any) -> None:
@@ -223,21 +238,14 @@ def _figures_into(args: argparse.Namespace) -> int:
             counts["kept"] += 1
             progress.step(result.spec.name)
             return
-        statuses = baseline.write(args.out, result)
+        statuses = baseline.write(args.out, result, restamp=args.accept_stack)
         # a figure is new if its PNG is, changed if any of its files is
         status = max(statuses.values(), key=("unchanged", "changed", "new").index)
         counts[status] += 1
-        rendered.append(result)
         if status != "unchanged" and not args.quiet:
-            where = baseline.paths(args.out, result.spec.name)
-            layers = {where.png: "image", where.graphics: "graphics", where.data: "data"}
-            touched = [
-                layers.get(path, path.suffix.lstrip("."))
-                for path, state in statuses.items()
-                if state != "unchanged"
-            ]
+            touched = [str(path) for path, state in statuses.items() if state != "unchanged"]
             progress.close()
-            print(f"{status:>9}  {where.png}  ({', '.join(touched)})")
+            print(f"{status:>9}  {', '.join(touched)}")
         progress.step(result.spec.name)
 
     if jobs == 1:
@@ -265,8 +273,6 @@ def _figures_into(args: argparse.Namespace) -> int:
                     future.cancel()
                 raise
     progress.close()
-    if rendered:
-        baseline.write_manifest(args.out, rendered)
     for name, exc in failures:
         _error(f"figure {name!r} failed: {type(exc).__name__}: {exc}", sys.stderr)
     elapsed = time.perf_counter() - started
@@ -280,6 +286,25 @@ def _figures_into(args: argparse.Namespace) -> int:
         f"{jobs} job{'s' * (jobs != 1)} into {args.out}/: {', '.join(parts)}"
     )
     return 1 if failures else 0
+
+
+def _stack_refusal(root: Path, specs: list[Any]) -> str:
+    """Why ``--accept`` must not write here, or "" when this stack is the baselines' own."""
+    from tcbviz import baseline, stacks
+
+    found: dict[str, tuple[Any, Any]] = {}
+    for spec in specs:
+        recorded = baseline.figure_stack(root, spec.name)
+        if recorded:
+            found.update(stacks.differences(recorded, stacks.for_kind(spec.kind)))
+    if not found:
+        return ""
+    return (
+        f"refusing to --accept: the baselines in {root}/ were rendered with another software "
+        f"stack ({stacks.describe(found)}); approving here would mix stacks. Get the baselines' "
+        "stack with `bash .ci/setup` and approve with .venv/bin/tcbviz, or re-render every "
+        "baseline on this stack with --accept-stack"
+    )
 
 
 def _plot(args: argparse.Namespace) -> int:

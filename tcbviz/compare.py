@@ -18,7 +18,7 @@ graphics layer is not rendered at all; that fast path is what a clean run takes.
 from __future__ import annotations
 
 import io
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -220,6 +220,8 @@ class FigureCheck:
     ----------
     name : str
     passed : bool
+        No hard failure: data and text-free graphics agree, and the full image does too, or
+        differs only where the rasterising stack differs from the baseline's (see ``drift``).
     reasons : list of str
         Why it failed (empty when it passed).
     missing : list of Path
@@ -230,6 +232,12 @@ class FigureCheck:
     results : dict
         What this run rendered, by layer (``"png"``, ``"graphics"``, ``"data"``), for the
         review page and for accepting.
+    drift : list of str
+        Full-image differences beyond tolerance that were reported rather than failed,
+        because the figure's rasteriser (matplotlib, FreeType, VTK, pyvista, OpenGL) differs
+        from the one that rendered the baseline. Empty in strict mode.
+    stack : dict
+        ``{entry: (baseline's, this run's)}`` for every stack entry that differs.
     """
 
     name: str
@@ -240,9 +248,34 @@ class FigureCheck:
     image: ImageDiff | None
     graphics: ImageDiff | None
     results: dict[str, Any]
+    drift: list[str] = field(default_factory=list)
+    stack: dict[str, tuple[Any, Any]] = field(default_factory=dict)
 
 
-def check_figure(root: Path | str, rendered: Any, tolerance: Tolerance | None = None) -> FigureCheck:
+def _graphics_baseline_intact(root: Path | str, name: str, path: Path, png: bytes) -> bool:
+    """On the fast path (identical PNG), whether the graphics baseline can still be trusted.
+
+    It must be the file the manifest recorded, or, without a record, a readable image of the
+    figure's size: a junk or truncated graphics baseline must not pass unseen.
+    """
+    import hashlib
+
+    from tcbviz import baseline
+
+    entry = baseline.read_manifest(root)["figures"].get(name)
+    recorded = entry.get("sha256", {}).get("graphics") if isinstance(entry, dict) else None
+    blob = path.read_bytes()
+    if recorded is not None:
+        return hashlib.sha256(blob).hexdigest() == recorded
+    try:
+        return load_image(blob).shape == load_image(png).shape
+    except ImageComparisonError:
+        return False
+
+
+def check_figure(
+    root: Path | str, rendered: Any, tolerance: Tolerance | None = None, *, strict: bool = False
+) -> FigureCheck:
     """Compare a rendered figure with its baseline under ``root``.
 
     Parameters
@@ -253,57 +286,89 @@ def check_figure(root: Path | str, rendered: Any, tolerance: Tolerance | None = 
     tolerance : Tolerance, optional
         Default: the figure's own (its registry entry's ``tolerance``) over
         :data:`DEFAULT_TOLERANCE`.
+    strict : bool
+        Fail on the full-image layer even where the rasterising stack differs from the
+        baseline's (by default such differences are reported in ``drift``).
 
     Returns
     -------
     FigureCheck
-        ``passed`` is False when a baseline file is missing: a comparison that did not run
-        is not a pass.
+        ``passed`` is False when a baseline file is missing or unreadable: a comparison
+        that did not run is not a pass.
     """
     from dataclasses import replace
 
-    from tcbviz import baseline
+    from tcbviz import baseline, stacks
 
     spec = rendered.spec
     tol = tolerance or replace(DEFAULT_TOLERANCE, **dict(spec.tolerance))
     where = baseline.paths(root, spec.name)
     results = {"png": rendered.files["png"], "graphics": rendered.graphics, "data": rendered.data}
+    recorded = baseline.figure_stack(root, spec.name) or {}
+    stack = stacks.differences(recorded, stacks.for_kind(spec.kind)) if recorded else {}
+    raster_drift = any(key in stack for key in stacks.RASTERISERS[spec.kind]) and not strict
+
+    def verdict(reasons: list[str], missing: list[Path] = [], **layers: Any) -> FigureCheck:  # noqa: B006
+        return FigureCheck(
+            spec.name, not reasons, reasons, missing, layers.get("data"), layers.get("image"),
+            layers.get("graphics"), results, layers.get("drift", []), stack,
+        )  # fmt: skip
+
     missing = [p for p in where.all() if not p.exists()]
     if missing:
-        return FigureCheck(
-            spec.name, False, [f"no baseline {p}" for p in missing], missing, None, None, None, results
-        )
-    reasons = []
-    data = compare_data(baseline.load_data(where.data), rendered.data, tol.data_rtol, tol.data_atol)
-    if not data.equal:
+        return verdict([f"no baseline {p}" for p in missing], missing)
+    reasons: list[str] = []
+    data = None
+    try:
+        data = compare_data(baseline.load_data(where.data), rendered.data, tol.data_rtol, tol.data_atol)
+    except baseline.BaselineError as exc:
+        reasons.append(f"data: {exc}")
+    if data is not None and not data.equal:
         reasons.append(
             f"data: {data.mismatches} of {data.compared} values differ "
             f"(largest by {data.max_abs:.3g}); first: {data.details[0]}"
         )
     expected_png = where.png.read_bytes()
     if expected_png == rendered.files["png"]:  # the fast path of every clean run
-        return FigureCheck(spec.name, not reasons, reasons, [], data, None, None, results)
+        if _graphics_baseline_intact(root, spec.name, where.graphics, expected_png):
+            return verdict(reasons, data=data)
+        graphics = _compare_graphics(where.graphics, rendered, results, tol, reasons)
+        return verdict(reasons, data=data, graphics=graphics)
     try:
         image = compare_images(expected_png, rendered.files["png"], tol.channel)
     except ImageComparisonError as exc:
         reasons.append(f"image: {exc}")
-        return FigureCheck(spec.name, False, reasons, [], data, None, None, results)
-    graphics = None
+        return verdict(reasons, data=data)
+    graphics, drift = None, []
     if not image.identical:
-        if rendered.graphics is None:
-            from tcbviz.figures import render
-
-            results["graphics"] = render(spec).graphics
-        graphics = compare_images(where.graphics.read_bytes(), results["graphics"], tol.channel)
-        if graphics.differing > tol.graphics_pixels:
-            reasons.append(
-                f"graphics (text hidden): {graphics.differing} pixels differ, "
-                f"{tol.graphics_pixels} allowed; RMS {graphics.rms:.2f}"
-            )
+        # rasterised from the figure already drawn (Rendered.graphics_layer): no second build
+        graphics = _compare_graphics(where.graphics, rendered, results, tol, reasons)
         allowed = int(tol.image_unexplained * image.pixels)
         if image.unexplained > allowed:
-            reasons.append(
+            finding = (
                 f"image: {image.unexplained} pixels differ beyond anti-aliasing, "
                 f"{allowed} allowed; RMS {image.rms:.2f}"
             )
-    return FigureCheck(spec.name, not reasons, reasons, [], data, image, graphics, results)
+            if raster_drift:
+                drift.append(f"{finding} (reported, not failed: {stacks.describe(stack)})")
+            else:
+                reasons.append(finding)
+    return verdict(reasons, data=data, image=image, graphics=graphics, drift=drift)
+
+
+def _compare_graphics(
+    path: Path, rendered: Any, results: dict[str, Any], tol: Tolerance, reasons: list[str]
+) -> ImageDiff | None:
+    """Compare the text-free layer strictly; an unreadable baseline is a reason, not a crash."""
+    results["graphics"] = rendered.graphics_layer()
+    try:
+        graphics = compare_images(path.read_bytes(), results["graphics"], tol.channel)
+    except ImageComparisonError as exc:
+        reasons.append(f"graphics (text hidden): baseline {path}: {exc}")
+        return None
+    if graphics.differing > tol.graphics_pixels:
+        reasons.append(
+            f"graphics (text hidden): {graphics.differing} pixels differ, "
+            f"{tol.graphics_pixels} allowed; RMS {graphics.rms:.2f}"
+        )
+    return graphics

@@ -13,11 +13,37 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["DataDiff", "compare_data"]
+__all__ = ["DIGITS", "ZERO", "DataDiff", "canonical", "compare_data"]
 
 #: Per-number tolerance of the data layer: ``|a - b| <= ATOL + RTOL * |b|``.
 RTOL = 1e-9
 ATOL = 1e-9
+#: What the data layer records: every number rounded to this many significant digits, and
+#: numbers below ``ZERO`` in magnitude recorded as 0. The last bits of a float differ between
+#: CPUs (an SVD through OpenBLAS, a SIMD sum) and must not reach a committed file; 12 digits
+#: keep a thousand times more precision than the comparison tolerance looks at.
+DIGITS = 12
+ZERO = 1e-12
+
+
+def _rounded(value: float) -> float:
+    if abs(value) < ZERO:
+        return 0.0
+    return float(f"{value:.{DIGITS}g}")
+
+
+def canonical(tree: Any) -> Any:
+    """A JSON-like tree with every float rounded as the data layer records it (see :data:`DIGITS`).
+
+    Integers, strings, booleans and None are kept; tuples become lists.
+    """
+    if isinstance(tree, dict):
+        return {key: canonical(value) for key, value in tree.items()}
+    if isinstance(tree, (list, tuple)):
+        return [canonical(value) for value in tree]
+    if isinstance(tree, float):
+        return _rounded(tree)
+    return tree
 
 
 @dataclass(frozen=True)

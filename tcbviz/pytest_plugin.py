@@ -1,12 +1,19 @@
 """pytest plugin for figure regression tests (registered through the ``pytest11`` entry point).
 
-Provides the ``figure_regression`` fixture, the ``figures`` marker, two ini options
-(``tcbviz_baselines``, ``tcbviz_results``), and at the end of a session an offline review
-page for every figure that failed, plus a report of baselines no figure owns.
+Provides the ``figure_regression`` fixture, the ``figures`` marker, the ``--tcbviz-strict``
+option and three ini options (``tcbviz_baselines``, ``tcbviz_results``, ``tcbviz_strict``).
+At the end of a session it prints a summary that compares the running software stack with
+the baselines', writes an offline review page for every figure that failed or whose image
+drifted, retires the results of figures that now pass, and reports baselines no figure owns.
+
+Under pytest-xdist every worker records each verdict in its test report
+(``user_properties``); the controller merges them, so the summary and the review page
+cover the whole run.
 """
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -15,13 +22,16 @@ import pytest
 
 __all__ = ["FigureRegression"]
 
+_RECORD = "tcbviz_figure"
+
 
 @dataclass
 class _Session:
     baselines: Path
     results: Path
-    checked: list[str] = field(default_factory=list)
-    failed: list[Any] = field(default_factory=list)
+    strict: bool
+    root: Path
+    records: list[dict[str, Any]] = field(default_factory=list)
 
 
 _SESSION = pytest.StashKey[_Session]()
@@ -37,6 +47,19 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         type="string",
         default=".tcbviz-results",
     )
+    parser.addini(
+        "tcbviz_strict",
+        "fail on the full-image layer even when the rasterising stack differs from the baselines'",
+        type="bool",
+        default=False,
+    )
+    parser.getgroup("tcbviz").addoption(
+        "--tcbviz-strict",
+        action="store_true",
+        default=False,
+        help="fail figure checks on full-image drift even when matplotlib, FreeType, VTK or "
+        "the OpenGL renderer differ from the baselines' (default: report it)",
+    )
 
 
 def pytest_configure(config: pytest.Config) -> None:
@@ -44,17 +67,53 @@ def pytest_configure(config: pytest.Config) -> None:
         "markers", "figures: a figure regression check (re-render, compare data and image)"
     )
     root = Path(config.rootpath)
-    config.stash[_SESSION] = _Session(
+    state = _Session(
         baselines=root / config.getini("tcbviz_baselines"),
         results=root / config.getini("tcbviz_results"),
+        strict=bool(config.getoption("tcbviz_strict") or config.getini("tcbviz_strict")),
+        root=root,
     )
+    config.stash[_SESSION] = state
+    if not hasattr(config, "workerinput"):  # the controller, or a run without xdist
+        config.pluginmanager.register(_Report(state), "tcbviz-figure-report")
+
+
+def _approve_command(state: _Session, names: list[str]) -> str:
+    """The command that approves ``names``, with ``--out`` when the baselines are elsewhere."""
+    where = state.baselines
+    with_out = ""
+    if where.resolve() != (state.root / "figures").resolve():
+        inside = where.resolve().is_relative_to(state.root.resolve())
+        shown = os.path.relpath(where, state.root) if inside else str(where)
+        with_out = f" --out {shown}"
+    return f"tcbviz figures --accept{with_out} {' '.join(names)}".rstrip()
+
+
+def _stack_line(state: _Session, kinds: set[str], differences: dict[str, Any]) -> str:
+    """'baselines rendered with ...; this run ...; differences: ...' for the compared entries."""
+    from tcbviz import baseline, stacks
+    from tcbviz.figures import REGISTRY
+
+    recorded: dict[str, set[str]] = {}
+    for name, entry in baseline.read_manifest(state.baselines)["figures"].items():
+        if name in REGISTRY and REGISTRY[name].kind in kinds and isinstance(entry.get("stack"), dict):
+            for key in stacks.COMPARED:
+                if key in entry["stack"]:
+                    recorded.setdefault(key, set()).add(str(entry["stack"][key]))
+    current = stacks.stack(with_3d="3d" in kinds)
+    keys = [k for k in stacks.COMPARED if k in recorded or k in current]
+    then = ", ".join(f"{k} {'/'.join(sorted(recorded[k]))}" for k in keys if k in recorded) or "(no record)"
+    now = ", ".join(f"{k} {current[k]}" for k in keys if k in current)
+    found = {k: tuple(v) for k, v in differences.items()}
+    return f"baselines rendered with {then}; this run {now}; differences: {stacks.describe(found)}"
 
 
 class FigureRegression:
     """Checks registry figures against their baselines; what the fixture returns."""
 
-    def __init__(self, session: _Session) -> None:
+    def __init__(self, session: _Session, node: pytest.Item) -> None:
         self._session = session
+        self._node = node
 
     @property
     def baselines(self) -> Path:
@@ -66,64 +125,135 @@ class FigureRegression:
         Returns
         -------
         tcbviz.compare.FigureCheck
-            When the figure passes.
+            When the figure passes (its ``drift`` lists image differences that were
+            reported, not failed, because the rasterising stack differs from the baselines').
 
         Raises
         ------
         tcbviz.compare.FigureMismatch
-            When it does not, or when its baseline is missing: the message gives the numbers,
-            where the results and the review page are, and the command that approves it.
+            When it does not, or when its baseline is missing or unreadable: the message
+            gives the numbers, the stack comparison, where the results and the review page
+            are, and the command that approves it.
         """
+        from tcbviz import stacks
         from tcbviz.compare import FigureMismatch, check_figure
         from tcbviz.figures import get, render
-        from tcbviz.review import write_failure
+        from tcbviz.review import record, remove_results, write_failure
 
         spec = get(name)
-        outcome = check_figure(self.baselines, render(spec, graphics=False))
-        self._session.checked.append(name)
+        outcome = check_figure(self.baselines, render(spec, graphics=False), strict=self._session.strict)
+        verdict = record(outcome)
+        self._node.user_properties.append((_RECORD, verdict))
+        if outcome.passed and not outcome.drift:
+            remove_results(self._session.results, name)
+            return outcome
+        folder = write_failure(self._session.results, self.baselines, outcome)
         if outcome.passed:
             return outcome
-        self._session.failed.append(outcome)
-        folder = write_failure(self._session.results, self.baselines, outcome)
+        stack = (
+            f"stack differs from the baselines': {stacks.describe(outcome.stack)}"
+            if outcome.stack
+            else "stack: the baselines' own"
+        )
         if outcome.missing:
             raise FigureMismatch(
                 f"figure {name!r} has no baseline ({', '.join(map(str, outcome.missing))}); "
-                f"create it with: tcbviz figures --accept {name}"
+                f"create it with: {_approve_command(self._session, [name])}"
             )
+        advice = (
+            "the stack differs, so approve on the baselines' stack (bash .ci/setup) or "
+            "re-render all with --accept-stack"
+            if outcome.stack
+            else f"if the change is intended, approve it with: {_approve_command(self._session, [name])}"
+        )
         raise FigureMismatch(
             f"figure {name!r} differs from its baseline:\n  "
             + "\n  ".join(outcome.reasons)
-            + f"\nresults and diff: {folder}\nreview page: {self._session.results / 'index.html'}"
-            + f"\nif the change is intended, approve it with: tcbviz figures --accept {name}"
+            + f"\n{stack}\nresults and diff: {folder}\nreview page: {self._session.results / 'index.html'}"
+            + f"\n{advice}"
         )
 
 
 @pytest.fixture
 def figure_regression(request: pytest.FixtureRequest) -> FigureRegression:
     """Compare registry figures with the committed baselines: ``figure_regression.check(name)``."""
-    return FigureRegression(request.config.stash[_SESSION])
+    return FigureRegression(request.config.stash[_SESSION], request.node)
 
 
-def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
-    state = session.config.stash.get(_SESSION, None)
-    if state is not None and state.failed:
-        from tcbviz.review import write_review
+def _summary(state: _Session) -> tuple[list[str], list[str], dict[str, Any], set[str]]:
+    from tcbviz.figures import REGISTRY
 
-        write_review(state.results, state.baselines, state.failed)
+    failed = [r["name"] for r in state.records if r["status"] == "failed"]
+    drifted = [r["name"] for r in state.records if r["status"] == "drift"]
+    differences: dict[str, Any] = {}
+    for r in state.records:
+        differences.update(r["stack"])
+    kinds = {REGISTRY[r["name"]].kind for r in state.records if r["name"] in REGISTRY}
+    return failed, drifted, differences, kinds
 
 
-def pytest_terminal_summary(terminalreporter: Any, exitstatus: int, config: pytest.Config) -> None:
-    state = config.stash.get(_SESSION, None)
-    if state is None or not state.checked:
-        return
-    write = terminalreporter.write_line
-    terminalreporter.section("tcbviz figure regression")
-    write(f"{len(state.checked)} figures checked against {state.baselines}, {len(state.failed)} failed")
-    if state.failed:
-        names = " ".join(outcome.name for outcome in state.failed)
-        write(f"review page: {state.results / 'index.html'}")
-        write(f"approve the changes (only these baselines are rewritten): tcbviz figures --accept {names}")
-    from tcbviz.baseline import orphans
+class _Report:
+    """The session's verdicts, gathered from test reports (local or from xdist workers)."""
 
-    for orphan in orphans(state.baselines):
-        write(f"baseline without a figure: {orphan}")
+    def __init__(self, state: _Session) -> None:
+        self.state = state
+
+    def pytest_runtest_logreport(self, report: pytest.TestReport) -> None:
+        if report.when == "call":
+            self.state.records.extend(value for key, value in report.user_properties if key == _RECORD)
+
+    def pytest_sessionfinish(self, session: pytest.Session, exitstatus: int) -> None:
+        state = self.state
+        if not state.records:
+            return
+        from tcbviz.review import remove_results, write_review
+
+        failed, drifted, differences, kinds = _summary(state)
+        for r in state.records:
+            if r["status"] == "passed":
+                remove_results(state.results, r["name"])
+        approve = (
+            "The stack differs from the baselines': approve only on the baselines' stack "
+            "(bash .ci/setup), or re-render all with tcbviz figures --accept-stack."
+            if differences
+            else f"To approve (rewrites only the failing baselines): {_approve_command(state, failed)}"
+        )
+        write_review(
+            state.results, state.baselines, failed + drifted, _stack_line(state, kinds, differences), approve
+        )
+
+    def pytest_terminal_summary(self, terminalreporter: Any, exitstatus: int, config: pytest.Config) -> None:
+        state = self.state
+        if not state.records:
+            return
+        failed, drifted, differences, kinds = _summary(state)
+        write = terminalreporter.write_line
+        terminalreporter.section("tcbviz figure regression")
+        write(_stack_line(state, kinds, differences))
+        write(
+            f"{len(state.records)} figures checked against {state.baselines}, {len(failed)} failed"
+            + (
+                f", {len(drifted)} with image drift reported, not failed (the stack differs)"
+                if drifted
+                else ""
+            )
+        )
+        for r in state.records:
+            for line in r["drift"]:
+                write(f"  drift  {r['name']}: {line}")
+        if failed or drifted:
+            write(f"review page: {state.results / 'index.html'}")
+        if failed and differences:
+            write(
+                "approve: the stack differs from the baselines', so approve on their stack "
+                "(bash .ci/setup, then .venv/bin/" + _approve_command(state, failed) + "), or re-render "
+                "every baseline on this stack with: tcbviz figures --accept-stack"
+            )
+        elif failed:
+            write(
+                f"approve the changes (only these baselines are rewritten): {_approve_command(state, failed)}"
+            )
+        from tcbviz.baseline import orphans
+
+        for orphan in orphans(state.baselines):
+            write(f"baseline without a figure: {orphan}")

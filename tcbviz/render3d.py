@@ -125,7 +125,14 @@ def screenshot_png(plotter: Any) -> bytes:
 
 
 def mesh_data(plotter: Any, max_points: int = 1500) -> dict[str, Any]:
-    """The geometry a 3-D figure draws: every actor's points (thinned), bounds and colour."""
+    """The geometry a 3-D figure draws, independent of the VTK and pyvista versions.
+
+    For every actor: its number of points and cells, its bounds, its colour and up to
+    ``max_points`` of its points. Points are taken as float32 (what VTK stores, whichever
+    precision a filter computed in) and sorted into a canonical order, since filters of
+    other versions emit the same points in another order; no class names or storage types
+    are recorded. Actors are ordered by their geometry. The camera is recorded too.
+    """
     import pyvista as pv
 
     actors = []
@@ -134,15 +141,16 @@ def mesh_data(plotter: Any, max_points: int = 1500) -> dict[str, Any]:
         dataset = mapper.GetInput() if mapper is not None else None
         if dataset is None or not dataset.GetNumberOfPoints():
             continue
-        points = np.asarray(pv.wrap(dataset).points, dtype=np.float64)
+        points = np.asarray(pv.wrap(dataset).points, dtype=np.float32).astype(np.float64)
+        points = points[np.lexsort(points.T[::-1])]  # by x, then y, then z
         step = max(1, len(points) // max_points)
         actors.append(
             {
-                "type": type(dataset).__name__,
                 "n_points": len(points),
-                "bounds": np.asarray(dataset.GetBounds(), dtype=np.float64).tolist(),
+                "n_cells": int(dataset.GetNumberOfCells()),
+                "bounds": np.column_stack([points.min(axis=0), points.max(axis=0)]).ravel().tolist(),
                 "points": points[::step].tolist(),
-                "color": list(actor.GetProperty().GetColor()),
+                "color": [float(c) for c in actor.GetProperty().GetColor()],
             }
         )
     actors.sort(key=lambda a: (a["n_points"], a["bounds"]))
@@ -150,9 +158,9 @@ def mesh_data(plotter: Any, max_points: int = 1500) -> dict[str, Any]:
     return {
         "window": list(WINDOW_SIZE),
         "camera": {
-            "position": list(camera.position),
-            "focal_point": list(camera.focal_point),
-            "up": list(camera.up),
+            "position": [float(v) for v in camera.position],
+            "focal_point": [float(v) for v in camera.focal_point],
+            "up": [float(v) for v in camera.up],
             "view_angle": float(camera.view_angle),
         },
         "actors": actors,

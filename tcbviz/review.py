@@ -1,10 +1,12 @@
 """What a failed figure check leaves behind: result files, diffs and an offline review page.
 
-For each failed figure ``NAME`` the results folder gets ``NAME/result.png``,
-``NAME/baseline.png``, ``NAME/diff.png`` (and the same three for the text-free graphics
-layer), ``NAME/data-diff.txt`` and ``NAME/result-data.json``; ``index.html`` shows them all,
-side by side, with a slider and a blink view. The page embeds its images and scripts, so it
-works offline and can be mailed around as one file.
+For each figure that failed, or whose image drifted on another software stack, the results
+folder gets ``NAME/result.png``, ``NAME/baseline.png``, ``NAME/diff.png`` (and the same three
+for the text-free graphics layer), ``NAME/data-diff.txt``, ``NAME/result-data.json`` and
+``NAME/summary.json`` (the verdict as data); ``index.html`` shows them all, side by side,
+with a slider and a blink view. The page embeds its images and scripts, so it works offline
+and can be mailed around as one file. It is built from the folders' summaries, so the
+controller of a parallel (pytest-xdist) run can write it from its workers' results.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ import base64
 import contextlib
 import html
 import json
+import shutil
 from pathlib import Path
 from typing import Any
 
@@ -20,12 +23,35 @@ from tcbviz import baseline
 from tcbviz.atomic import write_bytes_atomic
 from tcbviz.compare import ImageComparisonError, diff_image
 
-__all__ = ["write_failure", "write_review"]
+__all__ = ["SUMMARY", "record", "remove_results", "write_failure", "write_review"]
+
+SUMMARY = "summary.json"
+
+
+def record(outcome: Any) -> dict[str, Any]:
+    """A figure check's verdict as plain data (what pytest-xdist can carry to its controller)."""
+    status = "failed" if not outcome.passed else ("drift" if outcome.drift else "passed")
+    return {
+        "name": outcome.name,
+        "status": status,
+        "reasons": list(outcome.reasons),
+        "drift": list(outcome.drift),
+        "stack": {key: list(pair) for key, pair in outcome.stack.items()},
+        "numbers": _numbers(outcome),
+    }
+
+
+def remove_results(results: Path, name: str) -> None:
+    """Retire a figure's results folder (it passed): a stale diff must not outlive a green run."""
+    folder = Path(results) / name
+    if (folder / SUMMARY).exists() or (folder / "result.png").exists():
+        shutil.rmtree(folder, ignore_errors=True)
 
 
 def write_failure(results: Path, baselines: Path, outcome: Any) -> Path:
-    """Write one failed figure's result, baseline copy, diffs and data difference."""
+    """Write one figure's result, baseline copy, diffs, data difference and summary."""
     folder = Path(results) / outcome.name
+    remove_results(results, outcome.name)  # nothing of an earlier run may mix in
     where = baseline.paths(baselines, outcome.name)
     layers = {
         "": (where.png, outcome.results["png"]),
@@ -48,7 +74,8 @@ def write_failure(results: Path, baselines: Path, outcome: Any) -> Path:
             f"largest by {outcome.data.max_abs:.6g}",
             *outcome.data.details,
         ]
-    write_bytes_atomic(folder / "data-diff.txt", ("\n".join(lines) + "\n").encode())
+    write_bytes_atomic(folder / "data-diff.txt", ("\n".join([*lines, *outcome.drift]) + "\n").encode())
+    write_bytes_atomic(folder / SUMMARY, (json.dumps(record(outcome), indent=1) + "\n").encode())
     return folder
 
 
@@ -56,7 +83,7 @@ def _uri(path: Path) -> str:
     return "data:image/png;base64," + base64.b64encode(path.read_bytes()).decode()
 
 
-def _numbers(outcome: Any) -> str:
+def _numbers(outcome: Any) -> list[tuple[str, str]]:
     rows = []
     if outcome.data is not None:
         rows.append(("data values differing", f"{outcome.data.mismatches} / {outcome.data.compared}"))
@@ -67,7 +94,7 @@ def _numbers(outcome: Any) -> str:
             rows.append((f"{label}: largest channel difference", str(diff.max_difference)))
             rows.append((f"{label}: pixels differing", f"{diff.differing} of {diff.pixels}"))
             rows.append((f"{label}: beyond anti-aliasing", str(diff.unexplained)))
-    return "".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(v)}</td></tr>" for k, v in rows)
+    return rows
 
 
 _STYLE = """
@@ -101,12 +128,19 @@ document.querySelectorAll('.blink').forEach(function (box) {
 """
 
 
-def _section(folder: Path, outcome: Any) -> str:
-    name = html.escape(outcome.name)
+def _section(folder: Path, summary: dict[str, Any]) -> str:
+    name = html.escape(summary["name"])
+    state = "fails" if summary["status"] == "failed" else "passes; its image drifted on another stack"
+    numbers = "".join(
+        f"<tr><th>{html.escape(str(k))}</th><td>{html.escape(str(v))}</td></tr>"
+        for k, v in summary["numbers"]
+    )
     parts = [
-        f'<h2 id="{name}">{name}</h2>',
-        "<ul>" + "".join(f"<li>{html.escape(r)}</li>" for r in outcome.reasons) + "</ul>",
-        f"<table>{_numbers(outcome)}</table>",
+        f'<h2 id="{name}">{name} <small>({state})</small></h2>',
+        "<ul>"
+        + "".join(f"<li>{html.escape(r)}</li>" for r in [*summary["reasons"], *summary["drift"]])
+        + "</ul>",
+        f"<table>{numbers}</table>",
     ]
     result, base, diff = folder / "result.png", folder / "baseline.png", folder / "diff.png"
     images = [
@@ -136,23 +170,41 @@ def _section(folder: Path, outcome: Any) -> str:
     return "\n".join(parts)
 
 
-def write_review(results: Path, baselines: Path, failures: list[Any]) -> Path:
-    """Write ``index.html`` for the failed figures under ``results``; return its path."""
+def write_review(results: Path, baselines: Path, names: list[str], header: str, approve: str) -> Path | None:
+    """Write ``index.html`` for the figures ``names`` (failed or drifted), from their folders.
+
+    Returns its path, or None (and removes any earlier page) when there is nothing to show.
+    """
     results = Path(results)
-    names = [f.name for f in failures]
-    toc = "".join(f'<li><a href="#{html.escape(n)}">{html.escape(n)}</a></li>' for n in names)
-    body = "\n".join(_section(results / f.name, f) for f in failures)
+    page_path = results / "index.html"
+    summaries = []
+    for name in names:
+        with contextlib.suppress(OSError, ValueError):
+            summaries.append(json.loads((results / name / SUMMARY).read_text()))
+    if not summaries:
+        with contextlib.suppress(OSError):
+            page_path.unlink()
+        with contextlib.suppress(OSError):
+            results.rmdir()  # only if empty
+        return None
+    failed = [s["name"] for s in summaries if s["status"] == "failed"]
+    drifted = [s["name"] for s in summaries if s["status"] != "failed"]
+    toc = "".join(
+        f'<li><a href="#{html.escape(s["name"])}">{html.escape(s["name"])}</a> ({s["status"]})</li>'
+        for s in summaries
+    )
+    body = "\n".join(_section(results / s["name"], s) for s in summaries)
+    title = f"{len(failed)} figure(s) differ" + (f", {len(drifted)} drifted" if drifted else "")
     page = (
         "<!doctype html><html lang='en'><head><meta charset='utf-8'>"
-        f"<title>tcbviz: {len(failures)} figure(s) differ</title><style>{_STYLE}</style></head>"
-        f"<body><h1>{len(failures)} figure(s) differ from their baselines</h1>"
-        f"<p>Baselines: <code>{html.escape(str(baselines))}</code>. To approve a change "
-        f"(rewrites only the failing baselines): <code>tcbviz figures --accept "
-        f"{html.escape(' '.join(names))}</code></p><ul>{toc}</ul>{body}"
+        f"<title>tcbviz: {html.escape(title)}</title><style>{_STYLE}</style></head>"
+        f"<body><h1>{html.escape(title)}</h1>"
+        f"<p id='stack'>{html.escape(header)}</p>"
+        f"<p>Baselines: <code>{html.escape(str(baselines))}</code>. {html.escape(approve)}</p>"
+        f"<ul>{toc}</ul>{body}"
         f"<script>{_SCRIPT}</script>"
-        f"<script type='application/json' id='summary'>{html.escape(json.dumps(names))}</script>"
+        f"<script type='application/json' id='summary'>{html.escape(json.dumps(failed))}</script>"
         "</body></html>"
     )
-    path = results / "index.html"
-    write_bytes_atomic(path, page.encode())
-    return path
+    write_bytes_atomic(page_path, page.encode())
+    return page_path

@@ -6,6 +6,11 @@ FreeType, VTK, OpenGL renderer...). The image file is named after the key, and b
 build Sphinx is told to re-read each page whose figures' keys changed, so an incremental
 build after a change to the evaluator shows the new figure, never a stale one.
 
+The cache lives in the doctree folder (the source tree may be read-only), superseded images
+are removed from it and from the built site's ``_images``, and every step is safe under
+``sphinx-build -j N``: parallel readers render into the cache atomically and tolerate each
+other's clean-up.
+
 Usage in ``conf.py``: ``extensions = ["tcbviz.sphinxext"]``; in a page::
 
     .. tcbviz-figure:: note-4-tension
@@ -16,8 +21,11 @@ Usage in ``conf.py``: ``extensions = ["tcbviz.sphinxext"]``; in a page::
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
+import os
+import re
 from functools import cache
 from importlib.resources import files
 from pathlib import Path
@@ -29,7 +37,7 @@ from sphinx.util.docutils import SphinxDirective
 
 __all__ = ["TCBFigure", "figure_key", "setup"]
 
-FOLDER = "_figures"
+FOLDER = "tcbviz-figures"
 
 
 @cache
@@ -61,20 +69,19 @@ def figure_key(name: str) -> str:
     return hashlib.sha256(json.dumps(parts, sort_keys=True).encode()).hexdigest()[:20]
 
 
-def _ensure_image(srcdir: Path, name: str, key: str) -> str:
-    """Render figure ``name`` into ``srcdir/_figures`` unless its keyed file exists."""
+def _ensure_image(cache_dir: Path, name: str, key: str) -> Path:
+    """Render figure ``name`` into ``cache_dir`` unless its keyed file exists; drop older keys."""
     from tcbviz.atomic import write_bytes_atomic
     from tcbviz.figures import get, render
 
-    folder = srcdir / FOLDER
-    target = folder / f"{name}-{key}.png"
+    target = cache_dir / f"{name}-{key}.png"
     if not target.exists():
         png = render(get(name), graphics=False).files["png"]
         write_bytes_atomic(target, png)
-        for old in folder.glob(f"{name}-*.png"):  # earlier keys of this figure
+        for old in cache_dir.glob(f"{name}-*.png"):  # earlier keys of this figure
             if old != target and old.stem.rsplit("-", 1)[0] == name:
-                old.unlink()
-    return f"/{FOLDER}/{target.name}"
+                old.unlink(missing_ok=True)  # another parallel reader may have removed it
+    return target
 
 
 class TCBFigure(SphinxDirective):
@@ -97,14 +104,20 @@ class TCBFigure(SphinxDirective):
         except UnknownFigureError as exc:
             raise self.error(str(exc)) from None
         key = figure_key(name)
-        uri = _ensure_image(Path(self.env.srcdir), name, key)
+        path = _ensure_image(Path(self.env.doctreedir) / FOLDER, name, key)
         keys = self.env.tcbviz_figures.setdefault(self.env.docname, {})  # type: ignore[attr-defined]
         keys[name] = key
+        # relative to the page's folder, which Sphinx resolves wherever the cache is
+        here = Path(self.env.srcdir) / Path(self.env.docname).parent
+        uri = Path(os.path.relpath(path, here)).as_posix()
         image = nodes.image(uri=uri, alt=self.options.get("alt", spec.caption))
         if "width" in self.options:
             image["width"] = self.options["width"]
         figure = nodes.figure("", image, classes=["tcbviz-figure", *self.options.get("class", [])])
-        figure["ids"] = [f"figure-{name}"]
+        # one page may show a figure twice: ids must stay unique on the page
+        used = self.env.temp_data.setdefault("tcbviz_figure_ids", {})
+        used[name] = used.get(name, 0) + 1
+        figure["ids"] = [f"figure-{name}" + (f"-{used[name]}" if used[name] > 1 else "")]
         caption = nodes.caption()
         if self.content:
             caption += self.parse_content_to_nodes()
@@ -143,6 +156,30 @@ def _merge(app: Any, env: Any, docnames: set, other: Any) -> None:
     env.tcbviz_figures.update(getattr(other, "tcbviz_figures", {}))
 
 
+def _remove_superseded(app: Any, exception: Exception | None) -> None:
+    """Delete images of earlier keys from the cache and the built site's ``_images``.
+
+    Runs once, in the main process, after a successful build.
+    """
+    if exception is not None:
+        return
+    from tcbviz.figures import REGISTRY
+
+    current = {
+        f"{name}-{key}.png"
+        for figures in getattr(app.env, "tcbviz_figures", {}).values()
+        for name, key in figures.items()
+    }
+    pattern = re.compile(rf"^({'|'.join(map(re.escape, REGISTRY))})-[0-9a-f]{{20}}\d*\.png$")
+    for folder in (Path(app.doctreedir) / FOLDER, Path(app.outdir) / "_images"):
+        if not folder.is_dir():
+            continue
+        for path in folder.iterdir():
+            if pattern.match(path.name) and path.name not in current:
+                with contextlib.suppress(FileNotFoundError):
+                    path.unlink()
+
+
 def setup(app: Any) -> dict[str, Any]:
     from tcbviz import __version__
 
@@ -151,4 +188,5 @@ def setup(app: Any) -> dict[str, Any]:
     app.connect("env-get-outdated", _outdated)
     app.connect("env-purge-doc", _purge)
     app.connect("env-merge-info", _merge)
+    app.connect("build-finished", _remove_superseded)
     return {"version": __version__, "parallel_read_safe": True, "parallel_write_safe": True, "env_version": 1}

@@ -35,7 +35,7 @@ def test_figures_writes_baselines_and_is_idempotent(tmp_path, capsys):
         assert (tmp_path / f"{name}.svg").exists()
     manifest = json.loads((tmp_path / "MANIFEST.json").read_text())
     assert set(manifest["figures"]) == set(names)
-    assert manifest["stack"]["opengl_renderer"] != "unknown"
+    assert manifest["figures"]["sweep-tension"]["stack"]["opengl_renderer"] != "unknown"
     before = {p: p.read_bytes() for p in tmp_path.rglob("*") if p.is_file()}
     assert main(["figures", *names, "--out", str(tmp_path), "--format", "svg"]) == 0
     assert "2 unchanged" in capsys.readouterr().out

@@ -147,7 +147,9 @@ def test_review_page_works_offline_in_a_real_browser(tmp_path):
     with weight_sign_error():
         outcome = check_figure(BASELINES, render(REGISTRY["note-5-continuity"], graphics=False))
     write_failure(tmp_path, Path(BASELINES), outcome)
-    page_path = write_review(tmp_path, Path(BASELINES), [outcome])
+    header = "baselines rendered with matplotlib 3.11.2; this run matplotlib 3.11.2; differences: none"
+    approve = "To approve: tcbviz figures --accept note-5-continuity"
+    page_path = write_review(tmp_path, Path(BASELINES), [outcome.name], header, approve)
     errors, requests = [], []
     with sync_api.sync_playwright() as pw:
         browser = pw.chromium.launch(
@@ -167,5 +169,6 @@ def test_review_page_works_offline_in_a_real_browser(tmp_path):
     assert clip == "inset(0px 0px 0px 30%)"
     assert len(sizes) >= 4 and all(sizes)
     text = page_path.read_text()
-    assert "tcbviz figures --accept note-5-continuity" in text
+    assert "tcbviz figures --accept note-5-continuity" in text and header in text
+    assert "data: " in text and "(fails)" in text  # the verdict, from the folder's summary.json
     assert "np.float64" not in text

@@ -48,17 +48,29 @@ class FigureSpec:
     tolerance: Mapping[str, float] = field(default_factory=dict)
 
 
-@dataclass(frozen=True)
+@dataclass
 class Rendered:
     """A rendered figure: its files by format, its text-free PNG layer and its data.
 
-    ``graphics`` is None when the figure was rendered without it (see :func:`render`).
+    ``graphics`` is None until :meth:`graphics_layer` is asked for it, when the figure was
+    rendered with ``graphics=False`` (see :func:`render`).
     """
 
     spec: FigureSpec
     files: dict[str, bytes]
     graphics: bytes | None
     data: dict[str, Any]
+    _draw_graphics: Callable[[], bytes] | None = field(default=None, repr=False, compare=False)
+
+    def graphics_layer(self) -> bytes:
+        """The text-free PNG layer, rasterised from the same figure the first time it is asked for."""
+        if self.graphics is None:
+            if self._draw_graphics is None:
+                self.graphics = render(self.spec).graphics  # type: ignore[assignment]
+            else:
+                self.graphics = self._draw_graphics()
+                self._draw_graphics = None  # the figure can go
+        return self.graphics  # type: ignore[return-value]
 
 
 class UnknownFigureError(ValueError):
@@ -114,8 +126,10 @@ def render(spec: FigureSpec, formats: tuple[str, ...] = ("png",), *, graphics: b
 
     The PNG is always made (it is the baseline); SVG and PDF on request. A 3-D figure's SVG
     and PDF embed its PNG, and its graphics layer is its PNG (it draws no text).
-    ``graphics=False`` skips the text-free PNG of a 2-D figure (one more rasterisation),
-    which a regression check needs only when the PNG differs from its baseline.
+    ``graphics=False`` defers the text-free PNG of a 2-D figure (one more rasterisation),
+    which a regression check needs only when the PNG differs from its baseline: the figure
+    is kept, and :meth:`Rendered.graphics_layer` rasterises it on demand without drawing it
+    again.
     """
     from tcbviz import render as r2d
 
@@ -126,8 +140,14 @@ def render(spec: FigureSpec, formats: tuple[str, ...] = ("png",), *, graphics: b
             files = {"png": r2d.save(fig, "png")}
             data = r2d.figure_data(fig)  # read as the PNG was drawn, before any other draw
             files.update({fmt: r2d.save(fig, fmt) for fmt in wanted[1:]})
-            layer = r2d.graphics_png(fig) if graphics else None
-            return Rendered(spec, files, layer, data)
+            if graphics:
+                return Rendered(spec, files, r2d.graphics_png(fig), data)
+
+        def draw_graphics() -> bytes:
+            with r2d.style():
+                return r2d.graphics_png(fig)
+
+        return Rendered(spec, files, None, data, draw_graphics)
     from tcbviz import render3d
 
     plotter = spec.builder(**spec.params)

@@ -29,8 +29,10 @@ SPHERE = "#333333"
 RED = "#d62728"
 INCOMING = "#e07b00"
 #: 3-D figures draw no text and llvmpipe without anti-aliasing is bit-identical across runs
-#: (and, per the reference sheet, across Mesa 22-25): any differing pixel is a change.
-STRICT = {"image_unexplained": 0.0, "graphics_pixels": 0}
+#: (and, per the reference sheet, across Mesa 22-25): any differing pixel is a change. The
+#: geometry is recorded as VTK stores it, in float32: its tolerance is float32's precision
+#: (a tension change of 0.01 moves points by ~1e-2).
+STRICT = {"image_unexplained": 0.0, "graphics_pixels": 0, "data_rtol": 1e-6, "data_atol": 1e-6}
 OUTGOING = "#2a9d3f"
 
 
@@ -50,8 +52,11 @@ def _frame(plotter: Any, points: np.ndarray, zoom: float = 1.2) -> None:
         normal = -normal
     tilt = np.radians(TILT)
     direction = np.cos(tilt) * normal - np.sin(tilt) * across
+    # The SVD runs in OpenBLAS, whose kernels differ by CPU in the last bits: round the view
+    # so that the pixels and the recorded camera cannot depend on them.
+    direction = np.round(direction, 9)
     # screen-right is along - direction (direction . along): the curve reads left to right
-    plotter.view_vector(direction, viewup=np.cross(direction, along))
+    plotter.view_vector(direction, viewup=np.round(np.cross(direction, along), 9))
     low, high = points.min(axis=0), points.max(axis=0)
     plotter.reset_camera(bounds=np.column_stack([low, high]).ravel().tolist())
     plotter.camera.zoom(zoom)

@@ -1,0 +1,75 @@
+"""On a stack other than the baselines' (run by .ci/compat in a second venv): verdicts that
+tell library drift from real changes.
+
+Not collected by the main run (its name does not start with ``test_``): on the pinned stack
+there is no drift to report. Each test first checks that the stack really differs.
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from tcbviz import baseline, stacks
+from tcbviz.compare import check_figure
+from tcbviz.figures import REGISTRY, render
+from tcbviz.testing import MUTATIONS
+
+HERE = Path(__file__).parent
+ROOT = HERE.parent
+FIGURES = ROOT / "figures"
+sys.path.insert(0, str(HERE))
+from test_regression_sensitivity import MUST_FAIL  # noqa: E402  (one list of what must fail)
+
+pytest_plugins = ["pytester"]
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _drifted_stack():
+    found = {}
+    for name, spec in REGISTRY.items():
+        found.update(
+            stacks.differences(baseline.figure_stack(FIGURES, name) or {}, stacks.for_kind(spec.kind))
+        )
+    assert any(k in found for k in stacks.RASTERISERS["2d"]), f"not a drifted stack: {found}"
+    print("stack differences:", stacks.describe(found))
+
+
+def test_pytest_m_figures_has_no_hard_failure_and_reports_the_drift(pytester):
+    shutil.copytree(FIGURES, pytester.path / "figures")
+    (pytester.path / "test_figs.py").write_text((HERE / "test_figure_regression.py").read_text())
+    pytester.makeini("[pytest]\ntcbviz_baselines = figures\n")
+    result = pytester.runpytest_subprocess("-m", "figures", "-p", "no:cacheprovider", "-n", "2")
+    print(result.stdout.str()[-6000:])
+    result.assert_outcomes(passed=len(REGISTRY) + 1)
+    result.stdout.fnmatch_lines(["*baselines rendered with*; this run*; differences: *matplotlib*"])
+    result.stdout.no_fnmatch_line("*differences: none*")
+
+
+@pytest.mark.parametrize("mutation", list(MUTATIONS))
+def test_every_real_change_still_fails_or_is_reported(mutation):
+    """Every figure whose maths a mutation changes still fails; the image-only change (a
+    math font) must at least be reported as drift, since the image layer is advisory here."""
+    for name in MUST_FAIL[mutation]:
+        with MUTATIONS[mutation]():
+            outcome = check_figure(FIGURES, render(REGISTRY[name], graphics=False))
+        if mutation == "math typeset in another font":
+            assert not outcome.passed or outcome.drift, name
+        else:
+            assert not outcome.passed, (mutation, name)
+
+
+def test_accept_refuses_on_this_stack(tmp_path):
+    root = tmp_path / "figures"
+    shutil.copytree(FIGURES, root)
+    done = subprocess.run(
+        [sys.executable, "-m", "tcbviz", "figures", "--accept", "--out", str(root)],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 1, done.stderr
+    assert "refusing to --accept" in done.stderr and "bash .ci/setup" in done.stderr

@@ -1,0 +1,136 @@
+"""Baseline files: reproducible across CPUs, never lost under concurrency, repaired when corrupt."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from tcbviz import baseline
+from tcbviz.cli import main
+from tcbviz.compare import check_figure
+from tcbviz.datadiff import canonical
+from tcbviz.figures import REGISTRY, render
+
+ROOT = Path(__file__).resolve().parents[1]
+FIGURES = ROOT / "figures"
+NAME = "note-3-catmull-rom"
+
+
+def _jittered(tree, factor=1.0 + 4e-16):
+    """The tree with every float moved in its last bits, as another CPU's SVD or SIMD sum does."""
+    if isinstance(tree, dict):
+        return {k: _jittered(v, factor) for k, v in tree.items()}
+    if isinstance(tree, list):
+        return [_jittered(v, factor) for v in tree]
+    return tree * factor if isinstance(tree, float) else tree
+
+
+def test_committed_data_is_rounded_to_the_recorded_precision():
+    """Policy: every number in data/*.json has at most 12 significant digits."""
+    for path in sorted((FIGURES / "data").glob("*.json")):
+        data = json.loads(path.read_text())
+        assert canonical(data) == data, path
+
+
+def test_last_bit_differences_change_no_file(tmp_path):
+    """Another CPU's last bits (camera values from OpenBLAS, SIMD sums) must leave every
+    baseline file and the manifest as they are, so the main job keeps git status clean."""
+    shutil.copytree(FIGURES, tmp_path / "figures")
+    root = tmp_path / "figures"
+    before = {p: p.read_bytes() for p in root.rglob("*") if p.is_file()}
+    for name in (NAME, "space-curve"):
+        rendered = render(REGISTRY[name])
+        rendered.data = _jittered(rendered.data)
+        assert set(baseline.write(root, rendered).values()) == {"unchanged"}
+    assert before == {p: p.read_bytes() for p in root.rglob("*") if p.is_file()}
+
+
+def test_the_changed_line_names_the_file_that_changed(tmp_path, capsys):
+    shutil.copytree(FIGURES, tmp_path / "figures")
+    data = tmp_path / "figures" / "data" / f"{NAME}.json"
+    data.write_text(data.read_text().replace('"size":[', '"size":[1,', 1))
+    assert main(["figures", NAME, "--out", str(tmp_path / "figures"), "-j", "1"]) == 0
+    out = capsys.readouterr().out
+    assert f"changed  {data}\n" in out and f"{NAME}.png" not in out
+
+
+def _manifest_matches_files(root: Path) -> None:
+    """Every manifest entry's hashes are those of the files on disk."""
+    for name, entry in baseline.read_manifest(root)["figures"].items():
+        for layer, path in zip(("png", "graphics", "data"), baseline.paths(root, name).all()):
+            assert entry["sha256"][layer] == hashlib.sha256(path.read_bytes()).hexdigest(), (name, layer)
+
+
+def test_two_runs_into_one_folder_keep_every_manifest_entry(tmp_path):
+    """Concurrent runs used to lose manifest entries 3 times in 8; the folder lock merges them."""
+    names = ["note-1-key-tangents", "note-2-catmull-rom-tangent", NAME, "note-4-tension"]
+    for attempt in range(3):
+        out = tmp_path / f"race{attempt}"
+        runs = [
+            subprocess.Popen(
+                [sys.executable, "-m", "tcbviz", "figures", "--out", str(out), "-j", "1", "-q", *pair],
+                stdout=subprocess.DEVNULL,
+            )
+            for pair in (names[:2], names[2:])
+        ]
+        assert [run.wait(timeout=120) for run in runs] == [0, 0]
+        assert sorted(baseline.read_manifest(out)["figures"]) == sorted(names)
+        _manifest_matches_files(out)
+
+
+def test_a_killed_run_leaves_a_manifest_that_describes_the_files(tmp_path):
+    """SIGKILL as soon as the first figure is recorded: every entry matches its files."""
+    process = subprocess.Popen(
+        [sys.executable, "-m", "tcbviz", "figures", "--out", str(tmp_path), "-j", "1", "-q"]
+    )
+    deadline = time.monotonic() + 60
+    while not baseline.read_manifest(tmp_path)["figures"] and time.monotonic() < deadline:
+        time.sleep(0.005)
+    process.send_signal(signal.SIGKILL)
+    process.wait(timeout=60)
+    entries = baseline.read_manifest(tmp_path)["figures"]
+    assert 0 < len(entries) < len(REGISTRY), "killed mid-run: some figures done, some not"
+    _manifest_matches_files(tmp_path)
+
+
+@pytest.mark.parametrize(
+    ("layer", "junk", "reason"),
+    [
+        ("data", b"{broken", "data: baseline .* is not readable data"),
+        ("data", b"[1, 2]", "data: baseline .* a JSON list"),
+        ("graphics", b"junk", "graphics \\(text hidden\\): baseline .* not a readable image"),
+        ("png", b"\x89PNG junk", "image: expected image .* not a readable image"),
+    ],
+)
+def test_a_corrupt_baseline_is_a_reported_mismatch_and_accept_repairs_it(
+    tmp_path, capsys, layer, junk, reason
+):
+    shutil.copytree(FIGURES, tmp_path / "figures")
+    root = tmp_path / "figures"
+    where = dict(zip(("png", "graphics", "data"), baseline.paths(root, NAME).all()))
+    where[layer].write_bytes(junk)
+    outcome = check_figure(root, render(REGISTRY[NAME], graphics=False))
+    assert not outcome.passed
+    assert any(__import__("re").search(reason, r) for r in outcome.reasons), outcome.reasons
+    assert main(["figures", "--accept", NAME, "--out", str(root), "-j", "1"]) == 0
+    assert str(where[layer]) in capsys.readouterr().out
+    assert where[layer].read_bytes() == (FIGURES / where[layer].relative_to(root)).read_bytes()
+    assert check_figure(root, render(REGISTRY[NAME], graphics=False)).passed
+
+
+def test_a_valid_but_wrong_graphics_baseline_does_not_pass_on_the_fast_path(tmp_path):
+    """The PNG is byte-identical, so the fast path used to skip the graphics baseline."""
+    shutil.copytree(FIGURES, tmp_path / "figures")
+    root = tmp_path / "figures"
+    other = baseline.paths(root, "note-4-tension").graphics.read_bytes()
+    baseline.paths(root, NAME).graphics.write_bytes(other)
+    outcome = check_figure(root, render(REGISTRY[NAME], graphics=False))
+    assert not outcome.passed and outcome.reasons[0].startswith("graphics")

@@ -1,0 +1,122 @@
+"""The pytest plugin end to end (pytester): xdist, stale results, stack-aware verdicts, approvals.
+
+A stack mismatch is faked without installing another matplotlib: the copied baselines'
+MANIFEST.json says they were rendered by matplotlib 3.10.9 with FreeType 2.6.1.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+
+from tcbviz import baseline
+from tcbviz.cli import main
+from tcbviz.stacks import for_kind
+
+HERE = Path(__file__).parent
+FIGURES = HERE.parent / "figures"
+IMAGE_ONLY = ["note-4-tension", "note-5-continuity", "note-6-bias", "parameter-grid"]
+
+MUTATED = """
+import tcbviz.testing
+_mutation = tcbviz.testing.{mutation}()
+_mutation.__enter__()
+"""
+
+
+def _setup(pytester: pytest.Pytester, baselines: str = "figures", mutation: str | None = None) -> Path:
+    root = pytester.path / baselines
+    if not root.exists():
+        shutil.copytree(FIGURES, root)
+    pytester.makeini(f"[pytest]\ntcbviz_baselines = {baselines}\n")
+    (pytester.path / "test_figs.py").write_text((HERE / "test_figure_regression.py").read_text())
+    if mutation:
+        pytester.makeconftest(MUTATED.format(mutation=mutation))
+    return root
+
+
+def _fake_old_stack(root: Path) -> None:
+    manifest = json.loads((root / "MANIFEST.json").read_text())
+    for entry in manifest["figures"].values():
+        if entry["kind"] == "2d":
+            entry["stack"].update(matplotlib="3.10.9", freetype="2.6.1")
+    (root / "MANIFEST.json").write_text(json.dumps(manifest, indent=1) + "\n")
+
+
+def test_xdist_workers_results_are_merged_in_the_controller(pytester):
+    """Under -n 2 each worker overwrote index.html and the summary was missing."""
+    _setup(pytester, mutation="swapped_tangents")
+    result = pytester.runpytest_subprocess("-m", "figures", "-p", "no:cacheprovider", "-n", "2")
+    failing = ["note-1-key-tangents", "note-5-continuity", "nonuniform-match-speed", "parameter-grid"]
+    result.assert_outcomes(failed=len(failing) + 3, passed=15 - len(failing) - 3)
+    result.stdout.fnmatch_lines(["*tcbviz figure regression*", "*14 figures checked against*, 7 failed*"])
+    page = (pytester.path / ".tcbviz-results" / "index.html").read_text()
+    assert "7 figure(s) differ" in page
+    for name in failing:
+        assert f'id="{name}"' in page
+
+
+def test_a_green_run_retires_the_previous_review_page(pytester):
+    _setup(pytester, mutation="swapped_tangents")
+    pytester.runpytest_subprocess("-m", "figures", "-p", "no:cacheprovider", "-k", "note-5 or note-3")
+    results = pytester.path / ".tcbviz-results"
+    assert (results / "index.html").exists() and (results / "note-5-continuity").exists()
+    (pytester.path / "conftest.py").unlink()
+    result = pytester.runpytest_subprocess(
+        "-m", "figures", "-p", "no:cacheprovider", "-k", "note-5 or note-3"
+    )
+    result.assert_outcomes(passed=2)
+    assert not results.exists(), sorted(p.name for p in results.rglob("*"))
+
+
+def test_the_approve_command_names_baselines_kept_elsewhere(pytester):
+    _setup(pytester, baselines="elsewhere/baselines", mutation="swapped_tangents")
+    result = pytester.runpytest_subprocess("-m", "figures", "-p", "no:cacheprovider", "-k", "note-5")
+    result.stdout.fnmatch_lines(["*tcbviz figures --accept --out elsewhere/baselines note-5-continuity*"])
+
+
+def test_a_drifted_stack_reports_the_image_layer_and_fails_only_real_changes(pytester):
+    """An image-only change (another math font) on a stack whose rasteriser differs from the
+    baselines' is reported, not failed; the summary says what differs."""
+    _fake_old_stack(_setup(pytester, mutation="math_font_changed"))
+    result = pytester.runpytest_subprocess("-m", "figures", "-p", "no:cacheprovider")
+    result.assert_outcomes(passed=15)
+    result.stdout.fnmatch_lines(
+        [
+            "*baselines rendered with*matplotlib 3.10.9*; this run*matplotlib*differences: *matplotlib "
+            "3.10.9 -> *freetype 2.6.1 -> *",
+            f"*14 figures checked against*, 0 failed, {len(IMAGE_ONLY)} with image drift reported*",
+            "*drift  note-4-tension: image: * pixels differ beyond anti-aliasing*(reported, not failed*",
+        ]
+    )
+    page = (pytester.path / ".tcbviz-results" / "index.html").read_text()
+    assert "drifted" in page and "matplotlib 3.10.9 -&gt;" in page
+    strict = pytester.runpytest_subprocess("-m", "figures", "-p", "no:cacheprovider", "--tcbviz-strict")
+    strict.assert_outcomes(failed=len(IMAGE_ONLY), passed=15 - len(IMAGE_ONLY))
+    strict.stdout.fnmatch_lines(["*stack differs from the baselines': matplotlib 3.10.9 -> *"])
+
+
+def test_a_drifted_stack_still_fails_every_real_change(pytester):
+    _fake_old_stack(_setup(pytester, mutation="swapped_tangents"))
+    result = pytester.runpytest_subprocess("-m", "figures", "-p", "no:cacheprovider")
+    result.assert_outcomes(failed=7, passed=8)
+    result.stdout.fnmatch_lines(["*approve: the stack differs from the baselines'*--accept-stack*"])
+
+
+def test_accept_refuses_on_another_stack_and_accept_stack_restamps(tmp_path, capsys):
+    root = tmp_path / "figures"
+    shutil.copytree(FIGURES, root)
+    _fake_old_stack(root)
+    before = {p: p.read_bytes() for p in root.rglob("*") if p.is_file()}
+    assert main(["figures", "--accept", "--out", str(root)]) == 1
+    err = capsys.readouterr().err
+    assert "refusing to --accept" in err and "matplotlib 3.10.9 -> " in err and "bash .ci/setup" in err
+    assert before == {p: p.read_bytes() for p in root.rglob("*") if p.is_file()}
+    assert main(["figures", "--accept-stack", "note-3-catmull-rom", "--out", str(root)]) == 2
+    assert main(["figures", "--accept-stack", "--out", str(root)]) == 0
+    for name, entry in baseline.read_manifest(root)["figures"].items():
+        assert entry["stack"] == for_kind(entry["kind"]), name
+    assert main(["figures", "--accept", "--out", str(root)]) == 0  # the stacks agree again
