@@ -18,6 +18,7 @@ graphics layer is not rendered at all; that fast path is what a clean run takes.
 from __future__ import annotations
 
 import io
+from collections.abc import MutableMapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -135,13 +136,23 @@ def load_image(source: bytes | str | Path, what: str = "image") -> np.ndarray:
         raise ImageComparisonError(f"{what} {label} is not a readable image: {exc}") from None
 
 
-def _neighbourhood_range(image: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Per-channel minimum and maximum over every pixel's 3×3 neighbourhood."""
-    padded = np.pad(image, ((1, 1), (1, 1), (0, 0)), mode="edge")
+def _neighbourhood_range(
+    image: np.ndarray, rows: np.ndarray, cols: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Per-channel minimum and maximum over the 3×3 neighbourhood of the pixels ``(rows, cols)``.
+
+    Only the pixels asked for are visited (those that differ), so the cost follows the size
+    of the difference, not of the image. Edges repeat the border pixel.
+    """
     height, width = image.shape[:2]
-    shifted = [padded[dy : dy + height, dx : dx + width] for dy in range(3) for dx in range(3)]
-    stack = np.stack(shifted)
-    return stack.min(axis=0), stack.max(axis=0)
+    low = high = None
+    for dy in (-1, 0, 1):
+        r = np.clip(rows + dy, 0, height - 1)
+        for dx in (-1, 0, 1):
+            values = image[r, np.clip(cols + dx, 0, width - 1)]
+            low = values if low is None else np.minimum(low, values)
+            high = values if high is None else np.maximum(high, values)
+    return low, high  # type: ignore[return-value]
 
 
 def compare_images(
@@ -179,11 +190,13 @@ def compare_images(
     differing = difference.max(axis=2) > channel
     unexplained = 0
     if differing.any():
-        low_a, high_a = _neighbourhood_range(a16)
-        low_b, high_b = _neighbourhood_range(b16)
-        b_in_a = ((b16 >= low_a - channel) & (b16 <= high_a + channel)).all(axis=2)
-        a_in_b = ((a16 >= low_b - channel) & (a16 <= high_b + channel)).all(axis=2)
-        unexplained = int((differing & ~(b_in_a & a_in_b)).sum())
+        rows, cols = np.nonzero(differing)
+        low_a, high_a = _neighbourhood_range(a16, rows, cols)
+        low_b, high_b = _neighbourhood_range(b16, rows, cols)
+        a_px, b_px = a16[rows, cols], b16[rows, cols]
+        b_in_a = ((b_px >= low_a - channel) & (b_px <= high_a + channel)).all(axis=1)
+        a_in_b = ((a_px >= low_b - channel) & (a_px <= high_b + channel)).all(axis=1)
+        unexplained = int((~(b_in_a & a_in_b)).sum())
     return ImageDiff(
         size=(a.shape[1], a.shape[0]),
         rms=float(np.sqrt(np.mean(difference.astype(np.float64) ** 2))),
@@ -274,7 +287,12 @@ def _graphics_baseline_intact(root: Path | str, name: str, path: Path, png: byte
 
 
 def check_figure(
-    root: Path | str, rendered: Any, tolerance: Tolerance | None = None, *, strict: bool = False
+    root: Path | str,
+    rendered: Any,
+    tolerance: Tolerance | None = None,
+    *,
+    strict: bool = False,
+    cache: MutableMapping[str, Any] | None = None,
 ) -> FigureCheck:
     """Compare a rendered figure with its baseline under ``root``.
 
@@ -289,6 +307,12 @@ def check_figure(
     strict : bool
         Fail on the full-image layer even where the rasterising stack differs from the
         baseline's (by default such differences are reported in ``drift``).
+    cache : mutable mapping, optional
+        Where to remember passing verdicts of the text-free layer. On a stack other than
+        the baselines' every PNG differs, and the text-free layer costs one more
+        rasterisation; its verdict is a function of the PNG just rendered, the graphics
+        baseline, the tcbviz code and the stack, which together are the key. The pytest
+        plugin passes pytest's cache.
 
     Returns
     -------
@@ -335,14 +359,18 @@ def check_figure(
         graphics = _compare_graphics(where.graphics, rendered, results, tol, reasons)
         return verdict(reasons, data=data, graphics=graphics)
     try:
-        image = compare_images(expected_png, rendered.files["png"], tol.channel)
+        image = _remembered(
+            cache,
+            ["image", _digest(expected_png), _digest(rendered.files["png"]), str(tol.channel)],
+            lambda: compare_images(expected_png, rendered.files["png"], tol.channel),
+        )
     except ImageComparisonError as exc:
         reasons.append(f"image: {exc}")
         return verdict(reasons, data=data)
     graphics, drift = None, []
     if not image.identical:
         # rasterised from the figure already drawn (Rendered.graphics_layer): no second build
-        graphics = _compare_graphics(where.graphics, rendered, results, tol, reasons)
+        graphics = _cached_graphics(cache, where.graphics, rendered, results, tol, reasons)
         allowed = int(tol.image_unexplained * image.pixels)
         if image.unexplained > allowed:
             finding = (
@@ -354,6 +382,73 @@ def check_figure(
             else:
                 reasons.append(finding)
     return verdict(reasons, data=data, image=image, graphics=graphics, drift=drift)
+
+
+def _remembered(
+    cache: MutableMapping[str, Any] | None, parts: list[str], compute: Any, keep: Any = lambda diff: True
+) -> ImageDiff | None:
+    """``compute()``, or the :class:`ImageDiff` it gave before for the same ``parts``.
+
+    ``keep(diff)`` says whether a result may be remembered.
+    """
+    if cache is None:
+        return compute()
+    import hashlib
+
+    key = "tcbviz/imagediff/" + hashlib.sha256("\n".join(parts).encode()).hexdigest()
+    known = cache.get(key)
+    if isinstance(known, dict):
+        return ImageDiff(**{**known, "size": tuple(known["size"])})
+    diff = compute()
+    if diff is not None and keep(diff):
+        cache[key] = {**diff.__dict__, "size": list(diff.size)}
+    return diff
+
+
+def _digest(blob: bytes) -> str:
+    import hashlib
+
+    return hashlib.sha256(blob).hexdigest()
+
+
+def _cached_graphics(
+    cache: MutableMapping[str, Any] | None,
+    path: Path,
+    rendered: Any,
+    results: dict[str, Any],
+    tol: Tolerance,
+    reasons: list[str],
+) -> ImageDiff | None:
+    """:func:`_compare_graphics`, or its remembered passing verdict for the same inputs.
+
+    The text-free layer is not an input here (rendering it is what the cache saves): the key
+    is the full PNG just rendered with the tcbviz code and the stack that rendered it, which
+    together determine that layer, and the graphics baseline.
+    """
+    import json
+
+    from tcbviz import stacks
+
+    parts = [
+        "graphics",
+        _digest(rendered.files["png"]),
+        _digest(path.read_bytes()),
+        stacks.code_digest(),
+        json.dumps(stacks.for_kind(rendered.spec.kind), sort_keys=True),
+        repr(tol),
+    ]
+    before = len(reasons)
+    diff = _remembered(
+        cache,
+        parts,
+        lambda: _compare_graphics(path, rendered, results, tol, reasons),
+        keep=lambda diff: len(reasons) == before,  # only a pass is remembered
+    )
+    if diff is not None and diff.differing > tol.graphics_pixels and len(reasons) == before:
+        reasons.append(  # a remembered verdict is always a pass; kept for safety
+            f"graphics (text hidden): {diff.differing} pixels differ, {tol.graphics_pixels} allowed"
+        )
+    return diff
 
 
 def _compare_graphics(

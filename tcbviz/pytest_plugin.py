@@ -111,9 +111,10 @@ def _stack_line(state: _Session, kinds: set[str], differences: dict[str, Any]) -
 class FigureRegression:
     """Checks registry figures against their baselines; what the fixture returns."""
 
-    def __init__(self, session: _Session, node: pytest.Item) -> None:
+    def __init__(self, session: _Session, node: pytest.Item, cache: Any = None) -> None:
         self._session = session
         self._node = node
+        self._cache = cache
 
     @property
     def baselines(self) -> Path:
@@ -141,7 +142,9 @@ class FigureRegression:
         from tcbviz.review import record, remove_results, write_failure
 
         spec = get(name)
-        outcome = check_figure(self.baselines, render(spec, graphics=False), strict=self._session.strict)
+        outcome = check_figure(
+            self.baselines, render(spec, graphics=False), strict=self._session.strict, cache=self._cache
+        )
         verdict = record(outcome)
         self._node.user_properties.append((_RECORD, verdict))
         if outcome.passed and not outcome.drift:
@@ -177,7 +180,23 @@ class FigureRegression:
 @pytest.fixture
 def figure_regression(request: pytest.FixtureRequest) -> FigureRegression:
     """Compare registry figures with the committed baselines: ``figure_regression.check(name)``."""
-    return FigureRegression(request.config.stash[_SESSION], request.node)
+    cache = getattr(request.config, "cache", None)  # None under -p no:cacheprovider
+    return FigureRegression(
+        request.config.stash[_SESSION], request.node, _PytestCache(cache) if cache else None
+    )
+
+
+class _PytestCache:
+    """pytest's cache (``.pytest_cache``, shared by xdist workers) as a mapping."""
+
+    def __init__(self, cache: Any) -> None:
+        self._cache = cache
+
+    def get(self, key: str, default: Any = None) -> Any:
+        return self._cache.get(key, default)
+
+    def __setitem__(self, key: str, value: Any) -> None:
+        self._cache.set(key, value)
 
 
 def _summary(state: _Session) -> tuple[list[str], list[str], dict[str, Any], set[str]]:

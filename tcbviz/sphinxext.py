@@ -26,8 +26,6 @@ import hashlib
 import json
 import os
 import re
-from functools import cache
-from importlib.resources import files
 from pathlib import Path
 from typing import Any
 
@@ -40,26 +38,14 @@ __all__ = ["TCBFigure", "figure_key", "setup"]
 FOLDER = "tcbviz-figures"
 
 
-@cache
-def _code_digest() -> str:
-    """SHA-256 over every source and style file of the installed tcbviz package."""
-    digest = hashlib.sha256()
-    root = Path(str(files("tcbviz")))
-    for path in sorted(root.rglob("*")):
-        if path.suffix in (".py", ".mplstyle") and "__pycache__" not in path.parts:
-            digest.update(str(path.relative_to(root)).encode())
-            digest.update(path.read_bytes())
-    return digest.hexdigest()
-
-
 def figure_key(name: str) -> str:
     """The cache key of a registry figure: code, parameters and rendering stack."""
-    from tcbviz.baseline import stack
     from tcbviz.figures import get
+    from tcbviz.stacks import code_digest, stack
 
     spec = get(name)
     parts = {
-        "code": _code_digest(),
+        "code": code_digest(),
         "name": spec.name,
         "kind": spec.kind,
         "builder": f"{spec.builder.__module__}.{spec.builder.__qualname__}",

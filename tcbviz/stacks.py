@@ -9,15 +9,19 @@ libraries (see the docs' regression guide).
 
 from __future__ import annotations
 
+import hashlib
 import platform
 import re
 from functools import cache
 from importlib.metadata import PackageNotFoundError, version
+from importlib.resources import files
+from pathlib import Path
 from typing import Any
 
 __all__ = [
     "COMPARED",
     "RASTERISERS",
+    "code_digest",
     "describe",
     "differences",
     "for_kind",
@@ -110,3 +114,19 @@ def describe(found: dict[str, tuple[Any, Any]]) -> str:
     if not found:
         return "none"
     return ", ".join(f"{key} {old} -> {new}" for key, (old, new) in found.items())
+
+
+@cache
+def code_digest() -> str:
+    """SHA-256 over every source and style file of the installed tcbviz package.
+
+    With the stack, it is what a rendered figure depends on: the key of the Sphinx
+    extension's figure cache and of the regression plugin's cache of graphics verdicts.
+    """
+    digest = hashlib.sha256()
+    root = Path(str(files("tcbviz")))
+    for path in sorted(root.rglob("*")):
+        if path.suffix in (".py", ".mplstyle") and "__pycache__" not in path.parts:
+            digest.update(str(path.relative_to(root)).encode())
+            digest.update(path.read_bytes())
+    return digest.hexdigest()

@@ -133,3 +133,21 @@ def test_data_structure_changes_count():
     assert diff.mismatches == 2
     assert any("shape (1, 2) -> (2, 2)" in d for d in diff.details)
     assert any(d.startswith("extra: '<absent>' -> 1") for d in diff.details)
+
+
+def test_a_cache_of_verdicts_gives_the_same_verdicts_and_never_hides_a_change():
+    """check_figure with a cache: the same verdict from the cache, and a different render
+    (a real change) is a different key."""
+    from tcbviz.compare import check_figure
+    from tcbviz.figures import REGISTRY, render
+    from tcbviz.testing import font_drift, swapped_tangents
+
+    cache: dict = {}
+    with font_drift():  # the PNG differs from its baseline: the image layers run
+        first = check_figure("figures", render(REGISTRY["note-5-continuity"], graphics=False), cache=cache)
+        again = check_figure("figures", render(REGISTRY["note-5-continuity"], graphics=False), cache=cache)
+    assert first.passed and again.passed and len(cache) == 2
+    assert (first.image, first.graphics) == (again.image, again.graphics)
+    with swapped_tangents():
+        changed = check_figure("figures", render(REGISTRY["note-5-continuity"], graphics=False), cache=cache)
+    assert not changed.passed and any(r.startswith("graphics") for r in changed.reasons)

@@ -100,8 +100,13 @@ def test_a_drifted_stack_reports_the_image_layer_and_fails_only_real_changes(pyt
 
 
 def test_a_drifted_stack_still_fails_every_real_change(pytester):
-    _fake_old_stack(_setup(pytester, mutation="swapped_tangents"))
-    result = pytester.runpytest_subprocess("-m", "figures", "-p", "no:cacheprovider")
+    """Also after a drifted run has filled pytest's cache of image verdicts: the cache is
+    keyed by the PNG just rendered, so a real change can never hit a remembered pass."""
+    _fake_old_stack(_setup(pytester, mutation="math_font_changed"))
+    pytester.runpytest_subprocess("-m", "figures").assert_outcomes(passed=15)
+    assert list((pytester.path / ".pytest_cache").rglob("*imagediff*")), "the cache was filled"
+    pytester.makeconftest(MUTATED.format(mutation="swapped_tangents"))
+    result = pytester.runpytest_subprocess("-m", "figures")
     result.assert_outcomes(failed=7, passed=8)
     result.stdout.fnmatch_lines(["*approve: the stack differs from the baselines'*--accept-stack*"])
 
