@@ -98,7 +98,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     for name in ("tension", "continuity", "bias"):
         plot.add_argument(f"--{name}", type=float, metavar="VALUE", help=f"{name} at every key, in [-1, 1]")
-    plot.add_argument("--rule", choices=tuple(RULES), help="non-uniform rule (default: eberly)")
+    plot.add_argument(
+        "--rule",
+        choices=tuple(RULES),
+        help="how uneven key times enter the tangents (default: eberly, the note's eqs 10-11; "
+        "span as in VTK, LightWave and Doom 3; barry-goldman as in the splines package; "
+        "kochanek-bartels: the note's eqs 8-9 in the per-segment reading)",
+    )
     plot.add_argument("--ends", choices=END_CONDITIONS, help="end condition (default: natural)")
     plot.add_argument(
         "--match-speed",

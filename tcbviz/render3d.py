@@ -139,7 +139,8 @@ def mesh_data(plotter: Any, max_points: int = 1500) -> dict[str, Any]:
     for actor in plotter.actors.values():
         mapper = actor.GetMapper()
         dataset = mapper.GetInput() if mapper is not None else None
-        if dataset is None or not dataset.GetNumberOfPoints():
+        # text, legends and scalar bars are 2-D actors without a dataset: not geometry
+        if not hasattr(dataset, "GetNumberOfPoints") or not dataset.GetNumberOfPoints():
             continue
         points = np.asarray(pv.wrap(dataset).points, dtype=np.float32).astype(np.float64)
         points = points[np.lexsort(points.T[::-1])]  # by x, then y, then z

@@ -27,6 +27,7 @@ __all__ = [
     "match_speed",
     "span",
     "tcb_weights",
+    "unadjusted",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -125,7 +126,9 @@ def eberly(
         T^O_i = \tfrac12\left(a\,\frac{P_i - P_{i-1}}{\Delta_{i-1}}
                              + b\,\frac{P_{i+1} - P_i}{\Delta_i}\right)
 
-    The speed is continuous at every key where γ = 0. Used by Geometric Tools.
+    The mean of the two one-sided velocities. The speed is continuous at every key where
+    γ = 0. Used by the Geometric Tools Library (``GTL/Mathematics/Curves/TCBSplineCurve.h``,
+    version 0.0.2025.01.28).
     """
     v_prev = chord_prev / delta_prev[:, None]
     v_next = chord_next / delta_next[:, None]
@@ -139,10 +142,11 @@ def kochanek_bartels(
     delta_next: FloatArray,
     w: TCBWeights,
 ) -> Tangents:
-    r"""Eqs (8)–(9) as printed, with the number of inbetweens ``N`` proportional to Δ.
+    r"""The note's eqs (8)–(9) in the per-segment reading, with inbetweens ``N`` ∝ Δ.
 
-    Kochanek and Bartels give per-segment tangents (a local parameter runs 0…1 over each
-    segment); dividing each by the length of the segment it is used on gives time units:
+    Read as Kochanek and Bartels built their curves, the tangents are per unit of a local
+    parameter running 0…1 over each segment; dividing each by the length of the segment it
+    is used on gives time units:
 
     .. math::
 
@@ -151,8 +155,11 @@ def kochanek_bartels(
         T^O_i = \frac{\Delta_{i-1}}{\Delta_i}\,\frac{a\,(P_i - P_{i-1}) + b\,(P_{i+1} - P_i)}
                 {\Delta_{i-1} + \Delta_i}
 
-    The note's objection holds: with γ = 0 the outgoing speed is :math:`(\Delta_{i-1} /
-    \Delta_i)^2` times the incoming one, so the speed jumps wherever the steps differ.
+    With γ = 0 the outgoing speed is :math:`(\Delta_{i-1}/\Delta_i)^2` times the incoming
+    one, so the speed jumps wherever the steps differ. (Read as time derivatives, the note's
+    own convention, the same equations give the ratio :math:`\Delta_{i-1}/\Delta_i`.) No
+    shipping tool we know of uses this rule; :func:`span` is the same adjustment with its
+    two factors assigned the other way round.
     """
     v_prev, v_next, share_prev, share_next = _velocities(chord_prev, chord_next, delta_prev, delta_next)
     ratio = (delta_next / delta_prev)[:, None]
@@ -175,8 +182,10 @@ def span(
         T^I_i = \frac{c\,(P_i - P_{i-1}) + d\,(P_{i+1} - P_i)}{\Delta_{i-1} + \Delta_i},\qquad
         T^O_i = \frac{a\,(P_i - P_{i-1}) + b\,(P_{i+1} - P_i)}{\Delta_{i-1} + \Delta_i}
 
-    The chords are divided by the whole span ``t[i+1] - t[i-1]``. Used by the LightWave SDK,
-    VTK's ``vtkKochanekSpline`` and Doom 3.
+    The chords are divided by the whole span ``t[i+1] - t[i-1]``: with τ = γ = β = 0, the
+    slope of the secant over both steps. Used by VTK's ``vtkKochanekSpline`` (matched by the
+    oracle tests), the LightWave SDK's ``envelope.c``, Doom 3's ``idCurve_KochanekBartelsSpline``
+    and Geometric Tools Engine 6.0.2022.
     """
     v_prev, v_next, share_prev, share_next = _velocities(chord_prev, chord_next, delta_prev, delta_next)
     return (
@@ -201,14 +210,36 @@ def barry_goldman(
         T^O_i = \frac{a\,\Delta_i\,v_{i-1} + b\,\Delta_{i-1}\,v_i}{\Delta_{i-1} + \Delta_i},
         \qquad v_{i-1} = \frac{P_i - P_{i-1}}{\Delta_{i-1}},\; v_i = \frac{P_{i+1} - P_i}{\Delta_i}
 
-    With τ = γ = β = 0 this is the tangent that the Barry–Goldman pyramid gives a
-    non-uniform Catmull–Rom spline. Used by the ``splines`` package.
+    With τ = γ = β = 0 this is the velocity at :math:`t_i` of the parabola through the three
+    keys, the tangent that the Barry–Goldman pyramid gives a non-uniform Catmull–Rom
+    spline. Used by the ``splines`` package (matched by the oracle tests).
     """
     v_prev, v_next, share_prev, share_next = _velocities(chord_prev, chord_next, delta_prev, delta_next)
     return (
         w.c * share_next * v_prev + w.d * share_prev * v_next,
         w.a * share_next * v_prev + w.b * share_prev * v_next,
     )
+
+
+def unadjusted(
+    chord_prev: FloatArray,
+    chord_next: FloatArray,
+    delta_prev: FloatArray,
+    delta_next: FloatArray,
+    w: TCBWeights,
+) -> Tangents:
+    r"""Eqs (6)–(7) applied to uneven times unchanged: the baseline no rule should be.
+
+    .. math::
+
+        T^I_i = \tfrac12\,(c\,(P_i - P_{i-1}) + d\,(P_{i+1} - P_i)),\qquad
+        T^O_i = \tfrac12\,(a\,(P_i - P_{i-1}) + b\,(P_{i+1} - P_i))
+
+    per unit of time, whatever the time steps. It does not even reproduce a constant
+    velocity at uneven times (see the docs' motion table), and it is not one of
+    :data:`RULES`: it is here to show what the four rules correct.
+    """
+    return 0.5 * (w.c * chord_prev + w.d * chord_next), 0.5 * (w.a * chord_prev + w.b * chord_next)
 
 
 Rule = Callable[[FloatArray, FloatArray, FloatArray, FloatArray, TCBWeights], Tangents]

@@ -134,6 +134,12 @@ def test_killed_run_leaves_every_existing_file_whole(tmp_path):
             assert leftovers == []
         for path, blob in originals.items():
             now = path.read_bytes()
+            if path.name == "MANIFEST.json":
+                # rewritten figure by figure, so it may be in between, but always whole; that
+                # its entries match the files is tests/test_baselines.py's killed-run test
+                # (here the test itself overwrote the PNGs behind the manifest's back)
+                assert isinstance(json.loads(now)["figures"], dict)
+                continue
             assert now in (blob, b"stale"), f"{path} is neither the old nor the new file"
 
 

@@ -11,14 +11,18 @@ import shutil
 from pathlib import Path
 
 import pytest
+from test_regression_sensitivity import MUST_FAIL
 
 from tcbviz import baseline
 from tcbviz.cli import main
+from tcbviz.figures import REGISTRY
 from tcbviz.stacks import for_kind
 
 HERE = Path(__file__).parent
 FIGURES = HERE.parent / "figures"
-IMAGE_ONLY = ["note-4-tension", "note-5-continuity", "note-6-bias", "parameter-grid"]
+IMAGE_ONLY = MUST_FAIL["math typeset in another font"]
+SWAPPED = MUST_FAIL["incoming and outgoing swapped"]  # what swapped tangents fail
+CHECKS = len(REGISTRY) + 1  # every figure, and the orphan-baseline check
 
 MUTATED = """
 import tcbviz.testing
@@ -50,12 +54,13 @@ def test_xdist_workers_results_are_merged_in_the_controller(pytester):
     """Under -n 2 each worker overwrote index.html and the summary was missing."""
     _setup(pytester, mutation="swapped_tangents")
     result = pytester.runpytest_subprocess("-m", "figures", "-p", "no:cacheprovider", "-n", "2")
-    failing = ["note-1-key-tangents", "note-5-continuity", "nonuniform-match-speed", "parameter-grid"]
-    result.assert_outcomes(failed=len(failing) + 3, passed=15 - len(failing) - 3)
-    result.stdout.fnmatch_lines(["*tcbviz figure regression*", "*14 figures checked against*, 7 failed*"])
+    result.assert_outcomes(failed=len(SWAPPED), passed=CHECKS - len(SWAPPED))
+    result.stdout.fnmatch_lines(
+        ["*tcbviz figure regression*", f"*{len(REGISTRY)} figures checked against*, {len(SWAPPED)} failed*"]
+    )
     page = (pytester.path / ".tcbviz-results" / "index.html").read_text()
-    assert "7 figure(s) differ" in page
-    for name in failing:
+    assert f"{len(SWAPPED)} figure(s) differ" in page
+    for name in SWAPPED:
         assert f'id="{name}"' in page
 
 
@@ -83,19 +88,19 @@ def test_a_drifted_stack_reports_the_image_layer_and_fails_only_real_changes(pyt
     baselines' is reported, not failed; the summary says what differs."""
     _fake_old_stack(_setup(pytester, mutation="math_font_changed"))
     result = pytester.runpytest_subprocess("-m", "figures", "-p", "no:cacheprovider")
-    result.assert_outcomes(passed=15)
+    result.assert_outcomes(passed=CHECKS)
     result.stdout.fnmatch_lines(
         [
             "*baselines rendered with*matplotlib 3.10.9*; this run*matplotlib*differences: *matplotlib "
             "3.10.9 -> *freetype 2.6.1 -> *",
-            f"*14 figures checked against*, 0 failed, {len(IMAGE_ONLY)} with image drift reported*",
+            f"*{len(REGISTRY)} figures checked against*, 0 failed, {len(IMAGE_ONLY)} with image drift*",
             "*drift  note-4-tension: image: * pixels differ beyond anti-aliasing*(reported, not failed*",
         ]
     )
     page = (pytester.path / ".tcbviz-results" / "index.html").read_text()
     assert "drifted" in page and "matplotlib 3.10.9 -&gt;" in page
     strict = pytester.runpytest_subprocess("-m", "figures", "-p", "no:cacheprovider", "--tcbviz-strict")
-    strict.assert_outcomes(failed=len(IMAGE_ONLY), passed=15 - len(IMAGE_ONLY))
+    strict.assert_outcomes(failed=len(IMAGE_ONLY), passed=CHECKS - len(IMAGE_ONLY))
     strict.stdout.fnmatch_lines(["*stack differs from the baselines': matplotlib 3.10.9 -> *"])
 
 
@@ -103,11 +108,11 @@ def test_a_drifted_stack_still_fails_every_real_change(pytester):
     """Also after a drifted run has filled pytest's cache of image verdicts: the cache is
     keyed by the PNG just rendered, so a real change can never hit a remembered pass."""
     _fake_old_stack(_setup(pytester, mutation="math_font_changed"))
-    pytester.runpytest_subprocess("-m", "figures").assert_outcomes(passed=15)
+    pytester.runpytest_subprocess("-m", "figures").assert_outcomes(passed=CHECKS)
     assert list((pytester.path / ".pytest_cache").rglob("*imagediff*")), "the cache was filled"
     pytester.makeconftest(MUTATED.format(mutation="swapped_tangents"))
     result = pytester.runpytest_subprocess("-m", "figures")
-    result.assert_outcomes(failed=7, passed=8)
+    result.assert_outcomes(failed=len(SWAPPED), passed=CHECKS - len(SWAPPED))
     result.stdout.fnmatch_lines(["*approve: the stack differs from the baselines'*--accept-stack*"])
 
 

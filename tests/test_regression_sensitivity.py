@@ -26,12 +26,15 @@ WITH_CONTINUITY = [
     "nonuniform-match-speed",
     "parameter-grid",
     "space-curve",
-    "sweep-continuity",
 ]
+#: Figures where Tᴵ ≠ Tᴼ without continuity: the per-segment reading of eqs 8–9 (rule
+#: kochanek-bartels) makes the two differ wherever the steps differ.
+UNEQUAL_STEPS = ["nonuniform-rules", "nonuniform-meanings", "speed-tube"]
 MUST_FAIL = {
-    "tension +0.01 at key 3": list(REGISTRY),
-    # eqs 8–9 give Tᴵ ≠ Tᴼ even where γ = 0: the rules figure sees a swap too
-    "incoming and outgoing swapped": [*WITH_CONTINUITY, "nonuniform-rules"],
+    # nonuniform-meanings has three keys: there is no key 3 to perturb
+    "tension +0.01 at key 3": [name for name in REGISTRY if name != "nonuniform-meanings"],
+    # eqs 8–9 give Tᴵ ≠ Tᴼ even where γ = 0: those figures see a swap too
+    "incoming and outgoing swapped": [*WITH_CONTINUITY, *UNEQUAL_STEPS],
     "sign error in weight b": WITH_CONTINUITY,
     "drawing shifted by 1 px": TWO_D,
     # only the full-image layer sees it (same strings, text hidden in the graphics layer);

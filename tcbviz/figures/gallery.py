@@ -76,8 +76,10 @@ def end_conditions(start_tangent: tuple[float, float], end_tangent: tuple[float,
     arrow(closed_ax, ring_[0], ring_[0] + loop.outgoing[0] / 3.0, OUTGOING, width=1.4)
     closed_ax.set_title("ends = closed", fontsize=10)
     canvas(overlay)
-    for (_, ends), color in zip(open_ends, colors):
-        draw_curve(overlay, TCBSpline(keys, ends=ends), color=color, linewidth=1.3)
+    # each curve thinner than the one below it, so that where they coincide every colour
+    # still shows as a border (the duplicate curve was hidden under the others)
+    for (_, ends), color, width in zip(open_ends, colors, (4.2, 3.0, 1.9, 0.9)):
+        draw_curve(overlay, TCBSpline(keys, ends=ends), color=color, linewidth=width)
     draw_keys(overlay, keys)
     fixed_legend(
         overlay,
@@ -98,7 +100,8 @@ FIGURES = [
         tolerance={"image_unexplained": 0.0006},
         caption="Tension, continuity and bias (rows) at the red key, each at −1, −½, 0, ½ and 1 "
         "(columns), the Catmull–Rom curve in grey behind. Tension scales the tangent, "
-        "continuity splits it into a corner, bias turns it toward one chord.",
+        "continuity splits it into a corner, bias turns it toward one chord. At τ = 1 the "
+        "tangent vanishes: the curve is still C¹ there but turns a corner (not G¹).",
         source="new: §3.1–3.3, eqs 3–7",
         kind="2d",
         builder=parameter_grid,

@@ -1,4 +1,7 @@
-"""The note's own Figures 1–6, regenerated from the evaluator."""
+"""The note's own Figures 1–6, reconstructed from their captions and drawn by the evaluator.
+
+The note's images are lost and it gives no coordinates; the six keys of Figures 3–6 are
+those of Geometric Tools' unit test of its TCB curve, which the captions match."""
 
 from __future__ import annotations
 
@@ -41,8 +44,8 @@ def key_with_tangents(points: tuple, key: int, continuity: float, bias: float) -
     ax.plot(before[:, 0], before[:, 1], color=INCOMING, linewidth=2.2, zorder=3)
     ax.plot(after[:, 0], after[:, 1], color=OUTGOING, linewidth=2.2, zorder=3)
     p = points_[key]
-    # tangents drawn as the Bézier handles Δ/3·T of eq (1) (Δ = 1 here), scaled for legibility
-    handle = 2.0 / 3.0
+    # tangents drawn as the Bézier handles Δ/3·T of eq (1) (Δ = 1 here), as in every figure
+    handle = 1.0 / 3.0
     arrow(ax, p - handle * spline.incoming[key], p, INCOMING)
     arrow(ax, p, p + handle * spline.outgoing[key], OUTGOING)
     draw_keys(ax, points_, red=key)
@@ -62,12 +65,13 @@ def catmull_rom_tangent(points: tuple, key: int) -> Any:
     draw_curve(ax, spline)
     before, p, after = points_[key - 1], points_[key], points_[key + 1]
     ax.plot([before[0], after[0]], [before[1], after[1]], color=INK, linestyle="--", linewidth=1.0, zorder=3)
-    arrow(ax, p, p + spline.outgoing[key], OUTGOING)
+    handle = spline.outgoing[key] / 3.0  # the Bézier handle Δ/3·T (Δ = 1), as in every figure
+    arrow(ax, p, p + handle, OUTGOING)
     draw_keys(ax, points_, red=key)
     label(ax, before, r"$\mathbf{P}_{i-1}$", (-6, 14))
     label(ax, after, r"$\mathbf{P}_{i+1}$", (6, 14))
     label(ax, p, r"$\mathbf{P}_i$", (0, -14), color=RED)
-    label(ax, p + spline.outgoing[key], r"$\mathbf{T}_i$", (12, -6), color=OUTGOING)
+    label(ax, p + handle, r"$\mathbf{T}_i$", (12, -6), color=OUTGOING)
     ax.text(
         150,
         285,
@@ -127,7 +131,9 @@ FIGURES = [
         tolerance={"image_unexplained": 0.001},
         caption="A key P where two cubic segments meet: the segment arriving (orange) ends "
         "with the incoming tangent Tᴵ, the one leaving (green) starts with the outgoing tangent "
-        "Tᴼ. Here continuity −0.6 and bias 0.3 make the two differ, so the curve has a corner.",
+        "Tᴼ, each drawn as its Bézier handle (Δ/3 · T, as in every figure here). To make the two "
+        "differ, the key has continuity −0.6 and bias 0.3, dials the note introduces in §3.2 "
+        "and §3.3; the curve has a corner.",
         source="Figure 1",
         kind="2d",
         builder=key_with_tangents,
@@ -142,7 +148,8 @@ FIGURES = [
         name="note-2-catmull-rom-tangent",
         tolerance={"image_unexplained": 0.008},
         caption="Catmull–Rom (τ = γ = β = 0, eq 2): the tangent at Pᵢ is half the secant from "
-        "Pᵢ₋₁ to Pᵢ₊₁ (dashed), per unit of time.",
+        "Pᵢ₋₁ to Pᵢ₊₁ (dashed), per unit of time, so it is parallel to it; drawn as its Bézier "
+        "handle, a third of the tangent.",
         source="Figure 2",
         kind="2d",
         builder=catmull_rom_tangent,

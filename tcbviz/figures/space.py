@@ -108,7 +108,69 @@ def space_curve(points: tuple, key: int, continuity: float) -> Any:
     scale = 1.0  # three times the Bézier handle Δ/3·T, for legibility
     _arrow(plotter, points_[key] - scale * spline.incoming[key], scale * spline.incoming[key], INCOMING)
     _arrow(plotter, points_[key], scale * spline.outgoing[key], OUTGOING)
+    plotter.add_legend(
+        [["incoming tangent", INCOMING], ["outgoing tangent", OUTGOING]],
+        bcolor="white",
+        border=True,
+        size=(0.26, 0.1),
+        loc="upper left",
+        face="-",
+    )
     _frame(plotter, sample(spline), zoom=1.1)
+    return plotter
+
+
+#: Scalar-bar placement shared by the coloured 3-D figures: horizontal, at the bottom.
+SCALAR_BAR = {
+    "vertical": False,
+    "position_x": 0.3,
+    "position_y": 0.04,
+    "width": 0.4,
+    "height": 0.07,
+    "n_labels": 5,
+    "fmt": "%.1f",
+    "color": "black",
+    "title_font_size": 16,
+    "label_font_size": 14,
+}
+
+
+def speed_tubes(points: tuple, times: tuple, rules: tuple, offset: float) -> Any:
+    """One tube per rule, coloured by speed |dX/dt|, side by side (shifted by ``offset`` in z)."""
+    import pyvista as pv
+
+    points_, times_ = np.array(points), np.array(times)
+    plotter = new_plotter()
+    splines = [TCBSpline(points_, times_, rule=rule, ends="duplicate") for rule in rules]
+    t = np.linspace(times_[0], times_[-1], 600)
+    speeds = [np.linalg.norm(s.derivative(t), axis=-1) for s in splines]
+    limits = (0.0, float(np.ceil(max(v.max() for v in speeds))))
+    shift = np.array([0.0, 0.0, offset])
+    everything = []
+    for k, (rule, spline, speed) in enumerate(zip(rules, splines, speeds)):
+        where = spline(t) + k * shift
+        everything.append(where)
+        line = pv.lines_from_points(where)
+        line.point_data["speed"] = speed
+        plotter.add_mesh(
+            line.tube(radius=0.09, n_sides=16),
+            scalars="speed",
+            cmap="viridis",
+            clim=limits,
+            smooth_shading=True,
+            scalar_bar_args=SCALAR_BAR,
+            show_scalar_bar=k == 0,
+        )
+        _keys(plotter, points_ + k * shift, red=-1, scale=0.8)
+        where_label = ("upper tube", "lower tube", "third tube")[k]
+        plotter.add_text(
+            f"{rule} ({where_label})",
+            position=(0.03, 0.9 - 0.06 * k),
+            viewport=True,
+            font_size=11,
+            color="black",
+        )
+    _frame(plotter, np.vstack(everything), zoom=1.05)
     return plotter
 
 
@@ -130,7 +192,12 @@ def parameter_sweep(points: tuple, key: int, parameter: str, steps: int) -> Any:
     surface.point_data[parameter] = np.repeat(values, grid.shape[1])
     plotter = new_plotter()
     plotter.add_mesh(
-        surface, scalars=parameter, cmap="coolwarm", clim=(-1, 1), show_scalar_bar=False, smooth_shading=True
+        surface,
+        scalars=parameter,
+        cmap="coolwarm",
+        clim=(-1, 1),
+        smooth_shading=True,
+        scalar_bar_args={**SCALAR_BAR, "title": f"{parameter} at the red key"},
     )
     _tube(plotter, TCBSpline(points_, ends="duplicate"), 0.025, "#222222")
     _keys(plotter, points_, key, scale=0.5)
@@ -146,7 +213,7 @@ def _sweep(parameter: str, effect: str) -> FigureSpec:
     return FigureSpec(
         name=f"sweep-{parameter}",
         caption=f"The surface swept by the curve as the {parameter} at the red key runs from −1 "
-        f"(blue) to +1 (red) in 21 steps, the default curve drawn dark. {effect}",
+        f"(blue) to +1 (red) in 21 steps (colour bar), the default curve drawn dark. {effect}",
         source="new: §3, eqs 3–7 in 3-D",
         kind="3d",
         tolerance=STRICT,
@@ -159,7 +226,9 @@ FIGURES = [
     FigureSpec(
         name="space-curve",
         caption="A TCB space curve through seven keys, drawn as a tube; at the red key, "
-        "continuity −0.6 splits the incoming tangent (orange) from the outgoing one (green).",
+        "continuity −0.6 splits the incoming tangent (orange) from the outgoing one (green). "
+        "The arrows are three times the Bézier handle (Δ · T instead of Δ/3 · T), so that they "
+        "show at this scale.",
         source="new: Figure 1 in 3-D",
         kind="3d",
         tolerance=STRICT,
@@ -172,6 +241,28 @@ FIGURES = [
         "affine in it, so every point moves along the key's tangent direction: the surface is "
         "ruled by lines parallel to that tangent.",
     ),
-    _sweep("continuity", "Continuity opens a corner that turns one way for γ < 0 and the other for γ > 0."),
-    _sweep("bias", "Bias turns the shared tangent from one chord's direction to the other's."),
+    _sweep(
+        "bias",
+        "Bias turns the shared tangent from one chord's direction to the other's. Continuity "
+        "sweeps the same surface: on the segment leaving the key γ acts as β, on the one "
+        "arriving as −β, so as γ runs over [−1, 1] each segment takes the same set of shapes.",
+    ),
+    FigureSpec(
+        name="speed-tube",
+        caption="The seven keys at uneven times (steps 1, 3, 1, 2, 0.5, 2), τ = γ = β = 0, under "
+        "the note's rule (eberly, eqs 10–11, upper tube) and the per-segment reading of eqs 8–9 "
+        "(kochanek-bartels, lower tube), each tube coloured by its speed |dX/dt| (colour bar). "
+        "The first changes colour smoothly through every key; the second jumps at each key "
+        "where the steps differ.",
+        source="new: §4 in 3-D",
+        kind="3d",
+        tolerance=STRICT,
+        builder=speed_tubes,
+        params={
+            "points": KEYS,
+            "times": (0.0, 1.0, 4.0, 5.0, 7.0, 7.5, 9.5),
+            "rules": ("eberly", "kochanek-bartels"),
+            "offset": 2.5,
+        },
+    ),
 ]
