@@ -19,6 +19,7 @@ import numpy as np
 __all__ = [
     "HeadlessRenderingError",
     "ensure_headless",
+    "graphics_png",
     "mesh_data",
     "new_plotter",
     "renderer_info",
@@ -122,6 +123,25 @@ def screenshot_png(plotter: Any) -> bytes:
     buffer = io.BytesIO()
     Image.fromarray(np.ascontiguousarray(image)).save(buffer, format="png", optimize=False)
     return buffer.getvalue()
+
+
+def graphics_png(plotter: Any) -> bytes:
+    """The scene with every 2-D actor (text, legends, scalar bars) hidden: the text-free layer.
+
+    Text is drawn by VTK's own FreeType path and changes with the VTK version, like
+    matplotlib's glyphs; the geometry is what the strict layer should compare.
+    """
+    props = plotter.renderer.GetViewProps()  # GetActors2D is deprecated from VTK 9.7
+    actors = [props.GetItemAsObject(i) for i in range(props.GetNumberOfItems())]
+    shown = [actor for actor in actors if actor.IsA("vtkActor2D") and actor.GetVisibility()]
+    for actor in shown:
+        actor.VisibilityOff()
+    try:
+        plotter.render()  # a screenshot alone returns the last frame
+        return screenshot_png(plotter)
+    finally:
+        for actor in shown:
+            actor.VisibilityOn()
 
 
 def mesh_data(plotter: Any, max_points: int = 1500) -> dict[str, Any]:

@@ -26,6 +26,8 @@ import hashlib
 import json
 import os
 import re
+import urllib.parse
+from importlib.resources import files
 from pathlib import Path
 from typing import Any
 
@@ -33,7 +35,7 @@ from docutils import nodes
 from docutils.parsers.rst import directives
 from sphinx.util.docutils import SphinxDirective
 
-__all__ = ["TCBFigure", "figure_key", "setup"]
+__all__ = ["TCBExplorer", "TCBFigure", "figure_key", "setup"]
 
 FOLDER = "tcbviz-figures"
 
@@ -112,6 +114,12 @@ class TCBFigure(SphinxDirective):
             text += nodes.emphasis(text=f"({spec.source}; figure {name})")
             caption += text
         figure += caption
+        if spec.explore is not None and "explore" in self.env.found_docs:
+            # a link that opens the explorer on this figure's curve (html builders)
+            up = "../" * self.env.docname.count("/")
+            state = urllib.parse.quote(json.dumps(dict(spec.explore), separators=(",", ":")))
+            link = nodes.reference("", "Open in the explorer", refuri=f"{up}explore.html#{state}")
+            figure += nodes.paragraph("", "", link, classes=["tcbviz-explore-link"])
         return [figure]
 
 
@@ -142,6 +150,46 @@ def _merge(app: Any, env: Any, docnames: set, other: Any) -> None:
     env.tcbviz_figures.update(getattr(other, "tcbviz_figures", {}))
 
 
+class TCBExplorer(SphinxDirective):
+    """``.. tcbviz-explorer::``: the interactive explorer (tcbviz/explorer/), starting on the
+    note's six keys; ``:figure: NAME`` starts it on a 2-D registry figure's curve, and
+    ``:keys:`` (JSON: points, times, tension, ..., rule, ends, matchSpeed) on any other."""
+
+    has_content = False
+    option_spec = {"keys": directives.unchanged, "figure": directives.unchanged}  # noqa: RUF012
+
+    def run(self) -> list[nodes.Node]:
+        config: dict[str, Any] = {}
+        if "figure" in self.options:
+            from tcbviz.figures import UnknownFigureError, get
+
+            try:
+                spec = get(self.options["figure"])
+            except UnknownFigureError as exc:
+                raise self.error(str(exc)) from None
+            if spec.explore is None:
+                raise self.error(f"figure {spec.name!r} has no explorer configuration")
+            config.update(spec.explore)
+        if "keys" in self.options:
+            try:
+                config.update(json.loads(self.options["keys"]))
+            except ValueError as exc:
+                raise self.error(f":keys: is not JSON: {exc}") from None
+        attribute = json.dumps(config).replace("&", "&amp;").replace("'", "&#39;")
+        html = (
+            f"<div class='tcbviz-explorer' data-config='{attribute}'>"
+            "<p>The explorer needs JavaScript.</p></div>"
+        )
+        return [nodes.raw("", html, format="html")]
+
+
+def _explorer_assets(app: Any) -> None:
+    """Ship the explorer's script and style with every HTML build (classic scripts: file://)."""
+    folder = str(files("tcbviz") / "explorer")
+    if folder not in app.config.html_static_path:
+        app.config.html_static_path.append(folder)
+
+
 def _remove_superseded(app: Any, exception: Exception | None) -> None:
     """Delete images of earlier keys from the cache and the built site's ``_images``.
 
@@ -170,6 +218,11 @@ def setup(app: Any) -> dict[str, Any]:
     from tcbviz import __version__
 
     app.add_directive("tcbviz-figure", TCBFigure)
+    app.add_directive("tcbviz-explorer", TCBExplorer)
+    app.connect("builder-inited", _explorer_assets)
+    app.add_js_file("tcb.js")
+    app.add_js_file("explorer.js")
+    app.add_css_file("explorer.css")
     app.connect("builder-inited", _init_env)
     app.connect("env-get-outdated", _outdated)
     app.connect("env-purge-doc", _purge)

@@ -90,3 +90,21 @@ def test_missing_gl_driver_is_a_clear_error_not_a_segfault():
     assert done.returncode == 1, done.stderr[-2000:]
     assert "HeadlessRenderingError" in done.stderr
     assert "apt-get install libgl1-mesa-dri" in done.stderr
+
+
+def test_the_3d_text_free_layer_hides_labels_legends_and_scalar_bars():
+    """Like the 2-D one: VTK draws text with its own FreeType path, which changes with the VTK
+    version (measured: the space-curve legend moved 3,893 pixels on VTK 9.4)."""
+    import pyvista as pv
+
+    from tcbviz import render3d
+
+    for spec in (s for s in REGISTRY.values() if s.kind == "3d"):
+        rendered = render(spec)
+        assert rendered.graphics != rendered.files["png"], spec.name
+    plotter = render3d.new_plotter()
+    plotter.add_mesh(pv.Sphere())
+    bare = render3d.screenshot_png(plotter)
+    plotter.add_text("label", position=(0.1, 0.9), viewport=True)
+    assert render3d.graphics_png(plotter) == bare  # the text is all that was hidden
+    plotter.close()

@@ -13,7 +13,16 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any, Literal
 
-__all__ = ["REGISTRY", "FigureSpec", "Rendered", "UnknownFigureError", "get", "render", "select"]
+__all__ = [
+    "REGISTRY",
+    "FigureSpec",
+    "Rendered",
+    "UnknownFigureError",
+    "explorer_state",
+    "get",
+    "render",
+    "select",
+]
 
 
 @dataclass(frozen=True)
@@ -37,6 +46,11 @@ class FigureSpec:
         Keyword arguments of the builder: the figure's configuration.
     tolerance : mapping
         Image-comparison tolerances for the regression tests (see :mod:`tcbviz.compare`).
+    explore : mapping or None
+        The explorer's starting state for this figure (its main curve: ``points``,
+        ``times``, per-key ``tension``/``continuity``/``bias``, ``rule``, ``ends``,
+        ``matchSpeed``), behind its "Open in the explorer" link; None for figures the
+        2-D explorer cannot show.
     """
 
     name: str
@@ -46,6 +60,32 @@ class FigureSpec:
     builder: Callable[..., Any]
     params: Mapping[str, Any] = field(default_factory=dict)
     tolerance: Mapping[str, float] = field(default_factory=dict)
+    explore: Mapping[str, Any] | None = None
+
+
+def explorer_state(
+    points: Any,
+    times: Any = None,
+    *,
+    rule: str = "eberly",
+    ends: Any = "natural",
+    match_speed: bool = False,
+    **per_key: Any,
+) -> dict[str, Any]:
+    """The explorer's state (JSON-ready) for a curve given as TCBSpline takes it."""
+    rows = [[float(x) for x in p] for p in points]
+    n = len(rows)
+    state: dict[str, Any] = {
+        "points": rows,
+        "times": [float(t) for t in (times if times is not None else range(n))][:n],
+        "rule": rule,
+        "ends": ends,
+        "matchSpeed": bool(match_speed),
+    }
+    for name in ("tension", "continuity", "bias"):
+        value = per_key.get(name, 0.0)
+        state[name] = [float(v) for v in value] if hasattr(value, "__len__") else [float(value)] * n
+    return state
 
 
 @dataclass
@@ -125,7 +165,8 @@ def render(spec: FigureSpec, formats: tuple[str, ...] = ("png",), *, graphics: b
     """Draw a figure and encode it in ``formats``, with its data and graphics layer.
 
     The PNG is always made (it is the baseline); SVG and PDF on request. A 3-D figure's SVG
-    and PDF embed its PNG, and its graphics layer is its PNG (it draws no text).
+    and PDF embed its PNG, and its graphics layer is the scene without its 2-D actors
+    (labels, legends, scalar bars).
     ``graphics=False`` defers the text-free PNG of a 2-D figure (one more rasterisation),
     which a regression check needs only when the PNG differs from its baseline: the figure
     is kept, and :meth:`Rendered.graphics_layer` rasterises it on demand without drawing it
@@ -154,9 +195,10 @@ def render(spec: FigureSpec, formats: tuple[str, ...] = ("png",), *, graphics: b
     try:
         png = render3d.screenshot_png(plotter)
         data = render3d.mesh_data(plotter)
+        layer = render3d.graphics_png(plotter)  # text, legends and scalar bars hidden
     finally:
         plotter.close()
     files = {"png": png}
     if len(wanted) > 1:
         files.update(r2d.embed_png(png, [f for f in wanted if f != "png"]))
-    return Rendered(spec, files, png, data)
+    return Rendered(spec, files, layer, data)

@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from tcbviz.figures import FigureSpec
+from tcbviz.figures import FigureSpec, explorer_state
 from tcbviz.figures._draw import (
     INCOMING,
     NOTE_KEYS,
@@ -106,6 +106,7 @@ FIGURES = [
         kind="2d",
         builder=parameter_grid,
         params={"values": (-1.0, -0.5, 0.0, 0.5, 1.0)},
+        explore=explorer_state(NOTE_KEYS, ends="duplicate"),
     ),
     FigureSpec(
         name="end-conditions",
@@ -118,6 +119,7 @@ FIGURES = [
         source="new: end conditions (the note leaves them open)",
         kind="2d",
         builder=end_conditions,
+        explore=explorer_state(NOTE_KEYS, ends="natural"),
         params={
             "start_tangent": (240.0, -120.0),
             "end_tangent": (150.0, -300.0),

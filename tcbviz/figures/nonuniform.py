@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from tcbviz.figures import FigureSpec
+from tcbviz.figures import FigureSpec, explorer_state
 from tcbviz.figures._draw import INK, draw_keys, fixed_legend
 from tcbviz.render import new_figure
 from tcbviz.spline import TCBSpline
@@ -161,6 +161,7 @@ FIGURES = [
         source="new: §4, eqs 8–11",
         kind="2d",
         builder=rules_and_speed,
+        explore={**explorer_state(KEYS, TIMES), "show": {"handles": False, "ghost": False, "allRules": True}},
         params={
             "points": KEYS,
             "times": TIMES,
@@ -182,6 +183,7 @@ FIGURES = [
         source="new: §4, eqs 12–13",
         kind="2d",
         builder=rules_and_speed,
+        explore=explorer_state(KEYS, TIMES, continuity=(0, 0, -0.7, 0, 0), match_speed=True),
         params={
             "points": KEYS,
             "times": TIMES,

@@ -9,10 +9,11 @@ from typing import Any
 
 import numpy as np
 
-from tcbviz.figures import FigureSpec
+from tcbviz.figures import FigureSpec, explorer_state
 from tcbviz.figures._draw import (
     INCOMING,
     INK,
+    NOTE_KEYS,
     OUTGOING,
     RED,
     RED_KEY,
@@ -122,6 +123,10 @@ def _red_key_figure(number: int, parameter: str, caption: str) -> FigureSpec:
         kind="2d",
         builder=red_key_pair,
         params={"parameter": parameter},
+        # the left image: the parameter at +1
+        explore=explorer_state(
+            NOTE_KEYS, ends="duplicate", **{parameter: at_red_key(parameter, 1.0)[parameter].tolist()}
+        ),
     )
 
 
@@ -143,6 +148,12 @@ FIGURES = [
             "continuity": -0.6,
             "bias": 0.3,
         },
+        explore=explorer_state(
+            ((30, 250), (70, 90), (160, 160), (250, 60), (280, 230)),
+            ends="duplicate",
+            continuity=[0, 0, -0.6, 0, 0],
+            bias=[0, 0, 0.3, 0, 0],
+        ),
     ),
     FigureSpec(
         name="note-2-catmull-rom-tangent",
@@ -154,6 +165,7 @@ FIGURES = [
         kind="2d",
         builder=catmull_rom_tangent,
         params={"points": ((30, 240), (90, 90), (170, 150), (270, 70)), "key": 2},
+        explore=explorer_state(((30, 240), (90, 90), (170, 150), (270, 70)), ends="duplicate"),
     ),
     FigureSpec(
         name="note-3-catmull-rom",
@@ -163,6 +175,7 @@ FIGURES = [
         source="Figure 3",
         kind="2d",
         builder=catmull_rom_six_keys,
+        explore=explorer_state(NOTE_KEYS, ends="duplicate"),
     ),
     _red_key_figure(
         4,

@@ -1,0 +1,454 @@
+/* tcbviz's Kochanek–Bartels evaluator, ported to the browser.
+ *
+ * A line-by-line port of tcbviz.TCBSpline (tcbviz/_validate.py, tangents.py, ends.py,
+ * hermite.py, spline.py): the four rules for uneven key times, the end conditions,
+ * eqs (12)-(13), the Hermite segments of eq (1), derivatives 1-2, and the same validation
+ * with the same messages. Its results equal Python's to about 1e-15 (tests/test_explorer.py
+ * checks 1e-12 on 500 random configurations). Classic script, no dependencies: it works
+ * from file:// and defines window.TCB (or module.exports under node).
+ *
+ * Not ported: the power-of-two rescaling that keeps points beyond 2**±256 and steps beyond
+ * 2**±64 exact in Python; the explorer's keys live on a canvas of a few hundred units.
+ */
+(function (root) {
+  "use strict";
+
+  var RULES = ["eberly", "kochanek-bartels", "span", "barry-goldman"];
+  var END_CONDITIONS = ["natural", "duplicate", "reflect", "closed"];
+
+  function TCBError(kind, message) {
+    this.name = kind; // "ValueError" or "TypeError", as Python raises
+    this.message = message;
+  }
+  TCBError.prototype = Object.create(Error.prototype);
+
+  /* Python's repr of a float: shortest round-trip digits, exponent below 1e-4 and from 1e16. */
+  function pyFloat(x) {
+    if (Number.isNaN(x)) return "nan";
+    if (x === Infinity) return "inf";
+    if (x === -Infinity) return "-inf";
+    if (x === 0) return Object.is(x, -0) ? "-0.0" : "0.0";
+    var e = x.toExponential(); // shortest digits, e.g. "1.5e-7"
+    var parts = e.split("e");
+    var mantissa = parts[0], exponent = parseInt(parts[1], 10);
+    var sign = mantissa[0] === "-" ? "-" : "";
+    var digits = mantissa.replace("-", "").replace(".", "");
+    if (exponent < -4 || exponent >= 16) {
+      var m = digits.length > 1 ? digits[0] + "." + digits.slice(1) : digits;
+      var es = (exponent < 0 ? "-" : "+") + (Math.abs(exponent) < 10 ? "0" : "") + Math.abs(exponent);
+      return sign + m + "e" + es;
+    }
+    var s;
+    if (exponent >= 0) {
+      if (digits.length <= exponent + 1) {
+        s = digits + "0".repeat(exponent + 1 - digits.length) + ".0";
+      } else {
+        s = digits.slice(0, exponent + 1) + "." + digits.slice(exponent + 1);
+      }
+    } else {
+      s = "0." + "0".repeat(-exponent - 1) + digits;
+    }
+    return sign + s;
+  }
+
+  function pyType(v) { // the Python type name of a JSON-like value
+    if (v === null || v === undefined) return "NoneType";
+    return { string: "str", boolean: "bool", number: "float", object: Array.isArray(v) ? "list" : "dict" }[typeof v] || typeof v;
+  }
+
+  function pyRepr(v) {
+    if (typeof v === "string") return "'" + v + "'";
+    if (typeof v === "number") return pyFloat(v);
+    return JSON.stringify(v);
+  }
+
+  function where(name, index) {
+    return index.length ? name + "[" + index.join(", ") + "]" : name;
+  }
+
+  function isReal(v) {
+    return typeof v === "number";
+  }
+
+  /* Nested arrays of numbers -> {data: flat numbers, shape}; TypeError/ValueError as Python. */
+  function realArray(value, name) {
+    if (typeof value === "string") {
+      throw new TCBError("TypeError", name + " must be real numbers, not str '" + value + "'");
+    }
+    if (typeof value === "boolean") throw new TCBError("TypeError", name + " must be real numbers, not booleans");
+    if (isReal(value)) return { data: [value], shape: [] };
+    if (!Array.isArray(value)) {
+      throw new TCBError("TypeError", name + " must be real numbers; got " + typeof value);
+    }
+    var leaves = [].concat.apply([], value.map(function (v) { return Array.isArray(v) ? v : [v]; }));
+    if (leaves.length && leaves.every(function (v) { return typeof v === "string"; })) {
+      // numpy makes an array of strings of these: Python names its dtype
+      var longest = Math.max.apply(null, leaves.map(function (v) { return v.length; }));
+      throw new TCBError("TypeError", name + " must be real numbers; got an array of dtype <U" + longest);
+    }
+    if (value.length && Array.isArray(value[0])) {
+      var width = value[0].length, flat = [];
+      for (var i = 0; i < value.length; i++) {
+        if (!Array.isArray(value[i])) {
+          throw new TCBError("ValueError", name + " must be a rectangular array; row " + i +
+            " is a scalar while row 0 has " + width + " entries");
+        }
+        if (value[i].length !== width) {
+          throw new TCBError("ValueError", name + " must be a rectangular array; row " + i + " has " +
+            value[i].length + " entries while row 0 has " + width);
+        }
+        for (var j = 0; j < width; j++) {
+          var item = value[i][j];
+          if (typeof item === "boolean") throw new TCBError("TypeError", name + " must be real numbers, not booleans");
+          if (!isReal(item)) {
+            throw new TCBError("TypeError", name + " must be real numbers; " + where(name, [i, j]) + "=" +
+              (item === null ? "None" : pyRepr(item)) + " is " + pyType(item));
+          }
+          flat.push(item);
+        }
+      }
+      return { data: flat, shape: [value.length, width] };
+    }
+    for (var k = 0; k < value.length; k++) {
+      if (typeof value[k] === "boolean") throw new TCBError("TypeError", name + " must be real numbers, not booleans");
+      if (!isReal(value[k])) {
+        throw new TCBError("TypeError", name + " must be real numbers; " + where(name, [k]) + "=" +
+          (value[k] === null ? "None" : pyRepr(value[k])) + " is " + pyType(value[k]));
+      }
+    }
+    return { data: value.slice(), shape: [value.length] };
+  }
+
+  function shapeText(shape) {
+    return "(" + shape.join(", ") + (shape.length === 1 ? ",)" : ")");
+  }
+
+  function checkFinite(array, name) {
+    for (var i = 0; i < array.data.length; i++) {
+      if (!Number.isFinite(array.data[i])) {
+        var index = array.shape.length === 2 ? [Math.floor(i / array.shape[1]), i % array.shape[1]] :
+          array.shape.length === 1 ? [i] : [];
+        throw new TCBError("ValueError", name + " must be finite: " + where(name, index) + "=" + pyFloat(array.data[i]));
+      }
+    }
+  }
+
+  function asPoints(points) {
+    var a = realArray(points, "points");
+    if (a.shape.length !== 2) {
+      throw new TCBError("ValueError", "points must have shape (n, d): n >= 2 keys of d >= 1 coordinates; got a " +
+        a.shape.length + "-d array of shape " + shapeText(a.shape) +
+        (a.shape.length === 1 ? " (for scalar keys pass points[:, None])" : ""));
+    }
+    if (a.shape[0] < 2) throw new TCBError("ValueError", "points must hold at least 2 keys; got " + a.shape[0]);
+    if (a.shape[1] < 1) throw new TCBError("ValueError", "points must have at least 1 coordinate per key; got shape (n, 0)");
+    checkFinite(a, "points");
+    var rows = [];
+    for (var i = 0; i < a.shape[0]; i++) rows.push(a.data.slice(i * a.shape[1], (i + 1) * a.shape[1]));
+    return rows;
+  }
+
+  function asTimes(times, length, hint) {
+    if (times === null || times === undefined) {
+      var uniform = [];
+      for (var i = 0; i < length; i++) uniform.push(i);
+      return uniform;
+    }
+    var a = realArray(times, "times");
+    if (a.shape.length !== 1 || a.shape[0] !== length) {
+      throw new TCBError("ValueError", "times must have shape (" + length + ",)" + hint + "; got shape " + shapeText(a.shape));
+    }
+    checkFinite(a, "times");
+    var t = a.data;
+    for (var k = 1; k < t.length; k++) {
+      if (!Number.isFinite(t[k] - t[k - 1])) {
+        throw new TCBError("ValueError", "times[" + k + "] - times[" + (k - 1) + "] = " + pyFloat(t[k]) + " - " +
+          pyFloat(t[k - 1]) + " overflows float64; shift or rescale the times");
+      }
+      if (!(t[k] - t[k - 1] > 0)) {
+        throw new TCBError("ValueError", "times must increase strictly: times[" + k + "]=" + pyFloat(t[k]) +
+          " is not greater than times[" + (k - 1) + "]=" + pyFloat(t[k - 1]));
+      }
+    }
+    return t;
+  }
+
+  function asParameter(value, name, length) {
+    var a = realArray(value, name);
+    if (a.shape.length === 0) {
+      var scalar = a.data[0];
+      if (!Number.isFinite(scalar)) throw new TCBError("ValueError", name + " must be finite; got " + pyFloat(scalar));
+      if (!(scalar >= -1 && scalar <= 1)) {
+        throw new TCBError("ValueError", name + "=" + pyFloat(scalar) + " is outside the valid range [-1, 1]");
+      }
+      var full = [];
+      for (var i = 0; i < length; i++) full.push(scalar);
+      return full;
+    }
+    if (a.shape.length !== 1 || a.shape[0] !== length) {
+      throw new TCBError("ValueError", name + " must be a scalar or have one value per key, shape (" + length +
+        ",); got shape " + shapeText(a.shape));
+    }
+    checkFinite(a, name);
+    for (var k = 0; k < length; k++) {
+      if (a.data[k] < -1 || a.data[k] > 1) {
+        throw new TCBError("ValueError", name + "[" + k + "]=" + pyFloat(a.data[k]) + " is outside the valid range [-1, 1]");
+      }
+    }
+    return a.data;
+  }
+
+  function asChoice(value, name, choices) {
+    var listed = choices.map(function (c) { return "'" + c + "'"; }).join(", ");
+    if (typeof value !== "string") {
+      throw new TCBError("TypeError", name + " must be one of " + listed + "; got " + typeof value + " " + JSON.stringify(value));
+    }
+    if (choices.indexOf(value) < 0) throw new TCBError("ValueError", name + " must be one of " + listed + "; got '" + value + "'");
+    return value;
+  }
+
+  function asVector(value, name, dim) {
+    var a = realArray(value, name);
+    if (a.shape.length !== 1 || a.shape[0] !== dim) {
+      throw new TCBError("ValueError", name + " must have shape (" + dim + ",) like a point; got shape " + shapeText(a.shape));
+    }
+    checkFinite(a, name);
+    return a.data;
+  }
+
+  /* ---- the mathematics: the note's eqs (6)-(13) and (1) ---- */
+
+  function weights(tau, gamma, beta) { // eqs (6)-(7): a, b, c, d per key
+    return tau.map(function (t, i) {
+      var slack = 1 - t, cp = 1 + gamma[i], cm = 1 - gamma[i], bp = 1 + beta[i], bm = 1 - beta[i];
+      return { a: slack * cp * bp, b: slack * cm * bm, c: slack * cm * bp, d: slack * cp * bm };
+    });
+  }
+
+  function scale(v, s) { return v.map(function (x) { return x * s; }); }
+  function add(u, v) { return u.map(function (x, k) { return x + v[k]; }); }
+  function sub(u, v) { return u.map(function (x, k) { return x - v[k]; }); }
+
+  function neighbours(points, times, ends) { // tcbviz/ends.py
+    var n = points.length, prev = [], next = [], dPrev = [], dNext = [], i;
+    if (ends === "closed") {
+      for (i = 0; i < n; i++) {
+        next.push(sub(points[(i + 1) % n], points[i]));
+        dNext.push(times[i + 1] - times[i]);
+      }
+      for (i = 0; i < n; i++) {
+        prev.push(next[(i + n - 1) % n]);
+        dPrev.push(dNext[(i + n - 1) % n]);
+      }
+      return { prev: prev, next: next, dPrev: dPrev, dNext: dNext };
+    }
+    var chords = [], steps = [];
+    for (i = 0; i < n - 1; i++) {
+      chords.push(sub(points[i + 1], points[i]));
+      steps.push(times[i + 1] - times[i]);
+    }
+    var zero = points[0].map(function () { return 0; });
+    var first = ends === "duplicate" ? zero : chords[0];
+    var last = ends === "duplicate" ? zero : chords[chords.length - 1];
+    prev = [first].concat(chords);
+    next = chords.concat([last]);
+    dPrev = [steps[0]].concat(steps);
+    dNext = steps.concat([steps[steps.length - 1]]);
+    return { prev: prev, next: next, dPrev: dPrev, dNext: dNext };
+  }
+
+  /* The rules (tcbviz/tangents.py), in the same overflow-free forms and order of operations. */
+  function rule(name, nb, w) {
+    var incoming = [], outgoing = [];
+    for (var i = 0; i < w.length; i++) {
+      var vPrev = nb.prev[i].map(function (x) { return x / nb.dPrev[i]; });
+      var vNext = nb.next[i].map(function (x) { return x / nb.dNext[i]; });
+      var sharePrev = 1 / (1 + nb.dNext[i] / nb.dPrev[i]);
+      var shareNext = 1 / (1 + nb.dPrev[i] / nb.dNext[i]);
+      var k = w[i], tin, tout;
+      if (name === "eberly") {
+        tin = vPrev.map(function (x, j) { return 0.5 * (k.c * x + k.d * vNext[j]); });
+        tout = vPrev.map(function (x, j) { return 0.5 * (k.a * x + k.b * vNext[j]); });
+      } else if (name === "kochanek-bartels") {
+        var ratio = nb.dNext[i] / nb.dPrev[i];
+        tin = vPrev.map(function (x, j) { return shareNext * (k.c * x + k.d * ratio * vNext[j]); });
+        tout = vPrev.map(function (x, j) { return sharePrev * (k.a * x / ratio + k.b * vNext[j]); });
+      } else if (name === "span") {
+        tin = vPrev.map(function (x, j) { return k.c * sharePrev * x + k.d * shareNext * vNext[j]; });
+        tout = vPrev.map(function (x, j) { return k.a * sharePrev * x + k.b * shareNext * vNext[j]; });
+      } else { // barry-goldman
+        tin = vPrev.map(function (x, j) { return k.c * shareNext * x + k.d * sharePrev * vNext[j]; });
+        tout = vPrev.map(function (x, j) { return k.a * shareNext * x + k.b * sharePrev * vNext[j]; });
+      }
+      incoming.push(tin);
+      outgoing.push(tout);
+    }
+    return { incoming: incoming, outgoing: outgoing };
+  }
+
+  function length(v) { // tangents.lengths: scaled by the largest component
+    var largest = 0;
+    v.forEach(function (x) { largest = Math.max(largest, Math.abs(x)); });
+    if (largest === 0) return 0;
+    var sum = 0;
+    v.forEach(function (x) { var y = x / largest; sum += y * y; });
+    return largest * Math.sqrt(sum);
+  }
+
+  function matchSpeed(incoming, outgoing) { // eqs (12)-(13)
+    for (var i = 0; i < incoming.length; i++) {
+      var li = length(incoming[i]), lo = length(outgoing[i]);
+      var longest = Math.max(li, lo);
+      var s = longest > 0 ? longest : 1;
+      var ri = li / s, ro = lo / s;
+      var total = longest > 0 ? ri + ro : 2;
+      incoming[i] = scale(incoming[i], 2 * ro / total);
+      outgoing[i] = scale(outgoing[i], 2 * ri / total);
+    }
+  }
+
+  function naturalStart(p0, p1, delta, incoming1) { // ends.natural_start
+    return p0.map(function (x, j) { return 0.5 * (3 * (p1[j] - x) / delta - incoming1[j]); });
+  }
+
+  function naturalEnd(pPrev, pLast, delta, outgoingPrev) { // ends.natural_end
+    return pLast.map(function (x, j) { return 0.5 * (3 * (x - pPrev[j]) / delta - outgoingPrev[j]); });
+  }
+
+  /* Build a spline: the same keyword arguments as TCBSpline, with matchSpeed for match_speed. */
+  function build(options) {
+    var o = options || {};
+    var ruleName = asChoice(o.rule === undefined ? "eberly" : o.rule, "rule", RULES);
+    var match = o.matchSpeed === undefined ? false : o.matchSpeed;
+    if (typeof match !== "boolean") {
+      throw new TCBError("TypeError", "match_speed must be True or False; got " + typeof match + " " + JSON.stringify(match));
+    }
+    var points = asPoints(o.points);
+    var n = points.length, dim = points[0].length;
+    var ends = o.ends === undefined ? "natural" : o.ends, endTangents = null;
+    if (typeof ends === "string" || !Array.isArray(ends)) {
+      ends = asChoice(ends, "ends", END_CONDITIONS);
+    } else {
+      if (ends.length !== 2) {
+        throw new TCBError("ValueError", "ends given as tangents must be a pair (start_tangent, end_tangent); got " + ends.length + " items");
+      }
+      endTangents = [asVector(ends[0], "ends[0] (start tangent)", dim), asVector(ends[1], "ends[1] (end tangent)", dim)];
+      ends = "tangents";
+    }
+    var closed = ends === "closed";
+    var times = asTimes(o.times, closed ? n + 1 : n, closed ? " (n + 1 entries for a closed curve)" : "");
+    var tension = asParameter(o.tension === undefined ? 0 : o.tension, "tension", n);
+    var continuity = asParameter(o.continuity === undefined ? 0 : o.continuity, "continuity", n);
+    var bias = asParameter(o.bias === undefined ? 0 : o.bias, "bias", n);
+
+    var nb = neighbours(points, times, ends);
+    var t = rule(ruleName, nb, weights(tension, continuity, bias));
+    var incoming = t.incoming, outgoing = t.outgoing;
+    if (match) matchSpeed(incoming, outgoing);
+    var delta = [];
+    for (var i = 0; i < times.length - 1; i++) delta.push(times[i + 1] - times[i]);
+    if (ends === "natural") {
+      if (n === 2) {
+        var line = sub(points[1], points[0]).map(function (x) { return x / delta[0]; });
+        incoming = [line.slice(), line.slice()];
+        outgoing = [line.slice(), line.slice()];
+      } else {
+        outgoing[0] = naturalStart(points[0], points[1], delta[0], incoming[1]);
+        incoming[n - 1] = naturalEnd(points[n - 2], points[n - 1], delta[n - 2], outgoing[n - 2]);
+      }
+      incoming[0] = outgoing[0].slice();
+      outgoing[n - 1] = incoming[n - 1].slice();
+    } else if (endTangents) {
+      incoming[0] = endTangents[0].slice(); outgoing[0] = endTangents[0].slice();
+      incoming[n - 1] = endTangents[1].slice(); outgoing[n - 1] = endTangents[1].slice();
+    }
+    // eq (1): A, B, C, D of every segment (hermite.hermite_coefficients)
+    var segments = [];
+    for (var s = 0; s < delta.length; s++) {
+      var p0 = points[s], p1 = points[(s + 1) % n], arriving = incoming[(s + 1) % n];
+      var chord = sub(p1, p0);
+      var stepOut = outgoing[s].map(function (x) { return delta[s] * x; });
+      var stepIn = arriving.map(function (x) { return delta[s] * x; });
+      segments.push({
+        A: p0.slice(),
+        B: stepOut,
+        C: chord.map(function (x, j) { return 3 * x - 2 * stepOut[j] - stepIn[j]; }),
+        D: chord.map(function (x, j) { return -2 * x + stepOut[j] + stepIn[j]; }),
+      });
+    }
+    var finite = [incoming, outgoing].every(function (rows) {
+      return rows.every(function (r) { return r.every(Number.isFinite); });
+    }) && segments.every(function (g) { return [g.A, g.B, g.C, g.D].every(function (r) { return r.every(Number.isFinite); }); });
+    if (!finite) {
+      throw new TCBError("ValueError", "the tangents overflow float64; rescale the points or the times");
+    }
+    return new Spline(points, times, tension, continuity, bias, ruleName, ends, match, incoming, outgoing, segments);
+  }
+
+  function Spline(points, times, tension, continuity, bias, ruleName, ends, match, incoming, outgoing, segments) {
+    this.points = points; this.times = times; this.tension = tension; this.continuity = continuity;
+    this.bias = bias; this.rule = ruleName; this.ends = ends; this.matchSpeed = match;
+    this.incoming = incoming; this.outgoing = outgoing; this.segments = segments;
+    this.dim = points[0].length;
+    var times_ = times;
+    this.power = segments.map(function (g, i) { // highest power first, as PPoly's c
+      var inv = 1 / (times_[i + 1] - times_[i]);
+      return [
+        g.D.map(function (d) { return d * inv * inv * inv; }),
+        g.C.map(function (c) { return c * inv * inv; }),
+        g.B.map(function (b) { return b * inv; }),
+        g.A.slice(),
+      ];
+    });
+  }
+
+  /* The segment of time t: half-open [t_i, t_{i+1}), the last one closed (as PPoly). */
+  Spline.prototype.segmentOf = function (t) {
+    var times = this.times, lo = 0, hi = times.length - 2;
+    if (t >= times[times.length - 2]) return times.length - 2;
+    while (lo < hi) {
+      var mid = (lo + hi + 1) >> 1;
+      if (times[mid] <= t) lo = mid; else hi = mid - 1;
+    }
+    return lo;
+  };
+
+  /* Derivative of the given order (0-3) at time t, as TCBSpline.derivative.
+   * Evaluated as scipy's PPoly does (tcbviz evaluates through it): the power form in
+   * x = t - t_i with coefficients D/Δ³, C/Δ², B/Δ, A (hermite.power_coefficients), summed
+   * term by term as scipy's evaluate_poly1, so the results agree to the last bits. */
+  Spline.prototype.derivative = function (t, order) {
+    order = order === undefined ? 1 : order;
+    if (typeof order !== "number" || !Number.isInteger(order)) {
+      throw new TCBError("TypeError", "order must be an integer 0, 1, 2 or 3; got " + JSON.stringify(order));
+    }
+    if (order < 0 || order > 3) throw new TCBError("ValueError", "order must be 0, 1, 2 or 3; got " + order);
+    var start = this.times[0], stop = this.times[this.times.length - 1];
+    if (typeof t !== "number") throw new TCBError("TypeError", "t must be real numbers, not " + typeof t);
+    if (!Number.isFinite(t)) throw new TCBError("ValueError", "t must be finite: t=" + pyFloat(t));
+    if (t < start || t > stop) {
+      throw new TCBError("ValueError", "t=" + pyFloat(t) + " is outside the curve's time range [" +
+        pyFloat(start) + ", " + pyFloat(stop) + "]");
+    }
+    var i = this.segmentOf(t), c = this.power[i], x = t - this.times[i];
+    return c[0].map(function (unused, j) {
+      var res = 0, z = 1;
+      for (var kp = 0; kp < 4; kp++) {
+        var prefactor = 1;
+        if (order > 0) {
+          if (kp < order) continue;
+          for (var k = kp; k > kp - order; k--) prefactor *= k;
+        }
+        res = res + c[3 - kp][j] * z * prefactor;
+        if (kp < 3 && kp >= order) z *= x;
+      }
+      return res;
+    });
+  };
+
+  Spline.prototype.at = function (t) { return this.derivative(t, 0); };
+
+  var api = { build: build, RULES: RULES, END_CONDITIONS: END_CONDITIONS, TCBError: TCBError, pyFloat: pyFloat };
+  if (typeof module !== "undefined" && module.exports) module.exports = api;
+  else root.TCB = api;
+})(typeof window !== "undefined" ? window : this);
