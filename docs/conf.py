@@ -42,3 +42,12 @@ intersphinx_mapping: dict[str, tuple[str, str | None]] = {}
 
 doctest_global_setup = "import numpy as np\nfrom tcbviz import TCBSpline"
 nitpicky = False
+
+
+def setup(app):
+    """sphinx-mathjax-offline only copies MathJax's files and keeps no environment data, but it
+    does not declare that, so `sphinx-build -j 2 -W` would fail on Sphinx's warning."""
+    extension = app.extensions.get("sphinx-mathjax-offline")
+    if extension is not None:
+        extension.parallel_read_safe = True
+        extension.parallel_write_safe = True

@@ -251,7 +251,7 @@ def test_a_mouse_drag_moves_the_key_and_the_key_file_by_exactly_the_drag(browser
     ctx.close()
 
 
-def test_a_slider_gives_the_tangents_python_gives(browser, site):
+def test_a_slider_gives_the_tangents_python_gives(browser, site, tmp_path):
     ctx, page, problems = _open(browser, (site / "index.html").as_uri())
     page.focus(".tx-keydot >> nth=3")
     page.fill("input[aria-label='continuity value']", "-0.4")
@@ -273,6 +273,19 @@ def test_a_slider_gives_the_tangents_python_gives(browser, site):
     page_tangents = page.evaluate(
         "() => [TCBExplorer.instances[0].spline.incoming, TCBExplorer.instances[0].spline.outgoing]"
     )
+    # the exported Python rebuilds the same curve, and `tcbviz plot` reads the key file
+    snippet = page.input_value("textarea[aria-label='Python that rebuilds this curve']")
+    scope: dict = {}
+    exec(snippet, scope)
+    np.testing.assert_allclose(scope["spline"].outgoing, spline.outgoing, rtol=0, atol=0)
+    key_path = tmp_path / "keys.json"
+    key_path.write_text(page.input_value("textarea[aria-label='key file for tcbviz plot']"))
+    plotted = subprocess.run(
+        [sys.executable, "-m", "tcbviz", "plot", str(key_path), "--out", str(tmp_path / "k.png")],
+        capture_output=True,
+        text=True,
+    )
+    assert plotted.returncode == 0, plotted.stderr
     np.testing.assert_allclose(page_tangents[0], spline.incoming, rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(page_tangents[1], spline.outgoing, rtol=1e-12, atol=1e-12)
     assert problems == []
@@ -445,7 +458,7 @@ def test_open_in_the_explorer_reproduces_each_figures_curve(browser, linked_site
         state = _state(page)
         assert state["points"] == REGISTRY[name].explore["points"], name
         times = np.array(page.evaluate("() => TCBExplorer.instances[0].spline.times"))
-        candidates = [sample_times(times), np.linspace(times[0], times[-1], 600)]
+        candidates = [sample_times(times), *(np.linspace(times[0], times[-1], k) for k in (200, 600))]
         drawn = _figure_lines(name)
         found = False
         for t in candidates:

@@ -185,6 +185,12 @@
     check("Catmull–Rom", function (s) { return s.show.ghost; }, function (s, v) { s.show.ghost = v; });
     check("all four rules", function (s) { return s.show.allRules; }, function (s, v) { s.show.allRules = v; });
 
+    this.legend = el("p", { "class": "tx-legend", "aria-label": "rule colours" }, root);
+    TCB.RULES.forEach(function (r) {
+      var item = el("span", { "class": "tx-legend-item" }, self.legend);
+      el("span", { "class": "tx-swatch", style: "background:" + RULE_COLOURS[r] }, item);
+      item.appendChild(document.createTextNode(r));
+    });
     var main = el("div", { "class": "tx-main" }, root);
     this.svg = el("svg:svg", { "class": "tx-canvas", tabindex: "0", role: "application", "aria-label": "curve canvas: drag a key, click to add one" }, main);
     this.svg.addEventListener("pointerdown", function (e) { if (e.target === self.svg) self.addKeyAt(e); });
@@ -584,6 +590,7 @@
   Explorer.prototype.refresh = function () {
     var st = this.state, i = this.selected, self = this;
     this.refreshers.forEach(function (f) { f(); });
+    this.legend.style.display = st.show.allRules ? "" : "none";
     var all = this.allKeys.checked || i < 0;
     this.keyLabel.textContent = all ? "all keys (select a key to set one)" : "key " + i + " at t = " + st.times[i];
     ["tension", "continuity", "bias"].forEach(function (name) {

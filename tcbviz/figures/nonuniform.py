@@ -147,6 +147,11 @@ FIGURES = [
         kind="2d",
         builder=rule_meanings,
         params={"times": MEANING_TIMES, "values": MEANING_VALUES},
+        # the motion x(t) as the plane curve (t, x(t)): eberly reproduces the linear t exactly
+        explore={
+            **explorer_state(list(zip(MEANING_TIMES, MEANING_VALUES)), MEANING_TIMES),
+            "show": {"handles": True, "ghost": False, "allRules": True},
+        },
     ),
     FigureSpec(
         name="nonuniform-rules",
