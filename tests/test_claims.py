@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
+from test_oracles import vtk_span
 
 from tcbviz import TCBSpline
 from tcbviz.ends import neighbours
@@ -24,23 +25,7 @@ TIMES = np.array([0.0, 1.0, 4.0, 5.0, 7.0, 7.5])
 
 def vtk_natural(points, times, tension, continuity, bias, t):
     """Oracle: vtkKochanekSpline per coordinate, end constraint 2 (second derivative) = 0."""
-    import vtk
-
-    columns = []
-    for k in range(points.shape[1]):
-        curve = vtk.vtkKochanekSpline()
-        curve.SetDefaultTension(tension)
-        curve.SetDefaultContinuity(continuity)
-        curve.SetDefaultBias(bias)
-        curve.SetLeftConstraint(2)
-        curve.SetLeftValue(0.0)
-        curve.SetRightConstraint(2)
-        curve.SetRightValue(0.0)
-        for time, value in zip(times, points[:, k]):
-            curve.AddPoint(float(time), float(value))
-        curve.Compute()
-        columns.append([curve.Evaluate(float(x)) for x in t])
-    return np.array(columns).T
+    return vtk_span(points, times, tension, continuity, bias, t, constraint=2)
 
 
 @given(

@@ -30,13 +30,12 @@ FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking", "--
 NOTE_KEYS = [[14, 256], [14, 86], [142, 86], [142, 256], [270, 256], [270, 86]]
 
 
-@pytest.fixture(scope="module")
-def site(tmp_path_factory) -> Path:
-    project = tmp_path_factory.mktemp("explorer")
-    (project / "conf.py").write_text(
-        'extensions = ["tcbviz.sphinxext"]\nproject = "t"\nhtml_theme = "furo"\n'
-    )
-    (project / "index.rst").write_text("Explore\n=======\n\n.. tcbviz-explorer::\n")
+def _build_site(project: Path, pages: dict[str, str], conf: str = "") -> Path:
+    """A Sphinx project of ``pages`` with the real extension, built to HTML with -W."""
+    (project / "conf.py").write_text(f'extensions = ["tcbviz.sphinxext"]\nproject = "t"\n{conf}')
+    for name, content in pages.items():
+        (project / name).parent.mkdir(parents=True, exist_ok=True)
+        (project / name).write_text(content)
     out = project / "_build"
     done = subprocess.run(
         [sys.executable, "-m", "sphinx", "-W", "-q", "-b", "html", str(project), str(out)],
@@ -46,6 +45,12 @@ def site(tmp_path_factory) -> Path:
     )
     assert done.returncode == 0, done.stderr[-3000:]
     return out
+
+
+@pytest.fixture(scope="module")
+def site(tmp_path_factory) -> Path:
+    pages = {"index.rst": "Explore\n=======\n\n.. tcbviz-explorer::\n"}
+    return _build_site(tmp_path_factory.mktemp("explorer"), pages, conf='html_theme = "furo"\n')
 
 
 @pytest.fixture(scope="module")
@@ -413,25 +418,14 @@ def linked_site(tmp_path_factory) -> Path:
     """An explore page and a page with every 2-D figure that has an explorer state."""
     from tcbviz.figures import REGISTRY
 
-    project = tmp_path_factory.mktemp("linked")
-    (project / "conf.py").write_text('extensions = ["tcbviz.sphinxext"]\nproject = "t"\n')
     names = [n for n, s in REGISTRY.items() if s.explore is not None]
-    (project / "index.rst").write_text("Index\n=====\n\n.. toctree::\n\n   explore\n   figures/all\n   one\n")
-    (project / "explore.rst").write_text("Explore\n=======\n\n.. tcbviz-explorer::\n")
-    (project / "one.rst").write_text("One\n===\n\n.. tcbviz-explorer::\n   :figure: nonuniform-match-speed\n")
-    (project / "figures").mkdir()
-    (project / "figures" / "all.rst").write_text(
-        "Figures\n=======\n\n" + "".join(f".. tcbviz-figure:: {n}\n\n" for n in names)
-    )
-    out = project / "_build"
-    done = subprocess.run(
-        [sys.executable, "-m", "sphinx", "-W", "-q", "-b", "html", str(project), str(out)],
-        capture_output=True,
-        text=True,
-        cwd=project,
-    )
-    assert done.returncode == 0, done.stderr[-3000:]
-    return out
+    pages = {
+        "index.rst": "Index\n=====\n\n.. toctree::\n\n   explore\n   figures/all\n   one\n",
+        "explore.rst": "Explore\n=======\n\n.. tcbviz-explorer::\n",
+        "one.rst": "One\n===\n\n.. tcbviz-explorer::\n   :figure: nonuniform-match-speed\n",
+        "figures/all.rst": "Figures\n=======\n\n" + "".join(f".. tcbviz-figure:: {n}\n\n" for n in names),
+    }
+    return _build_site(tmp_path_factory.mktemp("linked"), pages)
 
 
 SAMPLE = """(ts) => ts.map(t => TCBExplorer.instances[0].spline.derivative(t, 0))"""

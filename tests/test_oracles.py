@@ -70,8 +70,9 @@ def test_matches_scipy_cubic_hermite_spline_where_tangents_agree():
     np.testing.assert_allclose(spline(t), oracle(t), atol=1e-12)
 
 
-def vtk_span(points, times, tension, continuity, bias, t):
-    """Oracle: one vtkKochanekSpline per coordinate with one global τ, γ, β."""
+def vtk_span(points, times, tension, continuity, bias, t, constraint=None):
+    """Oracle: one vtkKochanekSpline per coordinate with one global τ, γ, β; ``constraint``
+    sets both of VTK's end constraints with value 0 (VTK's default when None)."""
     # imported here, not at module level, so that collecting the suite stays fast; VTK ships
     # with pyvista's wheel and is a test dependency: a missing VTK fails, it is never skipped
     import vtk
@@ -82,6 +83,11 @@ def vtk_span(points, times, tension, continuity, bias, t):
         curve.SetDefaultTension(tension)
         curve.SetDefaultContinuity(continuity)
         curve.SetDefaultBias(bias)
+        if constraint is not None:
+            curve.SetLeftConstraint(constraint)
+            curve.SetLeftValue(0.0)
+            curve.SetRightConstraint(constraint)
+            curve.SetRightValue(0.0)
         for time, value in zip(times, points[:, k]):
             curve.AddPoint(float(time), float(value))
         curve.Compute()
