@@ -494,3 +494,20 @@ def test_given_end_tangents_with_draggable_handles(browser, site):
     np.testing.assert_allclose(page_out, spline.outgoing, rtol=1e-12, atol=1e-12)
     assert problems == []
     ctx.close()
+
+
+def test_play_moves_in_real_time_pause_holds_and_scrub_jumps(browser, site):
+    """One time unit a second: after about a second of play the dot is near t = 1."""
+    ctx, page, problems = _open(browser, (site / "index.html").as_uri())
+    page.click("text=play")
+    page.wait_for_timeout(1000)
+    page.click("text=pause")
+    paused = page.evaluate("TCBExplorer.instances[0].playTime")
+    assert 0.8 < paused < 1.6, paused
+    assert page.locator(".tx-dot").count() == 1 and page.locator(".tx-now").count() == 1
+    page.wait_for_timeout(300)
+    assert page.evaluate("TCBExplorer.instances[0].playTime") == paused
+    page.fill("input[aria-label='scrub the time']", "0.5")
+    assert page.evaluate("TCBExplorer.instances[0].playTime") == 2.5
+    assert problems == []
+    ctx.close()

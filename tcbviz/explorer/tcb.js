@@ -226,7 +226,6 @@
   }
 
   function scale(v, s) { return v.map(function (x) { return x * s; }); }
-  function add(u, v) { return u.map(function (x, k) { return x + v[k]; }); }
   function sub(u, v) { return u.map(function (x, k) { return x - v[k]; }); }
 
   function neighbours(points, times, ends) { // tcbviz/ends.py
