@@ -194,18 +194,20 @@ def write(root: Path | str, rendered: Rendered, *, restamp: bool = False) -> dic
     for fmt, blob in rendered.files.items():
         if fmt != "png":
             contents[root / f"{name}.{fmt}"] = blob
-    status = {where.data: "unchanged"}
+    status = dict.fromkeys((where.data, *contents), "unchanged")
     pending = {p: b for p, b in contents.items() if not (p.exists() and p.read_bytes() == b)}
-    files = {"png": where.png, "graphics": where.graphics, "data": where.data}
     entry = read_manifest(root)["figures"].get(name)
     recorded = entry.get("sha256") if isinstance(entry, dict) else None
     if pending:
         _update_manifest(root, name, None)  # until the files are whole again
-    for path in contents:
-        existed = path.exists()
-        written = path in pending and write_bytes_atomic(path, contents[path])
-        status[path] = "unchanged" if not written else ("changed" if existed else "new")
-    digests = {layer: _digest(path) for layer, path in files.items()}
+    for path, blob in pending.items():
+        status[path] = "changed" if path.exists() else "new"
+        write_bytes_atomic(path, blob)
+    # hashes of what the files now hold: the bytes in hand, or (a kept data file) the file
+    digests = {
+        layer: hashlib.sha256(contents[path]).hexdigest() if path in contents else _digest(path)
+        for layer, path in (("png", where.png), ("graphics", where.graphics), ("data", where.data))
+    }
     known = entry.get("stack") if isinstance(entry, dict) else None
     if pending or restamp or recorded != digests or not isinstance(known, dict):
         # the stack that rendered these files: the running one, unless no file changed

@@ -438,17 +438,12 @@ def _cached_graphics(
         repr(tol),
     ]
     before = len(reasons)
-    diff = _remembered(
+    return _remembered(
         cache,
         parts,
         lambda: _compare_graphics(path, rendered, results, tol, reasons),
         keep=lambda diff: len(reasons) == before,  # only a pass is remembered
     )
-    if diff is not None and diff.differing > tol.graphics_pixels and len(reasons) == before:
-        reasons.append(  # a remembered verdict is always a pass; kept for safety
-            f"graphics (text hidden): {diff.differing} pixels differ, {tol.graphics_pixels} allowed"
-        )
-    return diff
 
 
 def _compare_graphics(
