@@ -7,6 +7,8 @@ parameter, the offending index and value, and what would be valid.
 
 from __future__ import annotations
 
+import contextlib
+import itertools
 from collections.abc import Sequence
 from numbers import Real
 
@@ -51,10 +53,57 @@ def _first_ragged_row(value: object) -> str:
     return ""
 
 
+#: Leaf types accepted without a closer look (the common case: lists of floats and ints).
+_PLAIN = frozenset((float, int, np.float64, np.float32, np.int64, np.int32))
+
+
+def _is_real(item: object) -> bool:
+    return type(item) in _PLAIN or (isinstance(item, Real) and not isinstance(item, (bool, np.bool_)))
+
+
+def _first_non_real(seq: list | tuple, prefix: tuple[int, ...] = ()) -> tuple[tuple[int, ...], object] | None:
+    """The index and value of the first leaf of nested lists/tuples that is not a real number.
+
+    Booleans count as not real: ``True`` is no coordinate, time or tension, although numpy
+    would silently make it 1 (and the browser port refuses it). A row of plain numbers costs
+    one C-level check, so a million keys cost ~0.1 s.
+    """
+    if _PLAIN.issuperset(map(type, seq)):
+        return None
+    if not prefix:  # rows of plain numbers (the usual points): one C-level pass over all leaves
+        with contextlib.suppress(TypeError):  # a scalar among the rows
+            if all(isinstance(row, (list, tuple)) for row in seq) and _PLAIN.issuperset(
+                map(type, itertools.chain.from_iterable(seq))
+            ):
+                return None
+    for i, item in enumerate(seq):
+        if isinstance(item, (list, tuple)):
+            if _PLAIN.issuperset(map(type, item)):
+                continue
+            hit = _first_non_real(item, (*prefix, i))
+            if hit is not None:
+                return hit
+        elif not _is_real(item):
+            return (*prefix, i), item
+    return None
+
+
 def _real_array(value: object, name: str) -> FloatArray:
     """Convert ``value`` to a float64 array, rejecting non-real kinds with ``TypeError``."""
     if isinstance(value, (str, bytes)):
         raise TypeError(f"{name} must be real numbers, not {type(value).__name__} {value!r}")
+    if isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name} must be real numbers, not booleans")
+    if isinstance(value, (list, tuple)):
+        try:
+            hit = _first_non_real(value)
+        except RecursionError:
+            raise ValueError(f"{name} cannot be read as an array of numbers: nested too deeply") from None
+        if hit is not None:
+            index, item = hit
+            raise TypeError(
+                f"{name} must be real numbers; {_where(name, index)}={item!r} is {type(item).__name__}"
+            )
     if isinstance(value, np.ma.MaskedArray):
         # A mask hides a sentinel (-999, 0) that would otherwise silently become a key.
         masked = np.ma.getmaskarray(value)
@@ -222,10 +271,10 @@ def as_query_times(t: ArrayLike, start: float, stop: float) -> FloatArray:
     """
     if isinstance(t, (float, int)) and not isinstance(t, bool):
         array = np.asarray(t, dtype=np.float64)
+    elif isinstance(t, np.ndarray) and t.dtype == np.float64 and not isinstance(t, np.ma.MaskedArray):
+        array = t
     else:
-        array = np.asarray(t)
-        if array.dtype != np.float64:
-            array = _real_array(t, "t")
+        array = _real_array(t, "t")
     if array.size == 0:
         return array
     low, high = array.min(), array.max()

@@ -31,7 +31,7 @@ from typing import Any
 from tcbviz.atomic import ensure_folder, write_bytes_atomic
 from tcbviz.datadiff import canonical, compare_data
 from tcbviz.figures import REGISTRY, Rendered
-from tcbviz.stacks import for_kind, stack
+from tcbviz.stacks import for_kind
 
 __all__ = [
     "DEFAULT_ROOT",
@@ -43,8 +43,8 @@ __all__ = [
     "orphans",
     "paths",
     "read_manifest",
-    "stack",
     "write",
+    "write_formats",
 ]
 
 DEFAULT_ROOT = Path("figures")
@@ -170,6 +170,24 @@ def _same_data(path: Path, data: dict[str, Any]) -> bool:
     except (OSError, BaselineError):
         return False
     return canonical(recorded) == recorded and compare_data(recorded, data).equal
+
+
+def write_formats(root: Path | str, rendered: Rendered) -> dict[Path, str]:
+    """Write a rendered figure's other formats (SVG, PDF: not baselines) under ``root``.
+
+    Returns each path, mapped to ``"new"``, ``"changed"`` or ``"unchanged"``.
+    """
+    status = {}
+    for fmt, blob in rendered.files.items():
+        if fmt == "png":
+            continue
+        path = Path(root) / f"{rendered.spec.name}.{fmt}"
+        if path.exists() and path.read_bytes() == blob:
+            status[path] = "unchanged"
+            continue
+        status[path] = "changed" if path.exists() else "new"
+        write_bytes_atomic(path, blob)
+    return status
 
 
 def write(root: Path | str, rendered: Rendered, *, restamp: bool = False) -> dict[Path, str]:

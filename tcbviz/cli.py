@@ -28,7 +28,8 @@ def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``tcbviz`` (also documented in the docs from this function)."""
     parser = argparse.ArgumentParser(
         prog="tcbviz",
-        description="Kochanek–Bartels (TCB) splines: regenerate the note's figures, plot keys.",
+        description="Kochanek–Bartels (TCB) splines: regenerate the reconstructions of the note's "
+        "figures (and the figures it lacks), plot your own keys.",
     )
     parser.add_argument("--version", action="version", version=f"tcbviz {__version__}")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
@@ -102,7 +103,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--rule",
         choices=tuple(RULES),
         help="how uneven key times enter the tangents (default: eberly, the note's eqs 10-11; "
-        "span as in VTK, LightWave and Doom 3; barry-goldman as in the splines package; "
+        "span as in VTK, Doom 3 and the LightWave SDK's envelope.c sample; barry-goldman as "
+        "in the splines package; "
         "kochanek-bartels: the note's eqs 8-9 in the per-segment reading)",
     )
     plot.add_argument("--ends", choices=END_CONDITIONS, help="end condition (default: natural)")
@@ -159,6 +161,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     previous = signal.signal(signal.SIGTERM, _terminate)
     try:
         return {"list": _list, "figures": _figures, "plot": _plot}[args.command](args)
+    except ModuleNotFoundError as exc:  # an optional dependency of a base install
+        from tcbviz.advice import missing_extra
+
+        install = missing_extra(exc.name or "")
+        if install is None:
+            raise
+        _error(f"tcbviz {args.command} needs {exc.name}, an optional dependency: {install}", sys.stderr)
+        return 1
     except KeyboardInterrupt:
         _error("interrupted; every file already written is whole", sys.stderr)
         return 130
@@ -240,8 +250,13 @@ def _figures_into(args: argparse.Namespace) -> int:
     jobs = min(args.jobs, len(order)) or 1
 
     def finish(result: Any) -> None:
-        if args.accept and check_figure(args.out, result).passed:  # leave passing ones alone
+        if args.accept and check_figure(args.out, result).passed:  # leave passing baselines alone
             counts["kept"] += 1
+            # but make the other formats asked for (not baselines: no manifest entry)
+            for path, state in baseline.write_formats(args.out, result).items():
+                if state != "unchanged" and not args.quiet:
+                    progress.close()
+                    print(f"{state:>9}  {path}")
             progress.step(result.spec.name)
             return
         statuses = baseline.write(args.out, result, restamp=args.accept_stack)
@@ -295,21 +310,26 @@ def _figures_into(args: argparse.Namespace) -> int:
 
 
 def _stack_refusal(root: Path, specs: list[Any]) -> str:
-    """Why ``--accept`` must not write here, or "" when this stack is the baselines' own."""
-    from tcbviz import baseline, stacks
+    """Why ``--accept`` must not write here, or "" when no package that writes the files differs.
+
+    Only a difference that can change the bytes of the files it would rewrite refuses
+    (:data:`tcbviz.stacks.FILE_WRITERS`): another numpy or scipy changes no baseline file.
+    """
+    from tcbviz import advice, baseline, stacks
 
     found: dict[str, tuple[Any, Any]] = {}
     for spec in specs:
         recorded = baseline.figure_stack(root, spec.name)
         if recorded:
-            found.update(stacks.differences(recorded, stacks.for_kind(spec.kind)))
+            current = stacks.for_kind(spec.kind)
+            found.update(stacks.differences(recorded, current, stacks.FILE_WRITERS[spec.kind]))
     if not found:
         return ""
     return (
         f"refusing to --accept: the baselines in {root}/ were rendered with another software "
         f"stack ({stacks.describe(found)}); approving here would mix stacks. Get the baselines' "
-        "stack with `bash .ci/setup` and approve with .venv/bin/tcbviz, or re-render every "
-        "baseline on this stack with --accept-stack"
+        f"stack ({advice.stack_advice(found)}) and approve there, or re-render every baseline "
+        f"on this stack with: {advice.accept_stack_command(root)}"
     )
 
 
@@ -349,7 +369,8 @@ def _plot(args: argparse.Namespace) -> int:
         _error(str(exc), sys.stderr)
         return 1
     except (ValueError, TypeError) as exc:
-        _error(f"{args.keys}: {exc}", sys.stderr)
+        with_period = f" (with --period {args.period!r})" if args.period is not None else ""
+        _error(f"{args.keys}: {exc}{with_period}", sys.stderr)
         return 1
     try:
         with render.style():

@@ -20,10 +20,25 @@ JSON
 
         {"points": [[14, 256], [14, 86], [142, 86]], "times": [0, 1, 3], "bias": 0.5}
 
+Numbers
+    A CSV cell is an ASCII decimal number, optionally signed, with an optional fraction and
+    exponent, and optional spaces or tabs around it: ``2``, ``-0.5``, ``.5``, ``1e-3``,
+    ``+3.``. Nothing else is a number: no digit separators (``1_0``, ``1,0``), no other
+    digits (``١``, ``１``), no hexadecimal or binary (``0x10``, ``0b11``), no ``inf`` or
+    ``nan``; a number beyond float64 (``1e400``) is refused too. In JSON, a number is a JSON
+    number; ``true``/``false``, ``NaN`` and ``Infinity`` are not numbers. The explorer's
+    reader (``explorer.js``) follows the same grammar; ``tests/data/keyfile_cases.json`` holds
+    the cases both readers are tested on.
+
+Files
+    A key file is a regular file of at most :data:`MAX_BYTES` bytes, in UTF-8 (a byte-order
+    mark is allowed). A FIFO, a device or a folder is refused before anything is read.
+
 Closed curves
     A closed curve needs one time more than it has keys: when the loop returns to the first
-    key. In either format, end the keys with a row that repeats the first point, at that
-    time (:func:`close_loop` turns it into the closing time), or give the loop's period.
+    key. Give ``n + 1`` times for ``n`` keys; or end the keys with a row that repeats the
+    first point, at that time (:func:`close_loop` turns it into the closing time); or give
+    the loop's period. Two different closing times are an error.
 """
 
 from __future__ import annotations
@@ -31,12 +46,22 @@ from __future__ import annotations
 import csv
 import json
 import math
+import os
+import re
+import stat
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-__all__ = ["KeyFileError", "close_loop", "read_keys"]
+__all__ = ["MAX_BYTES", "NUMBER", "KeyFileError", "close_loop", "parse_json_keys", "read_keys"]
+
+#: The largest key file read: 256 MiB holds some ten million keys.
+MAX_BYTES = 256 * 2**20
+#: The grammar of a number in a CSV cell (see the module docstring), as a regular expression.
+NUMBER = r"[ \t]*[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?[ \t]*"
+_NUMBER = re.compile(NUMBER)
+_COLUMN = re.compile(rf"(?:{NUMBER}\n)*{NUMBER}")
 
 PARAMETERS = ("tension", "continuity", "bias")
 TIME_COLUMNS = ("t", "time")
@@ -69,18 +94,69 @@ def read_keys(path: str | Path) -> dict[str, Any]:
         names the line (CSV) or field (JSON).
     """
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8-sig")  # a spreadsheet's byte-order mark is no column
-    except FileNotFoundError:
-        raise KeyFileError(f"{path}: no such file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise KeyFileError(f"{path}: cannot read it: {exc}") from None
+    text = _decode(path, _read_bytes(path))
     suffix = path.suffix.lower()
     if suffix == ".csv":
         return _read_csv(path, text)
     if suffix == ".json":
         return _read_json(path, text)
     raise KeyFileError(f"{path}: unknown kind of key file {suffix!r}; use .csv or .json")
+
+
+def _read_bytes(path: Path) -> bytes:
+    """The bytes of a regular file of at most :data:`MAX_BYTES`; anything else is refused.
+
+    The file is opened without blocking and checked with ``fstat`` before a byte is read, so
+    a FIFO never hangs and ``/dev/zero`` is never read.
+    """
+    try:
+        descriptor = os.open(path, os.O_RDONLY | os.O_NONBLOCK)
+    except FileNotFoundError:
+        raise KeyFileError(f"{path}: no such file") from None
+    except OSError as exc:
+        raise KeyFileError(f"{path}: cannot read it: {exc.strerror or exc}") from None
+    try:
+        info = os.fstat(descriptor)
+        if not stat.S_ISREG(info.st_mode):
+            raise KeyFileError(_not_a_file(path, info.st_mode))
+        if info.st_size > MAX_BYTES:
+            raise KeyFileError(
+                f"{path}: {info.st_size:,} bytes, more than the {MAX_BYTES:,} a key file may have"
+            )
+        with os.fdopen(descriptor, "rb", closefd=False) as handle:
+            blob = handle.read(MAX_BYTES + 1)  # a file that grows while read is capped too
+    except OSError as exc:
+        raise KeyFileError(f"{path}: cannot read it: {exc.strerror or exc}") from None
+    finally:
+        os.close(descriptor)
+    if len(blob) > MAX_BYTES:
+        raise KeyFileError(f"{path}: more than the {MAX_BYTES:,} bytes a key file may have")
+    return blob
+
+
+def _not_a_file(path: Path, mode: int) -> str:
+    if stat.S_ISDIR(mode):
+        return f"{path}: is a folder, not a key file"
+    kind = (
+        "a FIFO" if stat.S_ISFIFO(mode)
+        else "a device" if stat.S_ISCHR(mode) or stat.S_ISBLK(mode)
+        else "a socket" if stat.S_ISSOCK(mode)
+        else "not a regular file"
+    )  # fmt: skip
+    return f"{path}: is {kind}; tcbviz reads key files from regular files only"
+
+
+def _decode(path: Path, blob: bytes) -> str:
+    """UTF-8 text (a byte-order mark allowed); UTF-16 and other encodings get a hint."""
+    if blob.startswith((b"\xff\xfe", b"\xfe\xff")):
+        raise KeyFileError(f"{path}: is UTF-16 text; save it as UTF-8 (a spreadsheet's 'CSV UTF-8' format)")
+    try:
+        return blob.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise KeyFileError(
+            f"{path}: is not UTF-8 text (byte 0x{blob[exc.start]:02x} at offset {exc.start}); "
+            "save it as UTF-8"
+        ) from None
 
 
 def _csv_rows(path: Path, text: str) -> list[tuple[int, list[str]]]:
@@ -105,9 +181,16 @@ def _check_header(path: Path, line: int, names: list[str]) -> list[str]:
         if names.index(name) != i:
             raise KeyFileError(f"{path} line {line}: column {name!r} appears twice")
         if name not in COLUMNS:
+            separator = next((c for c in (";", "\t", "|") if c in name), None)
+            hint = (
+                f"; the columns seem to be separated by {separator!r}: tcbviz reads comma-separated "
+                "values (a spreadsheet's 'CSV, comma delimited')"
+                if separator
+                else ""
+            )
             raise KeyFileError(
                 f"{path} line {line}: unknown column {name!r} (column {i + 1}); the columns are "
-                "t (or time), x, y, z, tension, continuity and bias"
+                f"t (or time), x, y, z, tension, continuity and bias{hint}"
             )
     if all(n in names for n in TIME_COLUMNS):
         raise KeyFileError(
@@ -126,16 +209,16 @@ def _check_header(path: Path, line: int, names: list[str]) -> list[str]:
 
 
 def _locate_bad_cell(path: Path, name: str, texts: list[str], lines: list[int]) -> None:
-    """Raise for the first cell of a column that is not a finite number."""
+    """Raise for the first cell of a column that is not a number of the grammar, or not finite."""
     for number, cell in zip(lines, texts):
-        try:
-            value = float(cell)
-        except ValueError:
+        if _NUMBER.fullmatch(cell) is None:
             raise KeyFileError(
                 f"{path} line {number}: column {name!r} is {cell.strip()[:40]!r}, not a number"
-            ) from None
-        if not math.isfinite(value):
-            raise KeyFileError(f"{path} line {number}: column {name!r} is {value}, not finite")
+            )
+        if not math.isfinite(float(cell)):
+            raise KeyFileError(
+                f"{path} line {number}: column {name!r} is {cell.strip()[:40]!r}, beyond float64"
+            )
 
 
 def _read_csv(path: Path, text: str) -> dict[str, Any]:
@@ -152,10 +235,11 @@ def _read_csv(path: Path, text: str) -> dict[str, Any]:
     columns: dict[str, list[float]] = {}
     for i, name in enumerate(names):
         texts = [row[i] for row in cells]
-        try:  # one conversion in C for the whole column; the slow search only on failure
+        # one regular-expression match and one conversion in C for the whole column; the
+        # cell-by-cell search only on failure
+        values = None
+        if _COLUMN.fullmatch("\n".join(texts)) is not None:
             values = np.asarray(texts, dtype=np.str_).astype(np.float64)
-        except ValueError:
-            values = None
         if values is None or not np.isfinite(values).all():
             _locate_bad_cell(path, name, texts, [number for number, _ in rows[1:]])
         columns[name] = values.tolist()  # type: ignore[union-attr]
@@ -172,67 +256,106 @@ def _read_csv(path: Path, text: str) -> dict[str, Any]:
 
 
 def _read_json(path: Path, text: str) -> dict[str, Any]:
+    return parse_json_keys(text, str(path))
+
+
+def parse_json_keys(text: str, where: str) -> dict[str, Any]:
+    """Key frames from the text of a JSON key file (see the module docstring).
+
+    ``where`` starts every message: the file's path, or ``:keys:`` for the Sphinx directive.
+
+    Raises
+    ------
+    KeyFileError
+        If the text is not a JSON object of known fields with ``points``.
+    """
     try:
-        document = json.loads(text)
+        document = json.loads(text, parse_constant=_not_a_json_number)
+    except KeyFileError as exc:
+        raise KeyFileError(f"{where}: not valid JSON: {exc}") from None
     except json.JSONDecodeError as exc:
         raise KeyFileError(
-            f"{path} line {exc.lineno} column {exc.colno}: not valid JSON: {exc.msg}"
+            f"{where} line {exc.lineno} column {exc.colno}: not valid JSON: {exc.msg}"
         ) from None
     except RecursionError:
-        raise KeyFileError(f"{path}: not valid key JSON: nested too deeply") from None
+        raise KeyFileError(f"{where}: not valid key JSON: nested too deeply") from None
     except ValueError as exc:  # an integer of more digits than Python converts (4,300)
-        raise KeyFileError(f"{path}: not valid key JSON: {exc}") from None
+        raise KeyFileError(f"{where}: not valid key JSON: {exc}") from None
     if not isinstance(document, dict):
         raise KeyFileError(
-            f"{path}: expected a JSON object with a 'points' field, got a {type(document).__name__}"
+            f"{where} must be a JSON object with a 'points' field; got a JSON "
+            f"{_JSON_KINDS.get(type(document), type(document).__name__)}"
         )
     unknown = sorted(set(document) - set(JSON_FIELDS))
     if unknown:
-        raise KeyFileError(f"{path}: unknown field {unknown[0]!r}; the fields are {', '.join(JSON_FIELDS)}")
+        raise KeyFileError(f"{where}: unknown field {unknown[0]!r}; the fields are {', '.join(JSON_FIELDS)}")
     if "points" not in document:
-        raise KeyFileError(f"{path}: field 'points' is missing")
+        raise KeyFileError(f"{where}: field 'points' is missing")
     if not isinstance(document["points"], list):
-        raise KeyFileError(f"{path}: field 'points' must be a list of coordinate lists")
+        raise KeyFileError(f"{where}: field 'points' must be a list of coordinate lists")
     return dict(document)
+
+
+_JSON_KINDS = {list: "array", str: "string", int: "number", float: "number", bool: "boolean",
+               type(None): "null"}  # fmt: skip
+
+
+def _not_a_json_number(word: str) -> None:
+    raise KeyFileError(f"{word} is not a JSON number")
 
 
 def close_loop(keys: dict[str, Any], period: float | None, where: str) -> dict[str, Any]:
     """Give keys read for a closed curve the ``n + 1`` times it needs.
 
-    If the last point repeats the first, that row is the loop's return: its time becomes
-    the closing time and the row (with its parameters) is dropped. Otherwise ``period``,
-    if given, sets the closing time ``times[0] + period``. Keys without times get the
-    default ``0, 1, ..., n`` from :class:`~tcbviz.TCBSpline`.
+    The closing time (when the loop returns to the first key) comes from one of: ``n + 1``
+    times for ``n`` keys; a last row that repeats the first point, whose time it is (the row,
+    with its parameters, is dropped); or ``period``, as ``times[0] + period``. Keys without
+    times get uniform ones (over ``period`` if given), or TCBSpline's default ``0, 1, ..., n``.
 
     Raises
     ------
     KeyFileError
-        If the keys have times, no repeated final row and no period; or the period is not
-        a positive finite number.
+        If the keys have times for ``n`` keys and no period; the period is not a positive
+        finite number or does not exceed the keys' span; or the file's closing time and
+        ``period`` disagree.
     """
     keys = dict(keys)
     points = keys["points"]
     if period is not None and not (math.isfinite(period) and period > 0):
         raise KeyFileError(f"--period must be a positive number of time units; got {period!r}")
     if len(points) > 2 and points[-1] == points[0]:
-        keys["points"] = points[:-1]
+        points = keys["points"] = points[:-1]
         for name in PARAMETERS:
             if isinstance(keys.get(name), list):
                 keys[name] = keys[name][:-1]
-        if "times" not in keys and period is not None:
-            keys["times"] = [i * period / (len(points) - 1) for i in range(len(points))]
-        return keys
-    if "times" not in keys:
+    n = len(points)
+    times = keys.get("times")
+    if times is None:
         if period is not None:
-            keys["times"] = [i * period / len(points) for i in range(len(points) + 1)]
+            keys["times"] = [i * period / n for i in range(n + 1)]
         return keys
-    if period is None:
+    if not (isinstance(times, list) and all(isinstance(x, (int, float)) for x in times)):
+        return keys  # TCBSpline says what is wrong with them
+    if len(times) == n + 1:  # the file gives the closing time
+        if period is not None and times[-1] - times[0] != period:
+            raise KeyFileError(
+                f"{where}: the keys close the loop at t={times[-1]!r}, a period of "
+                f"{times[-1] - times[0]!r}, but --period is {period!r}; give one closing time"
+            )
+        return keys
+    if len(times) != n or period is None:
+        if len(times) == n:
+            raise KeyFileError(
+                f"{where}: a closed curve needs one time more than its {n} keys: when the loop "
+                "returns to the first key. Add that time, end the keys with a row that repeats "
+                "the first point at that time, or give --period"
+            )
+        return keys  # TCBSpline names the shape it wants
+    span = times[-1] - times[0]
+    if not period > span:
         raise KeyFileError(
-            f"{where}: a closed curve needs one time more than its {len(points)} keys: when "
-            "the loop returns to the first key. End the keys with a row that repeats the "
-            "first point at that time, or give --period"
+            f"--period {period!r} is not longer than the keys' span {span!r} (times[0]={times[0]!r} "
+            f"to times[{n - 1}]={times[-1]!r}): the loop must return after its last key"
         )
-    times = keys["times"]
-    if isinstance(times, list) and times and isinstance(times[0], (int, float)):
-        keys["times"] = [*times, times[0] + period]
+    keys["times"] = [*times, times[0] + period]
     return keys

@@ -13,7 +13,6 @@ cover the whole run.
 
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -79,14 +78,29 @@ def pytest_configure(config: pytest.Config) -> None:
 
 
 def _approve_command(state: _Session, names: list[str]) -> str:
-    """The command that approves ``names``, with ``--out`` when the baselines are elsewhere."""
-    where = state.baselines
-    with_out = ""
-    if where.resolve() != (state.root / "figures").resolve():
-        inside = where.resolve().is_relative_to(state.root.resolve())
-        shown = os.path.relpath(where, state.root) if inside else str(where)
-        with_out = f" --out {shown}"
-    return f"tcbviz figures --accept{with_out} {' '.join(names)}".rstrip()
+    """The command that approves ``names``, as it runs here, with ``--out`` when needed."""
+    from tcbviz.advice import approve_command
+
+    return approve_command(names, state.baselines)
+
+
+def _file_writers(differences: dict[str, Any], kinds: set[str]) -> dict[str, Any]:
+    """The differences that can change baseline files of figures of ``kinds``."""
+    from tcbviz.stacks import FILE_WRITERS
+
+    keys = {k for kind in kinds for k in FILE_WRITERS.get(kind, ())}
+    return {k: v for k, v in differences.items() if k in keys}
+
+
+def _stack_approval(state: _Session, names: list[str], writers: dict[str, Any]) -> str:
+    """What to do to approve when the stack that writes the files differs from the baselines'."""
+    from tcbviz import advice, stacks
+
+    return (
+        f"the stack differs from the baselines' ({stacks.describe(writers)}), so approve on "
+        f"their stack ({advice.stack_advice(writers)}; then {_approve_command(state, names)}), "
+        f"or re-render every baseline on this stack with: {advice.accept_stack_command(state.baselines)}"
+    )
 
 
 def _stack_line(state: _Session, kinds: set[str], differences: dict[str, Any]) -> str:
@@ -136,6 +150,7 @@ class FigureRegression:
             gives the numbers, the stack comparison, where the results and the review page
             are, and the command that approves it.
         """
+        __tracebackhide__ = True  # a failure shows the test's line, not the plugin's source
         from tcbviz import stacks
         from tcbviz.compare import FigureMismatch, check_figure
         from tcbviz.figures import get, render
@@ -163,10 +178,10 @@ class FigureRegression:
                 f"figure {name!r} has no baseline ({', '.join(map(str, outcome.missing))}); "
                 f"create it with: {_approve_command(self._session, [name])}"
             )
+        writers = _file_writers(outcome.stack, {spec.kind})
         advice = (
-            "the stack differs, so approve on the baselines' stack (bash .ci/setup) or "
-            "re-render all with --accept-stack"
-            if outcome.stack
+            _stack_approval(self._session, [name], writers)
+            if writers
             else f"if the change is intended, approve it with: {_approve_command(self._session, [name])}"
         )
         raise FigureMismatch(
@@ -231,10 +246,10 @@ class _Report:
         for r in state.records:
             if r["status"] == "passed":
                 remove_results(state.results, r["name"])
+        writers = _file_writers(differences, kinds)
         approve = (
-            "The stack differs from the baselines': approve only on the baselines' stack "
-            "(bash .ci/setup), or re-render all with tcbviz figures --accept-stack."
-            if differences
+            "To approve: " + _stack_approval(state, failed, writers) + "."
+            if writers
             else f"To approve (rewrites only the failing baselines): {_approve_command(state, failed)}"
         )
         write_review(
@@ -249,8 +264,9 @@ class _Report:
         write = terminalreporter.write_line
         terminalreporter.section("tcbviz figure regression")
         write(_stack_line(state, kinds, differences))
+        checked = len(state.records)
         write(
-            f"{len(state.records)} figures checked against {state.baselines}, {len(failed)} failed"
+            f"{checked} figure{'s' * (checked != 1)} checked against {state.baselines}, {len(failed)} failed"
             + (
                 f", {len(drifted)} with image drift reported, not failed (the stack differs)"
                 if drifted
@@ -262,12 +278,9 @@ class _Report:
                 write(f"  drift  {r['name']}: {line}")
         if failed or drifted:
             write(f"review page: {state.results / 'index.html'}")
-        if failed and differences:
-            write(
-                "approve: the stack differs from the baselines', so approve on their stack "
-                "(bash .ci/setup, then .venv/bin/" + _approve_command(state, failed) + "), or re-render "
-                "every baseline on this stack with: tcbviz figures --accept-stack"
-            )
+        writers = _file_writers(differences, kinds)
+        if failed and writers:
+            write("approve: " + _stack_approval(state, failed, writers))
         elif failed:
             write(
                 f"approve the changes (only these baselines are rewritten): {_approve_command(state, failed)}"

@@ -126,6 +126,8 @@ class TCBFigure(SphinxDirective):
 def _init_env(app: Any) -> None:
     if not hasattr(app.env, "tcbviz_figures"):
         app.env.tcbviz_figures = {}
+    if not hasattr(app.env, "tcbviz_explorer_pages"):
+        app.env.tcbviz_explorer_pages = set()
 
 
 def _outdated(app: Any, env: Any, added: set, changed: set, removed: set) -> list[str]:
@@ -144,16 +146,24 @@ def _outdated(app: Any, env: Any, added: set, changed: set, removed: set) -> lis
 
 def _purge(app: Any, env: Any, docname: str) -> None:
     getattr(env, "tcbviz_figures", {}).pop(docname, None)
+    getattr(env, "tcbviz_explorer_pages", set()).discard(docname)
 
 
 def _merge(app: Any, env: Any, docnames: set, other: Any) -> None:
     env.tcbviz_figures.update(getattr(other, "tcbviz_figures", {}))
+    env.tcbviz_explorer_pages.update(getattr(other, "tcbviz_explorer_pages", set()) & set(docnames))
 
 
 class TCBExplorer(SphinxDirective):
     """``.. tcbviz-explorer::``: the interactive explorer (tcbviz/explorer/), starting on the
     note's six keys; ``:figure: NAME`` starts it on a 2-D registry figure's curve, and
-    ``:keys:`` (JSON: points, times, tension, ..., rule, ends, matchSpeed) on any other."""
+    ``:keys:`` on any other, given as a JSON key file (the fields ``tcbviz plot`` reads:
+    points, times, tension, continuity, bias, rule, ends, match_speed).
+
+    ``:keys:`` is checked at build time by the key-file reader and :class:`~tcbviz.TCBSpline`,
+    so a typo or an invalid value is a Sphinx error naming the page and line, never a page
+    that silently shows another curve. Dials left out default per key, as in key files.
+    """
 
     has_content = False
     option_spec = {"keys": directives.unchanged, "figure": directives.unchanged}  # noqa: RUF012
@@ -171,10 +181,8 @@ class TCBExplorer(SphinxDirective):
                 raise self.error(f"figure {spec.name!r} has no explorer configuration")
             config.update(spec.explore)
         if "keys" in self.options:
-            try:
-                config.update(json.loads(self.options["keys"]))
-            except ValueError as exc:
-                raise self.error(f":keys: is not JSON: {exc}") from None
+            config.update(self._keys(self.options["keys"]))
+        self.env.tcbviz_explorer_pages.add(self.env.docname)  # type: ignore[attr-defined]
         attribute = json.dumps(config).replace("&", "&amp;").replace("'", "&#39;")
         html = (
             f"<div class='tcbviz-explorer' data-config='{attribute}'>"
@@ -182,12 +190,45 @@ class TCBExplorer(SphinxDirective):
         )
         return [nodes.raw("", html, format="html")]
 
+    def _keys(self, text: str) -> dict[str, Any]:
+        """The explorer state of a ``:keys:`` key file, validated as ``tcbviz plot`` would."""
+        from tcbviz.figures import explorer_state
+        from tcbviz.keyfile import KeyFileError, parse_json_keys
+        from tcbviz.spline import TCBSpline
+
+        try:
+            keys = parse_json_keys(text, ":keys:")
+        except KeyFileError as exc:
+            raise self.error(str(exc)) from None
+        try:
+            spline = TCBSpline(keys.pop("points"), keys.pop("times", None), **keys)
+        except (TypeError, ValueError) as exc:
+            raise self.error(f":keys: {exc}") from None
+        return explorer_state(
+            spline.points,
+            spline.times,
+            rule=spline.rule,
+            ends=spline.ends if spline.ends != "tangents" else keys["ends"],
+            match_speed=spline.match_speed,
+            tension=spline.tension,
+            continuity=spline.continuity,
+            bias=spline.bias,
+        )
+
 
 def _explorer_assets(app: Any) -> None:
     """Ship the explorer's script and style with every HTML build (classic scripts: file://)."""
     folder = str(files("tcbviz") / "explorer")
     if folder not in app.config.html_static_path:
         app.config.html_static_path.append(folder)
+
+
+def _explorer_page(app: Any, pagename: str, templatename: str, context: dict, doctree: Any) -> None:
+    """Link the explorer's script and style into the pages that show an explorer, only."""
+    if pagename in getattr(app.env, "tcbviz_explorer_pages", ()):
+        app.add_js_file("tcb.js")
+        app.add_js_file("explorer.js")
+        app.add_css_file("explorer.css")
 
 
 def _remove_superseded(app: Any, exception: Exception | None) -> None:
@@ -220,12 +261,10 @@ def setup(app: Any) -> dict[str, Any]:
     app.add_directive("tcbviz-figure", TCBFigure)
     app.add_directive("tcbviz-explorer", TCBExplorer)
     app.connect("builder-inited", _explorer_assets)
-    app.add_js_file("tcb.js")
-    app.add_js_file("explorer.js")
-    app.add_css_file("explorer.css")
+    app.connect("html-page-context", _explorer_page)
     app.connect("builder-inited", _init_env)
     app.connect("env-get-outdated", _outdated)
     app.connect("env-purge-doc", _purge)
     app.connect("env-merge-info", _merge)
     app.connect("build-finished", _remove_superseded)
-    return {"version": __version__, "parallel_read_safe": True, "parallel_write_safe": True, "env_version": 1}
+    return {"version": __version__, "parallel_read_safe": True, "parallel_write_safe": True, "env_version": 2}

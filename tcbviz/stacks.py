@@ -20,6 +20,7 @@ from typing import Any
 
 __all__ = [
     "COMPARED",
+    "FILE_WRITERS",
     "RASTERISERS",
     "code_digest",
     "describe",
@@ -47,6 +48,13 @@ RASTERISERS = {
     "2d": ("matplotlib", "freetype"),
     "3d": ("vtk", "pyvista", "opengl_renderer", "opengl_version"),
 }
+#: The entries whose difference can change the bytes of a figure's baseline files: its
+#: rasterisers and Pillow, which encodes the PNGs. numpy and scipy are compared (a data
+#: difference is reported) but cannot change a file: the data is recorded rounded to 12
+#: significant digits and kept when it agrees within the data layer's tolerance. This is
+#: what ``tcbviz figures --accept`` guards: it refuses only where approving would write
+#: files of another stack among the baselines.
+FILE_WRITERS = {kind: (*names, "pillow") for kind, names in RASTERISERS.items()}
 
 
 def _version(package: str) -> str:

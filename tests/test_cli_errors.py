@@ -46,7 +46,11 @@ CASES = [
     (["int400.json", "--out", "a.png"], 1, "points[0, 0] is an integer of 401 digits"),
     (["int5000.json", "--out", "a.png"], 1, "int5000.json: not valid key JSON: Exceeds the limit"),
     (["four-d.json", "--out", "a.png"], 1, "plot draws keys of 1, 2 or 3 coordinates; these have 4"),
-    (["latin1.csv", "--out", "a.png"], 1, "latin1.csv: cannot read it"),
+    (
+        ["latin1.csv", "--out", "a.png"],
+        1,
+        "latin1.csv: is not UTF-8 text (byte 0xe9 at offset 10); save it as UTF-8",
+    ),
     (["missing.csv", "--out", "a.png"], 1, "missing.csv: no such file"),
     (["good.csv", "--out", "a.gif"], 2, "unknown image format '.gif'"),
     (

@@ -72,14 +72,20 @@ def explorer_state(
     match_speed: bool = False,
     **per_key: Any,
 ) -> dict[str, Any]:
-    """The explorer's state (JSON-ready) for a curve given as TCBSpline takes it."""
+    """The explorer's state (JSON-ready) for a curve given as TCBSpline takes it.
+
+    ``times`` has one entry per key, and one more (the closing time) for a closed curve;
+    given end tangents are kept as two lists.
+    """
     rows = [[float(x) for x in p] for p in points]
     n = len(rows)
+    closed = isinstance(ends, str) and ends == "closed"
+    count = n + 1 if closed else n  # a closed curve keeps its closing time
     state: dict[str, Any] = {
         "points": rows,
-        "times": [float(t) for t in (times if times is not None else range(n))][:n],
+        "times": [float(t) for t in (times if times is not None else range(count))][:count],
         "rule": rule,
-        "ends": ends,
+        "ends": ends if isinstance(ends, str) else [[float(x) for x in v] for v in ends],
         "matchSpeed": bool(match_speed),
     }
     for name in ("tension", "continuity", "bias"):
