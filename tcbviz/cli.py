@@ -294,8 +294,14 @@ def _figures_into(args: argparse.Namespace) -> int:
                     future.cancel()
                 raise
     progress.close()
+    from tcbviz.advice import missing_extra
+
     for name, exc in failures:
-        _error(f"figure {name!r} failed: {type(exc).__name__}: {exc}", sys.stderr)
+        install = missing_extra(exc.name or "") if isinstance(exc, ModuleNotFoundError) else None
+        if install:
+            _error(f"figure {name!r} needs {exc.name}, an optional dependency: {install}", sys.stderr)
+        else:
+            _error(f"figure {name!r} failed: {type(exc).__name__}: {exc}", sys.stderr)
     elapsed = time.perf_counter() - started
     parts = [f"{counts[k]} {k}" for k in ("new", "changed", "unchanged") if counts[k]]
     if args.accept:

@@ -265,21 +265,26 @@ class FigureCheck:
     stack: dict[str, tuple[Any, Any]] = field(default_factory=dict)
 
 
+def _recorded_digest(root: Path | str, name: str, layer: str) -> str | None:
+    """The SHA-256 the manifest records for one layer of figure ``name``, if any."""
+    from tcbviz import baseline
+
+    entry = baseline.read_manifest(root)["figures"].get(name)
+    recorded = entry.get("sha256", {}) if isinstance(entry, dict) else {}
+    value = recorded.get(layer) if isinstance(recorded, dict) else None
+    return value if isinstance(value, str) else None
+
+
 def _graphics_baseline_intact(root: Path | str, name: str, path: Path, png: bytes) -> bool:
     """On the fast path (identical PNG), whether the graphics baseline can still be trusted.
 
     It must be the file the manifest recorded, or, without a record, a readable image of the
     figure's size: a junk or truncated graphics baseline must not pass unseen.
     """
-    import hashlib
-
-    from tcbviz import baseline
-
-    entry = baseline.read_manifest(root)["figures"].get(name)
-    recorded = entry.get("sha256", {}).get("graphics") if isinstance(entry, dict) else None
+    recorded = _recorded_digest(root, name, "graphics")
     blob = path.read_bytes()
     if recorded is not None:
-        return hashlib.sha256(blob).hexdigest() == recorded
+        return _digest(blob) == recorded
     try:
         return load_image(blob).shape == load_image(png).shape
     except ImageComparisonError:
@@ -331,6 +336,9 @@ def check_figure(
     recorded = baseline.figure_stack(root, spec.name) or {}
     stack = stacks.differences(recorded, stacks.for_kind(spec.kind)) if recorded else {}
     raster_drift = any(key in stack for key in stacks.RASTERISERS[spec.kind]) and not strict
+    # On the stack that wrote the baselines the same figure is the same bytes, so there any
+    # image difference is a real change (a hand edit, a change of the code): no tolerance.
+    same_stack = bool(recorded) and not any(key in stack for key in stacks.FILE_WRITERS[spec.kind])
 
     def verdict(reasons: list[str], missing: list[Path] = [], **layers: Any) -> FigureCheck:  # noqa: B006
         return FigureCheck(
@@ -358,6 +366,13 @@ def check_figure(
             return verdict(reasons, data=data)
         graphics = _compare_graphics(where.graphics, rendered, results, tol, reasons)
         return verdict(reasons, data=data, graphics=graphics)
+    recorded_png = _recorded_digest(root, spec.name, "png")
+    if recorded_png is not None and recorded_png != _digest(expected_png):
+        reasons.append(
+            f"image: baseline {where.png} is not the PNG the manifest records (SHA-256 "
+            f"{_digest(expected_png)[:12]}… against {recorded_png[:12]}…): it was changed after "
+            "it was written; --accept re-renders it"
+        )
     try:
         image = _remembered(
             cache,
@@ -372,7 +387,13 @@ def check_figure(
         # rasterised from the figure already drawn (Rendered.graphics_layer): no second build
         graphics = _cached_graphics(cache, where.graphics, rendered, results, tol, reasons)
         allowed = int(tol.image_unexplained * image.pixels)
-        if image.unexplained > allowed:
+        if same_stack:
+            reasons.append(
+                f"image: {image.differing} pixels differ (largest channel difference "
+                f"{image.max_difference}, RMS {image.rms:.2f}) from a baseline rendered on this "
+                "same stack, where the same figure is the same bytes"
+            )
+        elif image.unexplained > allowed:
             finding = (
                 f"image: {image.unexplained} pixels differ beyond anti-aliasing, "
                 f"{allowed} allowed; RMS {image.rms:.2f}"

@@ -11,7 +11,9 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
+from helpers import FIGURES, copy_baselines
 
 from tcbviz import baseline
 from tcbviz.cli import main
@@ -19,8 +21,6 @@ from tcbviz.compare import check_figure
 from tcbviz.datadiff import canonical
 from tcbviz.figures import REGISTRY, render
 
-ROOT = Path(__file__).resolve().parents[1]
-FIGURES = ROOT / "figures"
 NAME = "note-3-catmull-rom"
 
 
@@ -101,6 +101,23 @@ def test_a_killed_run_leaves_a_manifest_that_describes_the_files(tmp_path):
     _manifest_matches_files(tmp_path)
 
 
+def test_a_hand_edited_png_fails_and_accept_repairs_it(tmp_path, capsys):
+    """A tampered PNG (its SHA-256 no longer the manifest's) fails on the baselines' own
+    stack, however small the edit, and --accept puts the rendered one back (review C.5)."""
+    from PIL import Image
+
+    root = copy_baselines(tmp_path / "figures")
+    png = baseline.paths(root, "note-4-tension").png
+    image = np.asarray(Image.open(png).convert("RGB")).copy()
+    image[50:70, 50:70] = (255, 0, 0)  # a solid 20 x 20 red block
+    Image.fromarray(image).save(png)
+    outcome = check_figure(root, render(REGISTRY["note-4-tension"], graphics=False), strict=True)
+    assert not outcome.passed
+    assert main(["figures", "--accept", "note-4-tension", "--out", str(root), "-j", "1"]) == 0
+    assert png.read_bytes() == (FIGURES / "note-4-tension.png").read_bytes()
+    assert f"changed  {png}" in capsys.readouterr().out
+
+
 @pytest.mark.parametrize(
     ("layer", "junk", "reason"),
     [
@@ -113,8 +130,7 @@ def test_a_killed_run_leaves_a_manifest_that_describes_the_files(tmp_path):
 def test_a_corrupt_baseline_is_a_reported_mismatch_and_accept_repairs_it(
     tmp_path, capsys, layer, junk, reason
 ):
-    shutil.copytree(FIGURES, tmp_path / "figures")
-    root = tmp_path / "figures"
+    root = copy_baselines(tmp_path / "figures")  # the running stack is the baselines' own
     where = dict(zip(("png", "graphics", "data"), baseline.paths(root, NAME).all()))
     where[layer].write_bytes(junk)
     outcome = check_figure(root, render(REGISTRY[NAME], graphics=False))

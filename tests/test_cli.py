@@ -187,3 +187,38 @@ def test_list_into_a_closed_pipe_exits_quietly():
     )
     assert "Traceback" not in done.stderr, done.stderr
     assert done.stdout.startswith("note-1-key-tangents")
+
+
+def test_accept_with_another_format_writes_it_for_a_passing_figure(tmp_path, capsys):
+    """--accept keeps a passing baseline but still makes the SVG asked for (review C.10)."""
+    from helpers import copy_baselines
+
+    root = copy_baselines(tmp_path / "figures")
+    assert main(["figures", "--accept", "--format", "svg", "note-3-catmull-rom", "--out", str(root)]) == 0
+    out = capsys.readouterr().out
+    assert (root / "note-3-catmull-rom.svg").read_bytes().startswith(b"<?xml")
+    assert f"new  {root / 'note-3-catmull-rom.svg'}" in out and "1 kept" in out
+
+
+@pytest.mark.parametrize(
+    ("command", "module", "extra"),
+    [
+        (["plot", "KEYS", "--out", "a.png"], "matplotlib", "plot"),
+        (["figures", "space-curve"], "pyvista", "3d"),
+    ],
+)
+def test_a_base_install_names_the_extra_to_install(tmp_path, command, module, extra):
+    """Without the optional dependency: one line naming the pip command, no traceback (D.3)."""
+    keys = tmp_path / "k.csv"
+    keys.write_text("t,x,y\n0,0,0\n1,1,1\n")
+    argv = [str(keys) if a == "KEYS" else a for a in command] + (
+        ["--out", str(tmp_path)] * (command[0] == "figures")
+    )
+    code = (
+        f"import sys; sys.modules[{module!r}] = None\n"
+        "from tcbviz.cli import main; sys.exit(main(sys.argv[1:]))"
+    )
+    done = subprocess.run([sys.executable, "-c", code, *argv], capture_output=True, text=True, cwd=tmp_path)
+    assert done.returncode == 1, done.stderr
+    assert "Traceback" not in done.stderr
+    assert f'needs {module}, an optional dependency: pip install "tcbviz[{extra}]"\n' in done.stderr

@@ -135,19 +135,23 @@ def test_data_structure_changes_count():
     assert any(d.startswith("extra: '<absent>' -> 1") for d in diff.details)
 
 
-def test_a_cache_of_verdicts_gives_the_same_verdicts_and_never_hides_a_change():
+def test_a_cache_of_verdicts_gives_the_same_verdicts_and_never_hides_a_change(tmp_path):
     """check_figure with a cache: the same verdict from the cache, and a different render
     (a real change) is a different key."""
+    from helpers import copy_baselines
+
     from tcbviz.compare import check_figure
     from tcbviz.figures import REGISTRY, render
     from tcbviz.testing import font_drift, swapped_tangents
 
+    # hinting drift is tolerated only where FreeType differs from the baselines'
+    root = copy_baselines(tmp_path / "figures", kinds=("2d",), freetype="2.6.1")
     cache: dict = {}
     with font_drift():  # the PNG differs from its baseline: the image layers run
-        first = check_figure("figures", render(REGISTRY["note-5-continuity"], graphics=False), cache=cache)
-        again = check_figure("figures", render(REGISTRY["note-5-continuity"], graphics=False), cache=cache)
+        first = check_figure(root, render(REGISTRY["note-5-continuity"], graphics=False), cache=cache)
+        again = check_figure(root, render(REGISTRY["note-5-continuity"], graphics=False), cache=cache)
     assert first.passed and again.passed and len(cache) == 2
     assert (first.image, first.graphics) == (again.image, again.graphics)
     with swapped_tangents():
-        changed = check_figure("figures", render(REGISTRY["note-5-continuity"], graphics=False), cache=cache)
+        changed = check_figure(root, render(REGISTRY["note-5-continuity"], graphics=False), cache=cache)
     assert not changed.passed and any(r.startswith("graphics") for r in changed.reasons)

@@ -6,12 +6,12 @@ MANIFEST.json says they were rendered by matplotlib 3.10.9 with FreeType 2.6.1.
 
 from __future__ import annotations
 
-import json
 import shutil
 from pathlib import Path
 
 import pytest
-from test_regression_sensitivity import MUST_FAIL
+from helpers import FIGURES, restamp
+from test_regression_sensitivity import IMAGE_ONLY_ON_A_DRIFTED_STACK, MUST_FAIL
 
 from tcbviz import baseline
 from tcbviz.cli import main
@@ -19,8 +19,7 @@ from tcbviz.figures import REGISTRY
 from tcbviz.stacks import for_kind
 
 HERE = Path(__file__).parent
-FIGURES = HERE.parent / "figures"
-IMAGE_ONLY = MUST_FAIL["math typeset in another font"]
+IMAGE_ONLY = IMAGE_ONLY_ON_A_DRIFTED_STACK
 SWAPPED = MUST_FAIL["incoming and outgoing swapped"]  # what swapped tangents fail
 CHECKS = len(REGISTRY) + 1  # every figure, and the orphan-baseline check
 
@@ -35,6 +34,7 @@ def _setup(pytester: pytest.Pytester, baselines: str = "figures", mutation: str 
     root = pytester.path / baselines
     if not root.exists():
         shutil.copytree(FIGURES, root)
+        restamp(root)  # the baselines' own stack is the running one, whatever this machine has
     pytester.makeini(f"[pytest]\ntcbviz_baselines = {baselines}\n")
     (pytester.path / "test_figs.py").write_text((HERE / "test_figure_regression.py").read_text())
     if mutation:
@@ -43,11 +43,8 @@ def _setup(pytester: pytest.Pytester, baselines: str = "figures", mutation: str 
 
 
 def _fake_old_stack(root: Path) -> None:
-    manifest = json.loads((root / "MANIFEST.json").read_text())
-    for entry in manifest["figures"].values():
-        if entry["kind"] == "2d":
-            entry["stack"].update(matplotlib="3.10.9", freetype="2.6.1")
-    (root / "MANIFEST.json").write_text(json.dumps(manifest, indent=1) + "\n")
+    """The running stack for every figure, but matplotlib 3.10.9 and FreeType 2.6.1 for 2-D."""
+    restamp(root, kinds=("2d",), matplotlib="3.10.9", freetype="2.6.1")
 
 
 def test_xdist_workers_results_are_merged_in_the_controller(pytester):
@@ -130,3 +127,30 @@ def test_accept_refuses_on_another_stack_and_accept_stack_restamps(tmp_path, cap
     for name, entry in baseline.read_manifest(root)["figures"].items():
         assert entry["stack"] == for_kind(entry["kind"]), name
     assert main(["figures", "--accept", "--out", str(root)]) == 0  # the stacks agree again
+
+
+def test_accept_is_not_refused_for_packages_that_write_no_file(tmp_path, capsys):
+    """numpy and scipy draw no pixels: another version of them must not block --accept (D.1)."""
+    root = tmp_path / "figures"
+    shutil.copytree(FIGURES, root)
+    restamp(root, numpy="1.26.0", scipy="1.11.0")
+    assert main(["figures", "--accept", "note-3-catmull-rom", "--out", str(root), "-j", "1"]) == 0
+    assert "refusing" not in capsys.readouterr().err
+    restamp(root, kinds=("2d",), pillow="9.0.0")  # Pillow encodes the PNGs: that one refuses
+    assert main(["figures", "--accept", "note-3-catmull-rom", "--out", str(root), "-j", "1"]) == 1
+    err = capsys.readouterr().err
+    assert "pillow 9.0.0 -> " in err and "pip install pillow==9.0.0" in err and "--accept-stack" in err
+
+
+def test_a_failure_shows_the_test_not_the_plugin_and_a_command_that_runs(pytester):
+    """No plugin source in the traceback (C.12), the approve command is one that exists here,
+    and one figure is 'figure', not 'figures'."""
+    _setup(pytester, mutation="swapped_tangents")
+    result = pytester.runpytest_subprocess("-m", "figures", "-p", "no:cacheprovider", "-k", "note-5")
+    result.assert_outcomes(failed=1)
+    text = result.stdout.str()
+    assert "def check(self" not in text and "__tracebackhide__" not in text
+    assert "1 figure checked against" in text
+    command = next(line for line in text.splitlines() if "approve the changes" in line).split(": ", 1)[1]
+    executable = command.split(" figures --accept")[0]
+    assert Path(executable).exists() or shutil.which(executable), command

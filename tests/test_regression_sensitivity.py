@@ -5,12 +5,16 @@ Every change here is a mutation of a real code path (tcbviz.testing), never an e
 
 from __future__ import annotations
 
+import shutil
 import subprocess
 import sys
 import textwrap
 from pathlib import Path
 
+import numpy as np
 import pytest
+from helpers import FIGURES, copy_baselines
+from PIL import Image
 
 from tcbviz.compare import check_figure
 from tcbviz.figures import REGISTRY, render
@@ -30,6 +34,15 @@ WITH_CONTINUITY = [
 #: Figures where Tᴵ ≠ Tᴼ without continuity: the per-segment reading of eqs 8–9 (rule
 #: kochanek-bartels) makes the two differ wherever the steps differ.
 UNEQUAL_STEPS = ["nonuniform-rules", "nonuniform-meanings", "speed-tube"]
+#: The 2-D figures that draw mathtext (symbols such as τ, Tᴵ in $...$).
+MATH_TEXT = [
+    "note-1-key-tangents",
+    "note-2-catmull-rom-tangent",
+    "note-4-tension",
+    "note-5-continuity",
+    "note-6-bias",
+    "parameter-grid",
+]
 MUST_FAIL = {
     # nonuniform-meanings has three keys: there is no key 3 to perturb
     "tension +0.01 at key 3": [name for name in REGISTRY if name != "nonuniform-meanings"],
@@ -37,18 +50,23 @@ MUST_FAIL = {
     "incoming and outgoing swapped": [*WITH_CONTINUITY, *UNEQUAL_STEPS],
     "sign error in weight b": WITH_CONTINUITY,
     "drawing shifted by 1 px": TWO_D,
-    # only the full-image layer sees it (same strings, text hidden in the graphics layer);
-    # in note-1 and note-2 hinting drift moves as many pixels, so it is not told apart there
-    "math typeset in another font": ["note-4-tension", "note-5-continuity", "note-6-bias", "parameter-grid"],
+    # only the full-image layer sees it (same strings, text hidden in the graphics layer); on
+    # the baselines' own stack every figure with mathtext fails (the same figure there is the
+    # same bytes)
+    "math typeset in another font": MATH_TEXT,
 }
+#: Where another FreeType or matplotlib could be at work (the stack differs), the full-image
+#: layer tolerates drift: there the font change is told apart from hinting drift only in
+#: these; in note-1 and note-2 hinting drift moves as many pixels.
+IMAGE_ONLY_ON_A_DRIFTED_STACK = ["note-4-tension", "note-5-continuity", "note-6-bias", "parameter-grid"]
 
 
-def failures(names, context):
+def failures(names, context, root=BASELINES):
     """The figures among ``names`` that fail their check while ``context`` is active."""
     failed = {}
     for name in names:
         with context():  # the graphics layer, if needed, renders inside check_figure
-            outcome = check_figure(BASELINES, render(REGISTRY[name], graphics=False))
+            outcome = check_figure(root, render(REGISTRY[name], graphics=False))
         if not outcome.passed:
             failed[name] = outcome
     return failed
@@ -75,9 +93,28 @@ def test_tension_change_of_a_hundredth_is_caught_by_the_data_layer():
     assert outcome.reasons[0].startswith("data:")
 
 
-def test_font_drift_passes_every_2d_figure():
-    """Other text hinting (a stand-in for a FreeType change) is re-render noise: all pass."""
-    assert failures(TWO_D, font_drift) == {}
+def test_font_drift_passes_every_2d_figure_where_freetype_differs(tmp_path):
+    """Other text hinting (a stand-in for a FreeType change) is re-render noise where the
+    baselines were rendered by another FreeType: all pass, the drift is reported."""
+    root = copy_baselines(tmp_path / "figures", kinds=("2d",), freetype="2.6.1")
+    assert failures(TWO_D, font_drift, root) == {}
+
+
+def test_on_the_baselines_own_stack_any_image_change_fails(tmp_path):
+    """The same figure on the same stack is the same bytes, so hinting drift there is a real
+    change; and so is a hand edit of the PNG, even one pixel (review C.5)."""
+    root = copy_baselines(tmp_path / "figures")
+    assert sorted(failures(TWO_D, font_drift, root)) == sorted(TWO_D)
+    for pixels in (1, 49, 400):
+        image = np.asarray(Image.open(root / "note-4-tension.png").convert("RGB")).copy()
+        side = int(pixels**0.5)
+        image[100 : 100 + side, 100 : 100 + side] = (255, 0, 0)
+        Image.fromarray(image).save(root / "note-4-tension.png")
+        outcome = check_figure(root, render(REGISTRY["note-4-tension"], graphics=False))
+        assert not outcome.passed, pixels
+        assert any("not the PNG the manifest records" in r for r in outcome.reasons)
+        assert any(f"{side * side} pixels differ" in r and "same stack" in r for r in outcome.reasons)
+        shutil.copy(FIGURES / "note-4-tension.png", root / "note-4-tension.png")
 
 
 def test_fresh_process_rerender_passes_every_figure():
@@ -104,8 +141,7 @@ def _run_figures(pytester, *args):
     pytester.makeini(f"[pytest]\ntcbviz_baselines = {pytester.path / 'figures'}\n")
     here = Path(__file__).parent
     (pytester.path / "test_figs.py").write_text((here / "test_figure_regression.py").read_text())
-    if not (pytester.path / "figures").exists():
-        subprocess.run(["cp", "-r", str(here.parent / "figures"), str(pytester.path)], check=True)
+    copy_baselines(pytester.path / "figures")
     return pytester.runpytest_subprocess("-m", "figures", "-p", "no:cacheprovider", *args)
 
 
@@ -134,7 +170,7 @@ def test_pytest_m_figures_passes_untouched_and_flags_missing_and_orphan_baseline
     result.assert_outcomes(failed=2)
     result.stdout.fnmatch_lines(
         [
-            "*has no baseline*create it with: tcbviz figures --accept note-3-catmull-rom*",
+            "*has no baseline*create it with: *tcbviz figures --accept note-3-catmull-rom*",
             "*baseline without a figure: *retired-figure.png*",
         ]
     )
