@@ -1,10 +1,14 @@
-"""Shared test configuration: hypothesis profiles and strategies for key frames."""
+"""Shared test configuration: hypothesis profiles, strategies for key frames, and one
+headless Chromium for the whole run (Debian's, driven by Playwright; no browser download)."""
 
 from __future__ import annotations
 
 import os
+import shutil
+from pathlib import Path
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
@@ -58,3 +62,24 @@ def left_derivative(spline, i: int, order: int = 1):
 
 
 pytest_plugins = ["pytester"]
+
+
+CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+CHROMIUM_FLAGS = [
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+]
+
+
+@pytest.fixture(scope="session")
+def browser():
+    """Headless Chromium, launched once per test run (per worker under xdist)."""
+    from playwright import sync_api
+
+    assert Path(CHROMIUM).exists(), "Debian's chromium is needed (bash .ci/setup installs it)"
+    with sync_api.sync_playwright() as pw:
+        chromium = pw.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_FLAGS)
+        yield chromium
+        chromium.close()

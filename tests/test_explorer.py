@@ -12,7 +12,6 @@ import functools
 import http.server
 import json
 import math
-import shutil
 import subprocess
 import sys
 import threading
@@ -25,13 +24,12 @@ from hypothesis import strategies as st
 
 from tcbviz import RULES, TCBSpline
 
-CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
-FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking", "--disable-component-update"]
 NOTE_KEYS = [[14, 256], [14, 86], [142, 86], [142, 256], [270, 256], [270, 86]]
 
 
 def _build_site(project: Path, pages: dict[str, str], conf: str = "") -> Path:
     """A Sphinx project of ``pages`` with the real extension, built to HTML with -W."""
+    project.mkdir(parents=True, exist_ok=True)
     (project / "conf.py").write_text(f'extensions = ["tcbviz.sphinxext"]\nproject = "t"\n{conf}')
     for name, content in pages.items():
         (project / name).parent.mkdir(parents=True, exist_ok=True)
@@ -53,20 +51,13 @@ def site(tmp_path_factory) -> Path:
     return _build_site(tmp_path_factory.mktemp("explorer"), pages, conf='html_theme = "furo"\n')
 
 
-@pytest.fixture(scope="module")
-def browser():
-    from playwright import sync_api
-
-    assert Path(CHROMIUM).exists(), "Debian's chromium is needed (bash .ci/setup installs it)"
-    with sync_api.sync_playwright() as pw:
-        chromium = pw.chromium.launch(executable_path=CHROMIUM, args=FLAGS)
-        yield chromium
-        chromium.close()
-
-
-def _open(browser, url: str, wait: bool = True, **context):
+def _open(browser, url: str, wait: bool = True, clock: bool = False, init: str = "", **context):
     ctx = browser.new_context(viewport=context.pop("viewport", {"width": 1280, "height": 1000}), **context)
     page = ctx.new_page()
+    if clock:  # Playwright's clock: performance.now and requestAnimationFrame, from t = 0
+        page.clock.install(time=0)
+    if init:
+        page.add_init_script(init)
     problems: list[str] = []
     # a failed load is reported by URL below (the browser's own favicon.ico probe excepted)
     page.on(
@@ -101,6 +92,8 @@ def _open(browser, url: str, wait: bool = True, **context):
     page.goto(url)
     if wait:
         page.wait_for_function("window.TCBExplorer && window.TCBExplorer.instances.length > 0")
+    if clock:  # from here on, time moves only by page.clock.run_for
+        page.clock.pause_at(60_000)
     return ctx, page, problems
 
 
@@ -180,7 +173,7 @@ BAD = [
     ({"points": [["a", "b"], ["c", "d"]]}, "points must be real numbers"),
     ({"points": [[0.0, None], [1.0, 1.0]]}, "points[0, 1]=None is NoneType"),
     ({"points": "01"}, "points must be real numbers, not str"),
-    ({"points": [[True, False], [False, True]]}, "not booleans"),
+    ({"points": [[True, False], [False, True]]}, "points[0, 0]=True is bool"),
     ({"points": [[0.0, 0.0], [1.0, math.nan]]}, "points must be finite: points[1, 1]=nan"),
     ({"points": [[0.0, math.inf], [1.0, 1.0]]}, "points[0, 1]=inf"),
     ({"times": [0, 1]}, "times must have shape (3,); got shape (2,)"),
@@ -234,7 +227,7 @@ def _key_file(page) -> dict:
 
 def _screen_of(page, point):
     return page.evaluate(
-        """(p) => { const svg = document.querySelector('.tx-canvas'); const m = svg.getScreenCTM();
+        """(p) => { const svg = document.querySelector('.tx-canvas > g'); const m = svg.getScreenCTM();
                   return [m.a * p[0] + m.c * p[1] + m.e, m.b * p[0] + m.d * p[1] + m.f]; }""",
         point,
     )
@@ -249,7 +242,8 @@ def test_a_mouse_drag_moves_the_key_and_the_key_file_by_exactly_the_drag(browser
     page.mouse.move(start[0] + 40, start[1] - 25, steps=5)
     page.mouse.up()
     moved = _key_file(page)["points"][3]
-    np.testing.assert_allclose(moved, [142 + 40 / scale, 256 - 25 / scale], atol=1e-9)
+    # y up, as the note's figures: 25 px up the screen is +25/scale in data
+    np.testing.assert_allclose(moved, [142 + 40 / scale, 256 + 25 / scale], atol=1e-9)
     drawn = page.evaluate("() => TCBExplorer.instances[0].spline.points[3]")
     np.testing.assert_allclose(drawn, moved)
     assert problems == []
@@ -307,7 +301,7 @@ def test_add_delete_keyboard_undo_and_the_url_round_trip(browser, site):
     page.focus(".tx-keydot >> nth=0")
     page.keyboard.press("ArrowRight")
     page.keyboard.press("Shift+ArrowDown")
-    assert _state(page)["points"][0] == [15, 266]
+    assert _state(page)["points"][0] == [15, 246]  # y up: Shift+ArrowDown moves it 10 down
     # delete with the Delete key, then undo it
     page.keyboard.press("Delete")
     assert len(_state(page)["points"]) == 6
@@ -497,17 +491,37 @@ def test_given_end_tangents_with_draggable_handles(browser, site):
 
 
 def test_play_moves_in_real_time_pause_holds_and_scrub_jumps(browser, site):
-    """One time unit a second: after about a second of play the dot is near t = 1."""
-    ctx, page, problems = _open(browser, (site / "index.html").as_uri())
+    """One time unit a second, on Playwright's clock (no wall-clock timing: a loaded machine
+    cannot break it): after 1 s of play the dot is within one frame of t = 1."""
+    ctx, page, problems = _open(browser, (site / "index.html").as_uri(), clock=True)
     page.click("text=play")
-    page.wait_for_timeout(1000)
+    page.clock.run_for(1000)
     page.click("text=pause")
     paused = page.evaluate("TCBExplorer.instances[0].playTime")
-    assert 0.8 < paused < 1.6, paused
+    assert 1.0 - 0.04 <= paused <= 1.0, paused
     assert page.locator(".tx-dot").count() == 1 and page.locator(".tx-now").count() == 1
-    page.wait_for_timeout(300)
+    page.clock.run_for(500)
     assert page.evaluate("TCBExplorer.instances[0].playTime") == paused
     page.fill("input[aria-label='scrub the time']", "0.5")
     assert page.evaluate("TCBExplorer.instances[0].playTime") == 2.5
+    assert problems == []
+    ctx.close()
+
+
+def test_play_survives_a_first_frame_stamped_before_the_click(browser, site):
+    """The first animation frame's time can precede the click's (25-50 % of tries, review
+    B.3): t < t0 threw, and the button still said 'pause'. Made certain here."""
+    early = """
+      const raf = window.requestAnimationFrame.bind(window);
+      window.requestAnimationFrame = (cb) => raf((now) => cb(now - 40));  // every frame stamped early
+    """
+    ctx, page, problems = _open(browser, (site / "index.html").as_uri(), clock=True, init=early)
+    page.click("text=play")
+    page.clock.run_for(17)  # one frame, stamped before the click
+    first = page.evaluate("[TCBExplorer.instances[0].playTime, Number(TCBExplorer.instances[0].scrub.value)]")
+    assert first == [0, 0], first  # clamped to the curve's first time
+    page.clock.run_for(200)
+    played = page.evaluate("TCBExplorer.instances[0].playTime")
+    assert 0 < played <= 0.2 and page.locator("text=pause").count() == 1
     assert problems == []
     ctx.close()

@@ -29,17 +29,63 @@
       times: [0, 1, 2, 3, 4, 5],
       tension: [0, 0, 0, 0, 0, 0], continuity: [0, 0, 0, 0, 0, 0], bias: [0, 0, 0, 0, 0, 0],
       rule: "eberly", ends: "duplicate", matchSpeed: false,
-      yDown: true, show: { handles: true, ghost: false, allRules: false },
+      yDown: false, show: { handles: true, ghost: false, allRules: false },
     };
   }
 
   function clone(x) { return JSON.parse(JSON.stringify(x)); }
 
-  /* The key times TCBSpline takes: with a closed curve, one more, when the loop closes. */
+  /* The key times TCBSpline takes: with a closed curve, one more, when the loop closes. The
+   * state keeps that closing time (times has n + 1 entries); an older link with n times gets
+   * a closing step equal to the mean step. */
   function fullTimes(state) {
-    var t = state.times, n = t.length;
-    if (state.ends !== "closed") return t.slice();
+    var t = state.times, n = state.points.length;
+    if (state.ends !== "closed" || t.length !== n) return t.slice();
     return t.concat([t[n - 1] + (t[n - 1] - t[0]) / Math.max(1, n - 1)]);
+  }
+
+  var FIELDS = ["points", "times", "tension", "continuity", "bias", "rule", "ends", "matchSpeed", "match_speed", "yDown", "show"];
+  var SHOW = ["handles", "ghost", "allRules"];
+
+  /* A state from a link, a page's configuration or a key file, checked field by field: the
+   * dials default per key (0) and times to 0, 1, ... (n + 1 of them when closed), as in key
+   * files. Returns the state, or throws an Error whose message says what is wrong. */
+  function normalise(given, base) {
+    if (given === null || typeof given !== "object" || Array.isArray(given)) {
+      throw new Error("must be a JSON object, not " + (Array.isArray(given) ? "an array" : TCB.pyType(given) + " " + TCB.pyRepr(given)));
+    }
+    Object.keys(given).forEach(function (k) {
+      if (FIELDS.indexOf(k) < 0) throw new Error("unknown field '" + k + "'; the fields are " + FIELDS.join(", "));
+    });
+    var st = clone(base);
+    if ("points" in given) {
+      st.points = given.points;
+      if (!("times" in given)) st.times = null;
+      ["tension", "continuity", "bias"].forEach(function (k) { if (!(k in given)) st[k] = 0; });
+    }
+    ["times", "tension", "continuity", "bias", "rule", "ends"].forEach(function (k) { if (k in given) st[k] = given[k]; });
+    if ("match_speed" in given) st.matchSpeed = given.match_speed;
+    if ("matchSpeed" in given) st.matchSpeed = given.matchSpeed;
+    if ("yDown" in given) {
+      if (typeof given.yDown !== "boolean") throw new Error("yDown must be true or false");
+      st.yDown = given.yDown;
+    }
+    if ("show" in given) {
+      var show = given.show;
+      if (show === null || typeof show !== "object" || Array.isArray(show)) throw new Error("show must be an object of " + SHOW.join(", "));
+      Object.keys(show).forEach(function (k) {
+        if (SHOW.indexOf(k) < 0) throw new Error("show." + k + " is not one of " + SHOW.join(", "));
+        if (typeof show[k] !== "boolean") throw new Error("show." + k + " must be true or false");
+        st.show[k] = show[k];
+      });
+    }
+    // TCBSpline's own checks, with its messages; then the dials as lists, one per key
+    var spline = TCB.build({ points: st.points, times: st.times === null ? undefined : st.times, tension: st.tension,
+      continuity: st.continuity, bias: st.bias, rule: st.rule, ends: st.ends, matchSpeed: st.matchSpeed });
+    st.points = spline.points.map(function (p) { return p.slice(); });
+    st.times = spline.times.slice();
+    st.tension = spline.tension.slice(); st.continuity = spline.continuity.slice(); st.bias = spline.bias.slice();
+    return st;
   }
 
   /* The key file `tcbviz plot` reads (JSON, with TCBSpline's names). */
@@ -51,62 +97,133 @@
 
   function pythonSnippet(state) {
     var py = function (v) { return JSON.stringify(v).replace(/true/g, "True").replace(/false/g, "False"); };
-    return "import numpy as np\nfrom tcbviz import TCBSpline\n\nspline = TCBSpline(\n    " + py(state.points) +
+    return "from tcbviz import TCBSpline\n\nspline = TCBSpline(\n    " + py(state.points) +
       ",\n    times=" + py(fullTimes(state)) + ",\n    tension=" + py(state.tension) + ",\n    continuity=" +
       py(state.continuity) + ",\n    bias=" + py(state.bias) + ",\n    rule=" + py(state.rule) + ",\n    ends=" +
       py(state.ends) + ",\n    match_speed=" + py(state.matchSpeed) + ",\n)\n";
   }
 
+  /* The grammar of a key-file number (tcbviz/keyfile.py NUMBER): ASCII decimals only. */
+  var NUMBER = /^[ \t]*[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?[ \t]*$/;
+  var COLUMNS = ["t", "time", "x", "y", "z", "tension", "continuity", "bias"];
+
+  function pyStr(s) { return TCB.pyStr(s); }
+
+  /* CSV records as Python's csv module reads them: quoted fields ("a,b", "say ""hi"""),
+   * each with the line it starts on. */
+  function csvRecords(text) {
+    var records = [], fields = [], field = "", quoted = false, line = 1, start = 1, i = 0, began = false;
+    for (; i < text.length; i++) {
+      var ch = text[i];
+      if (quoted) {
+        if (ch === '"') {
+          if (text[i + 1] === '"') { field += '"'; i++; } else quoted = false;
+        } else {
+          if (ch === "\n") line++;
+          field += ch;
+        }
+      } else if (ch === '"' && field === "") { quoted = true; began = true; }
+      else if (ch === ",") { fields.push(field); field = ""; began = true; }
+      else if (ch === "\r" || ch === "\n") {
+        if (ch === "\r" && text[i + 1] === "\n") i++;
+        fields.push(field);
+        records.push({ n: start, cells: began || field !== "" || fields.length > 1 ? fields : [] });
+        fields = []; field = ""; began = false; line++; start = line;
+      } else { field += ch; began = true; }
+    }
+    if (field !== "" || fields.length || began) { fields.push(field); records.push({ n: start, cells: fields }); }
+    return records;
+  }
+
+  function readCsv(name, text) {
+    var rows = csvRecords(text.replace(/^\ufeff/, "")).filter(function (r) {
+      var first = r.cells.length ? r.cells[0].replace(/^\s+/, "") : "";
+      return first[0] !== "#" && (first || r.cells.join("").trim());
+    });
+    if (!rows.length) throw new Error(name + ": empty: expected a header row such as 't,x,y'");
+    var line = rows[0].n, header = rows[0].cells.map(function (c) { return c.trim().toLowerCase(); });
+    header.forEach(function (h, i) {
+      if (!h) throw new Error(name + " line " + line + ": column " + (i + 1) + " of the header has no name");
+      if (header.indexOf(h) !== i) throw new Error(name + " line " + line + ": column " + pyStr(h) + " appears twice");
+      if (COLUMNS.indexOf(h) < 0) {
+        var sep = [";", "\t", "|"].filter(function (c) { return h.indexOf(c) >= 0; })[0];
+        throw new Error(name + " line " + line + ": unknown column " + pyStr(h) + " (column " + (i + 1) +
+          "); the columns are t (or time), x, y, z, tension, continuity and bias" + (sep ? "; the columns seem to be separated by " +
+          pyStr(sep) + ": tcbviz reads comma-separated values (a spreadsheet's 'CSV, comma delimited')" : ""));
+      }
+    });
+    if (header.indexOf("t") >= 0 && header.indexOf("time") >= 0) {
+      throw new Error(name + " line " + line + ": both 't' and 'time' are given; which is the key time is ambiguous, keep one");
+    }
+    var coords = ["x", "y", "z"].filter(function (c) { return header.indexOf(c) >= 0; });
+    if (!coords.length) throw new Error(name + " line " + line + ": no coordinate columns in the header; expected e.g. 't,x,y'");
+    var wanted = ["x", "y", "z"].slice(0, coords.length);
+    if (coords.join() !== wanted.join()) {
+      throw new Error(name + " line " + line + ": coordinates " + coords.join(", ") + " without " +
+        wanted.filter(function (c) { return coords.indexOf(c) < 0; }).join(", ") + "; use x, x,y or x,y,z");
+    }
+    var body = rows.slice(1), columns = {};
+    body.forEach(function (r) {
+      if (r.cells.length !== header.length) {
+        throw new Error(name + " line " + r.n + ": " + r.cells.length + " fields, but the header has " + header.length);
+      }
+    });
+    header.forEach(function (h, i) {
+      columns[h] = body.map(function (r) {
+        var cell = r.cells[i], shown = pyStr(cell.trim().slice(0, 40));
+        if (!NUMBER.test(cell)) throw new Error(name + " line " + r.n + ": column " + pyStr(h) + " is " + shown + ", not a number");
+        var v = Number(cell.trim());
+        if (!Number.isFinite(v)) throw new Error(name + " line " + r.n + ": column " + pyStr(h) + " is " + shown + ", beyond float64");
+        return v;
+      });
+    });
+    if (body.length < 2) throw new Error(name + ": " + body.length + " key rows; a spline needs at least 2");
+    var keys = { points: body.map(function (_, i) { return coords.map(function (c) { return columns[c][i]; }); }) };
+    if ("t" in columns) keys.times = columns.t;
+    if ("time" in columns) keys.times = columns.time;
+    ["tension", "continuity", "bias"].forEach(function (p) { if (p in columns) keys[p] = columns[p]; });
+    return keys;
+  }
+
+  var JSON_FIELDS = ["points", "times", "tension", "continuity", "bias", "rule", "ends", "match_speed"];
+
+  function readJson(name, text) {
+    var doc;
+    try { doc = JSON.parse(text); } catch (e) { throw new Error(name + ": not valid JSON: " + e.message); }
+    if (doc === null || typeof doc !== "object" || Array.isArray(doc)) {
+      var kind = Array.isArray(doc) ? "array" : doc === null ? "null" : typeof doc;
+      throw new Error(name + " must be a JSON object with a 'points' field; got a JSON " + kind);
+    }
+    var unknown = Object.keys(doc).filter(function (k) { return JSON_FIELDS.indexOf(k) < 0; }).sort();
+    if (unknown.length) throw new Error(name + ": unknown field " + pyStr(unknown[0]) + "; the fields are " + JSON_FIELDS.join(", "));
+    if (!("points" in doc)) throw new Error(name + ": field 'points' is missing");
+    if (!Array.isArray(doc.points)) throw new Error(name + ": field 'points' must be a list of coordinate lists");
+    return doc;
+  }
+
   /* A key file as TCB.build options, with the CLI's messages for what it cannot read. */
   function readKeyFile(name, text) {
     var lower = name.toLowerCase();
-    if (/\.json$/.test(lower)) {
-      var doc;
-      try { doc = JSON.parse(text); } catch (e) { throw new Error(name + ": not valid JSON: " + e.message); }
-      if (doc === null || typeof doc !== "object" || Array.isArray(doc)) {
-        throw new Error(name + ": expected a JSON object with a 'points' field");
-      }
-      var fields = ["points", "times", "tension", "continuity", "bias", "rule", "ends", "match_speed"];
-      Object.keys(doc).forEach(function (k) {
-        if (fields.indexOf(k) < 0) throw new Error(name + ": unknown field '" + k + "'; the fields are " + fields.join(", "));
-      });
-      if (!("points" in doc)) throw new Error(name + ": field 'points' is missing");
-      return doc;
+    if (/\.json$/.test(lower)) return readJson(name, text);
+    if (/\.csv$/.test(lower)) return readCsv(name, text);
+    var dot = lower.lastIndexOf(".");
+    throw new Error(name + ": unknown kind of key file " + pyStr(dot > 0 ? name.slice(dot) : "") + "; use .csv or .json");
+  }
+
+  /* keyfile.close_loop: for a closed curve, the closing time from n + 1 times or a last row
+   * that repeats the first point. */
+  function closeLoop(keys, name) {
+    var points = keys.points, n = points.length;
+    if (n > 2 && JSON.stringify(points[n - 1]) === JSON.stringify(points[0])) {
+      keys.points = points.slice(0, n - 1);
+      ["tension", "continuity", "bias"].forEach(function (k) { if (Array.isArray(keys[k])) keys[k] = keys[k].slice(0, n - 1); });
+      n -= 1;
     }
-    if (/\.csv$/.test(lower)) {
-      var rows = text.replace(/^\ufeff/, "").split(/\r?\n/).map(function (line, i) { return { n: i + 1, cells: line.split(",") }; })
-        .filter(function (r) { return r.cells.join("").trim() && r.cells[0].trim()[0] !== "#"; });
-      if (!rows.length) throw new Error(name + ": empty: expected a header row such as 't,x,y'");
-      var header = rows[0].cells.map(function (c) { return c.trim().toLowerCase(); });
-      var known = ["t", "time", "x", "y", "z", "tension", "continuity", "bias"];
-      header.forEach(function (h, i) {
-        if (known.indexOf(h) < 0) {
-          throw new Error(name + " line " + rows[0].n + ": unknown column '" + h + "' (column " + (i + 1) +
-            "); the columns are t (or time), x, y, z, tension, continuity and bias");
-        }
-      });
-      var columns = {};
-      header.forEach(function (h) { columns[h] = []; });
-      rows.slice(1).forEach(function (r) {
-        if (r.cells.length !== header.length) {
-          throw new Error(name + " line " + r.n + ": " + r.cells.length + " fields, but the header has " + header.length);
-        }
-        r.cells.forEach(function (c, i) {
-          var v = Number(c.trim());
-          if (c.trim() === "" || Number.isNaN(v)) {
-            throw new Error(name + " line " + r.n + ": column '" + header[i] + "' is '" + c.trim() + "', not a number");
-          }
-          columns[header[i]].push(v);
-        });
-      });
-      var coords = ["x", "y", "z"].filter(function (c) { return c in columns; });
-      var keys = { points: columns[coords[0]].map(function (_, i) { return coords.map(function (c) { return columns[c][i]; }); }) };
-      if ("t" in columns) keys.times = columns.t;
-      if ("time" in columns) keys.times = columns.time;
-      ["tension", "continuity", "bias"].forEach(function (p) { if (p in columns) keys[p] = columns[p]; });
-      return keys;
+    if (Array.isArray(keys.times) && keys.times.length === n) {
+      throw new Error(name + ": a closed curve needs one time more than its " + n + " keys: when the loop " +
+        "returns to the first key. Add that time, end the keys with a row that repeats the first point at that time, or give --period");
     }
-    throw new Error(name + ": unknown kind of key file; use .csv or .json");
+    return keys;
   }
 
   function perKey(value, n) {
@@ -116,39 +233,73 @@
     return out;
   }
 
+  /* The state a link carries, or null when the URL has none; {error} when it is not one. */
+  function hashState() {
+    var raw = window.location.hash.slice(1);
+    if (!raw) return null;
+    var text;
+    try { text = decodeURIComponent(raw); } catch (e) { return { error: "the link's state is not readable: " + e.message }; }
+    try { return { given: JSON.parse(text) }; } catch (e) { return { error: "the link's state is not JSON (" + e.message + ")" }; }
+  }
+
   function Explorer(root) {
     this.root = root;
-    var start = defaultState();
-    try {
-      var given = JSON.parse(root.getAttribute("data-config") || "{}");
-      Object.keys(given).forEach(function (k) { start[k] = given[k]; });
-    } catch (e) { /* a bad data-config keeps the default */ }
-    if (window.location.hash.length > 1) {
-      try { start = Object.assign(start, JSON.parse(decodeURIComponent(window.location.hash.slice(1)))); } catch (e) { /* ignore */ }
-    }
-    this.state = start;
-    this.initial = clone(start);
-    var self = this;
-    // a link to this page with another state (back, forward, "Open in the explorer" from a
-    // page already showing it) changes only the fragment: follow it
-    window.addEventListener("hashchange", function () {
-      try {
-        var given = JSON.parse(decodeURIComponent(window.location.hash.slice(1)));
-        self.history.push(self.state);
-        self.state = Object.assign(clone(self.initial), given);
-        self.selected = -1;
-        self.frame = null;
-        self.update(true);
-      } catch (e) { /* not a state of ours */ }
-    });
     this.selected = -1;
     this.history = [];
     this.future = [];
     this.spline = null;
     this.playTime = null;
+    this.playing = false;
+    this.dragging = undefined;
+    this.frame = null;
+    this.refreshers = [];
+    var problems = [], start = defaultState();
+    try {
+      start = normalise(JSON.parse(root.getAttribute("data-config") || "{}"), start);
+    } catch (e) {
+      problems.push("the page's explorer configuration is not valid: " + e.message + "; showing the default curve");
+    }
+    this.initial = clone(start);
+    // one URL hash per page: the first explorer on the page owns it, reads and writes it
+    this.ownsHash = !window.TCBExplorer.instances.some(function (x) { return x.ownsHash; });
+    if (this.ownsHash) {
+      var found = this.fromHash(start);
+      start = found.state;
+      if (found.problem) problems.push(found.problem);
+    }
+    this.state = start;
+    var self = this;
     this.layout();
-    this.update(false);
+    this.update(false, undefined, true);
+    this.message.textContent = problems.join(" ");
+    if (this.ownsHash) {
+      // a link to this page with another state (back, forward, "Open in the explorer" from a
+      // page already showing it) changes only the fragment: follow it
+      window.addEventListener("hashchange", function () {
+        if (window.location.hash === self.lastHash) return; // our own replaceState
+        var found = self.fromHash(self.state);
+        if (found.problem) { self.message.textContent = found.problem; return; }
+        self.stopPlay();
+        self.history.push(self.state);
+        self.state = found.state;
+        self.selected = -1;
+        self.frame = null;
+        self.update(true);
+      });
+    }
   }
+
+  /* The state the URL hash asks for, over ``fallback``; a bad one keeps ``fallback`` and says why. */
+  Explorer.prototype.fromHash = function (fallback) {
+    var found = hashState();
+    if (found === null) return { state: fallback };
+    if (found.error) return { state: fallback, problem: found.error + "; kept the curve shown" };
+    try {
+      return { state: normalise(found.given, this.initial || fallback) };
+    } catch (e) {
+      return { state: fallback, problem: "the link's state is not valid: " + e.message + "; kept the curve shown" };
+    }
+  };
 
   Explorer.prototype.layout = function () {
     var self = this, root = this.root;
@@ -171,7 +322,6 @@
       self.refreshers.push(function () { c.checked = get(self.state); });
       return c;
     }
-    this.refreshers = [];
     this.ruleSelect = select("rule", TCB.RULES, function (s) { return s.rule; }, function (s, v) { s.rule = v; });
     this.endsSelect = select("ends", TCB.END_CONDITIONS.concat(["tangents"]),
       function (s) { return Array.isArray(s.ends) ? "tangents" : s.ends; },
@@ -298,16 +448,21 @@
   };
 
   /* Rebuild the spline; on an error show the message (Python's) and return false. */
-  Explorer.prototype.update = function (full, key) {
+  Explorer.prototype.update = function (full, key, first) {
     try {
       this.spline = this.build(this.state);
     } catch (e) {
       this.message.textContent = (e.name || "Error") + ": " + e.message;
+      if (!this.spline) { // never without a curve: fall back to the default one
+        this.state = defaultState();
+        this.spline = this.build(this.state);
+        this.draw();
+      }
       return false;
     }
     this.message.textContent = "";
-    if (full) {
-      this.writeHash();
+    if (full || first) {
+      if (!first) this.writeHash();
       this.draw();
     } else {
       this.drawMoved(key);
@@ -316,7 +471,9 @@
   };
 
   Explorer.prototype.writeHash = function () {
+    if (!this.ownsHash) return;
     var hash = "#" + encodeURIComponent(JSON.stringify(this.state));
+    this.lastHash = hash;
     if (window.history && window.history.replaceState) window.history.replaceState(null, "", hash);
   };
 
@@ -368,11 +525,20 @@
     return list;
   };
 
-  /* The canvas frame: every key with a margin (kept fixed during a drag). */
+  /* The canvas frame: the whole curve with its handles and a margin (kept fixed during a
+   * drag). Each segment lies inside the hull of its Bézier control points P_i, P_i + Δ/3 T^O,
+   * P_{i+1} - Δ/3 T^I, P_{i+1}, so their box holds every overshoot and every handle drawn. */
   Explorer.prototype.view = function () {
-    var pts = this.state.points, xs = pts.map(function (p) { return p[0]; }), ys = pts.map(function (p) { return p[1] || 0; });
-    var x0 = Math.min.apply(null, xs), x1 = Math.max.apply(null, xs), y0 = Math.min.apply(null, ys), y1 = Math.max.apply(null, ys);
-    var pad = Math.max(20, 0.15 * Math.max(x1 - x0, y1 - y0));
+    var s = this.spline, n = s.points.length, x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity;
+    var add = function (x, y) { x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y); };
+    for (var i = 0; i < s.times.length - 1; i++) {
+      var a = s.points[i], b = s.points[(i + 1) % n], d = (s.times[i + 1] - s.times[i]) / 3;
+      var to = s.outgoing[i], ti = s.incoming[(i + 1) % n];
+      add(a[0], a[1] || 0); add(b[0], b[1] || 0);
+      add(a[0] + d * to[0], (a[1] || 0) + d * (to[1] || 0));
+      add(b[0] - d * ti[0], (b[1] || 0) - d * (ti[1] || 0));
+    }
+    var pad = Math.max(20, 0.1 * Math.max(x1 - x0, y1 - y0));
     return { x: x0 - pad, y: y0 - pad, w: x1 - x0 + 2 * pad, h: y1 - y0 + 2 * pad };
   };
 
@@ -381,7 +547,12 @@
     if (!this.frame || this.dragging === undefined) this.frame = this.view();
     var f = this.frame;
     svg.setAttribute("viewBox", [f.x, f.y, f.w, f.h].join(" "));
+    var focused = this.keyNodes ? this.keyNodes.indexOf(document.activeElement) : -1;
     svg.innerHTML = "";
+    // y up (as the figures and the note draw it) unless the state asks for y down
+    var scene = el("svg:g", st.yDown ? {} : { transform: "matrix(1 0 0 -1 0 " + (2 * f.y + f.h) + ")" }, svg);
+    this.scene = scene;
+    svg = scene;
     this.unit = f.w / 300;
     this.curveLayers = [];
     this.layers().forEach(function (layer) {
@@ -414,8 +585,11 @@
       c.addEventListener("focus", function () { if (self.selected !== i) { self.selected = i; self.refresh(); } });
       return c;
     });
+    // a redraw replaces the key circles: keep the keyboard focus on the same key
+    if (focused >= 0 && this.keyNodes[focused]) this.keyNodes[focused].focus({ preventScroll: true });
     if (this.playTime !== null) {
-      var q = this.spline.derivative(Math.min(this.playTime, this.spline.times[this.spline.times.length - 1]), 0);
+      var last = this.spline.times[this.spline.times.length - 1];
+    var q = this.spline.derivative(Math.min(last, Math.max(this.spline.times[0], this.playTime)), 0);
       el("svg:circle", { cx: q[0], cy: q[1] || 0, r: 6 * this.unit, "class": "tx-dot" }, svg);
     }
     this.drawSpeed();
@@ -430,8 +604,9 @@
       var i = spec[0], delta = spec[1], sign = spec[2], p = st.points[i], T = st.ends[which];
       var tip = [p[0] + sign * delta / 3 * T[0], (p[1] || 0) + sign * delta / 3 * (T[1] || 0)];
       var c = el("svg:circle", { cx: tip[0], cy: tip[1], r: 4 * self.unit, tabindex: "0", role: "button",
-        "class": "tx-tip", "aria-label": (which ? "end" : "start") + " tangent handle" }, self.svg);
+        "class": "tx-tip", "aria-label": (which ? "end" : "start") + " tangent handle" }, self.scene);
       c.addEventListener("pointerdown", function (e) {
+        self.commitPending();
         e.preventDefault();
         e.stopPropagation();
         self.svg.setPointerCapture(e.pointerId);
@@ -564,11 +739,12 @@
     el("svg:line", { x1: X(t0), x2: X(t1), y1: 20, y2: 20, "class": "tx-axis" }, svg);
     st.times.forEach(function (t, i) {
       var tick = el("svg:rect", { x: X(t) - 4, y: 8, width: 8, height: 24, tabindex: "0", role: "slider",
-        "aria-label": "time of key " + i, "aria-valuenow": t, "class": "tx-tick" + (i === self.selected ? " tx-selected" : "") }, svg);
+        "aria-label": i < st.points.length ? "time of key " + i : "closing time: the loop returns to key 0", "aria-valuenow": t, "class": "tx-tick" + (i === self.selected ? " tx-selected" : "") }, svg);
       tick.addEventListener("pointerdown", function (e) {
+        self.commitPending();
         e.preventDefault();
         svg.setPointerCapture(e.pointerId); // the tick is redrawn on every move; the timeline stays
-        self.selected = i;
+        if (i < st.points.length) self.selected = i; // the closing time of a loop is no key
         var first = true, box = svg.getBoundingClientRect();
         var move = function (ev) {
           var t = t0 + (t1 - t0) * ((ev.clientX - box.left) * (W / box.width) - 30) / (W - 40);
@@ -606,18 +782,27 @@
 
   /* Pointer position in data coordinates of the canvas: the inverse of its screen matrix. */
   Explorer.prototype.toData = function (e) {
-    var m = this.svg.getScreenCTM().inverse();
+    var m = (this.scene || this.svg).getScreenCTM().inverse();
     return [m.a * e.clientX + m.c * e.clientY + m.e, m.b * e.clientX + m.d * e.clientY + m.f];
   };
 
   /* Drag a key. Capture and listeners live on the canvas, which persists across redraws
    * (the key's own circle is redrawn on every move). */
+  /* A value typed into a field but not yet committed (no Enter, no blur: a press on a key
+   * prevents the blur) is committed first, to the key it was typed for. */
+  Explorer.prototype.commitPending = function () {
+    var active = document.activeElement;
+    if (active && this.root.contains(active) && active.tagName === "INPUT" && active.type === "number") active.blur();
+  };
+
   Explorer.prototype.startDrag = function (e, i) {
     var self = this, svg = this.svg;
+    this.commitPending();
     e.preventDefault();
     e.stopPropagation();
     this.selected = i;
     this.dragging = i;
+    this.refresh();
     svg.setPointerCapture(e.pointerId);
     var start = this.toData(e), origin = this.state.points[i].slice(), first = true;
     var move = function (ev) {
@@ -651,7 +836,8 @@
       });
     });
     this.change(function (st) {
-      var n = st.points.length, i = Math.min(best, n - 2);
+      var n = st.points.length, i = st.ends === "closed" ? best : Math.min(best, n - 2);
+      if (st.times.length === n && st.ends === "closed") st.times = fullTimes(st);
       var dim = st.points[0].length, p = at.slice(0, 2);
       while (p.length < dim) p.push(0);
       st.points.splice(i + 1, 0, p);
@@ -687,6 +873,7 @@
     var step = e.shiftKey ? 10 : 1, dx = 0, dy = 0;
     if (e.key === "ArrowLeft") dx = -step; else if (e.key === "ArrowRight") dx = step;
     else if (e.key === "ArrowUp") dy = -step; else if (e.key === "ArrowDown") dy = step;
+    if (!this.state.yDown) dy = -dy; // on screen, up is up
     if ((dx || dy) && i >= 0) {
       e.preventDefault();
       this.change(function (st) { st.points[i][0] += dx; if (st.points[i].length > 1) st.points[i][1] += dy; });
@@ -716,18 +903,21 @@
   };
 
   Explorer.prototype.importText = function (name, text) {
-    var keys;
-    try { keys = readKeyFile(name, text); } catch (e) { this.message.textContent = "tcbviz: error: " + e.message; return false; }
-    var n = Array.isArray(keys.points) ? keys.points.length : 0;
-    var next = clone(this.state);
-    next.points = keys.points;
-    next.times = keys.times || keys.points.map(function (_, i) { return i; });
-    if ((keys.ends || next.ends) === "closed" && next.times.length === n + 1) next.times = next.times.slice(0, n);
-    ["tension", "continuity", "bias"].forEach(function (k) { next[k] = perKey(keys[k], n); });
-    if (keys.rule !== undefined) next.rule = keys.rule;
-    if (keys.ends !== undefined) next.ends = keys.ends;
-    if (keys.match_speed !== undefined) next.matchSpeed = keys.match_speed;
-    try { this.build(next); } catch (e) { this.message.textContent = "tcbviz: error: " + name + ": " + e.message; return false; }
+    var next;
+    try {
+      var keys = readKeyFile(name, text);
+      if ((keys.ends || this.state.ends) === "closed") keys = closeLoop(keys, name);
+      var given = {};
+      Object.keys(keys).forEach(function (k) { given[k] = keys[k]; });
+      if (!("rule" in given)) given.rule = this.state.rule;
+      if (!("ends" in given)) given.ends = this.state.ends;
+      if (!("match_speed" in given)) given.matchSpeed = this.state.matchSpeed;
+      next = normalise(given, this.state);
+    } catch (e) {
+      var message = e.message.indexOf(name) === 0 ? e.message : name + ": " + e.message;
+      this.message.textContent = "tcbviz: error: " + message;
+      return false;
+    }
     this.change(function (st) { Object.keys(next).forEach(function (k) { st[k] = next[k]; }); });
     this.frame = null;
     this.draw();
@@ -750,6 +940,7 @@
       if (!self.playing) return;
       var t = t0 + (now - start) / 1000; // real time: one time unit per second
       if (t > t1) { start = now; t = t0; }
+      t = Math.min(t1, Math.max(t0, t)); // the first frame's time can precede the click's
       self.playTime = t;
       self.scrub.value = (t - t0) / (t1 - t0);
       self.draw();

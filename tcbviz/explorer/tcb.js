@@ -2,13 +2,12 @@
  *
  * A line-by-line port of tcbviz.TCBSpline (tcbviz/_validate.py, tangents.py, ends.py,
  * hermite.py, spline.py): the four rules for uneven key times, the end conditions,
- * eqs (12)-(13), the Hermite segments of eq (1), derivatives 1-2, and the same validation
- * with the same messages. Its results equal Python's to about 1e-15 (tests/test_explorer.py
- * checks 1e-12 on 500 random configurations). Classic script, no dependencies: it works
- * from file:// and defines window.TCB (or module.exports under node).
- *
- * Not ported: the power-of-two rescaling that keeps points beyond 2**±256 and steps beyond
- * 2**±64 exact in Python; the explorer's keys live on a canvas of a few hundred units.
+ * eqs (12)-(13), the Hermite segments of eq (1), derivatives of orders 0-3, the power-of-two
+ * rescaling that keeps points beyond 2**±256 and steps beyond 2**±64 exact, and the same
+ * validation with the same messages. Its results equal Python's to the last bit on the
+ * tested configurations (tests/test_explorer.py checks 1e-12 on 500 random ones, and the
+ * float range's ends). Classic script, no dependencies: it works from file:// and defines
+ * window.TCB (or module.exports under node).
  */
 (function (root) {
   "use strict";
@@ -51,15 +50,41 @@
     return sign + s;
   }
 
-  function pyType(v) { // the Python type name of a JSON-like value
+  /* Python's %.3g: three significant digits, trailing zeros dropped, exponent of 2+ digits. */
+  function pyG3(x) {
+    if (!Number.isFinite(x)) return pyFloat(x);
+    if (x === 0) return Object.is(x, -0) ? "-0" : "0";
+    var parts = x.toExponential(2).split("e"), exponent = parseInt(parts[1], 10);
+    var strip = function (m) { return m.indexOf(".") < 0 ? m : m.replace(/0+$/, "").replace(/\.$/, ""); };
+    if (exponent < -4 || exponent >= 3) {
+      return strip(parts[0]) + "e" + (exponent < 0 ? "-" : "+") + (Math.abs(exponent) < 10 ? "0" : "") + Math.abs(exponent);
+    }
+    return strip(x.toFixed(2 - exponent));
+  }
+
+  /* The Python type name and repr of a value that came from JSON (an integral number is an
+   * int there, as json.loads reads "3"). */
+  function pyType(v) {
     if (v === null || v === undefined) return "NoneType";
-    return { string: "str", boolean: "bool", number: "float", object: Array.isArray(v) ? "list" : "dict" }[typeof v] || typeof v;
+    if (typeof v === "number") return Number.isInteger(v) && Math.abs(v) < 1e16 ? "int" : "float";
+    if (Array.isArray(v)) return "list";
+    return { string: "str", boolean: "bool", object: "dict" }[typeof v] || typeof v;
+  }
+
+  function pyStr(s) { // repr of a str: single quotes unless it holds one and no double quote
+    var quote = s.indexOf("'") >= 0 && s.indexOf('"') < 0 ? '"' : "'";
+    var body = s.replace(/\\/g, "\\\\").replace(/\n/g, "\\n").replace(/\r/g, "\\r").replace(/\t/g, "\\t");
+    if (quote === "'") body = body.replace(/'/g, "\\'");
+    return quote + body + quote;
   }
 
   function pyRepr(v) {
-    if (typeof v === "string") return "'" + v + "'";
-    if (typeof v === "number") return pyFloat(v);
-    return JSON.stringify(v);
+    if (v === null || v === undefined) return "None";
+    if (typeof v === "boolean") return v ? "True" : "False";
+    if (typeof v === "string") return pyStr(v);
+    if (typeof v === "number") return pyType(v) === "int" ? String(v) : pyFloat(v);
+    if (Array.isArray(v)) return "[" + v.map(pyRepr).join(", ") + "]";
+    return "{" + Object.keys(v).map(function (k) { return pyStr(k) + ": " + pyRepr(v[k]); }).join(", ") + "}";
   }
 
   function where(name, index) {
@@ -70,65 +95,84 @@
     return typeof v === "number";
   }
 
+  /* The first leaf of nested arrays that is not a number, in row-major order, as
+   * _validate._first_non_real finds it (booleans are not numbers). */
+  function firstNonReal(value, prefix) {
+    for (var i = 0; i < value.length; i++) {
+      var item = value[i];
+      if (Array.isArray(item)) {
+        var hit = firstNonReal(item, prefix.concat([i]));
+        if (hit) return hit;
+      } else if (!isReal(item)) {
+        return { index: prefix.concat([i]), item: item };
+      }
+    }
+    return null;
+  }
+
+  /* numpy's shape of nested arrays, or null when they are ragged. */
+  function shapeOf(value) {
+    if (!Array.isArray(value)) return [];
+    if (!value.length) return [0];
+    var first = shapeOf(value[0]);
+    if (first === null) return null;
+    for (var i = 1; i < value.length; i++) {
+      var other = shapeOf(value[i]);
+      if (other === null || other.length !== first.length) return null;
+      for (var k = 0; k < first.length; k++) if (other[k] !== first[k]) return null;
+    }
+    return [value.length].concat(first);
+  }
+
+  function raggedRow(value) { // _validate._first_ragged_row
+    if (!value.length || !Array.isArray(value[0])) return "";
+    var first = value[0].length;
+    for (var i = 0; i < value.length; i++) {
+      if (!Array.isArray(value[i])) return "; row " + i + " is a scalar while row 0 has " + first + " entries";
+      if (value[i].length !== first) return "; row " + i + " has " + value[i].length + " entries while row 0 has " + first;
+    }
+    return "";
+  }
+
+  function flatten(value, out) {
+    for (var i = 0; i < value.length; i++) {
+      if (Array.isArray(value[i])) flatten(value[i], out); else out.push(value[i]);
+    }
+    return out;
+  }
+
   /* Nested arrays of numbers -> {data: flat numbers, shape}; TypeError/ValueError as Python. */
   function realArray(value, name) {
-    if (typeof value === "string") {
-      throw new TCBError("TypeError", name + " must be real numbers, not str '" + value + "'");
-    }
+    if (typeof value === "string") throw new TCBError("TypeError", name + " must be real numbers, not str " + pyStr(value));
     if (typeof value === "boolean") throw new TCBError("TypeError", name + " must be real numbers, not booleans");
     if (isReal(value)) return { data: [value], shape: [] };
-    if (!Array.isArray(value)) {
-      throw new TCBError("TypeError", name + " must be real numbers; got " + typeof value);
+    if (!Array.isArray(value)) { // None, a dict: numpy's 0-d object array
+      throw new TCBError("TypeError", name + " must be real numbers; " + name + "=" + pyRepr(value) + " is " + pyType(value));
     }
-    var leaves = [].concat.apply([], value.map(function (v) { return Array.isArray(v) ? v : [v]; }));
-    if (leaves.length && leaves.every(function (v) { return typeof v === "string"; })) {
-      // numpy makes an array of strings of these: Python names its dtype
-      var longest = Math.max.apply(null, leaves.map(function (v) { return v.length; }));
-      throw new TCBError("TypeError", name + " must be real numbers; got an array of dtype <U" + longest);
+    var hit = firstNonReal(value, []);
+    if (hit) {
+      throw new TCBError("TypeError", name + " must be real numbers; " + where(name, hit.index) + "=" +
+        pyRepr(hit.item) + " is " + pyType(hit.item));
     }
-    if (value.length && Array.isArray(value[0])) {
-      var width = value[0].length, flat = [];
-      for (var i = 0; i < value.length; i++) {
-        if (!Array.isArray(value[i])) {
-          throw new TCBError("ValueError", name + " must be a rectangular array; row " + i +
-            " is a scalar while row 0 has " + width + " entries");
-        }
-        if (value[i].length !== width) {
-          throw new TCBError("ValueError", name + " must be a rectangular array; row " + i + " has " +
-            value[i].length + " entries while row 0 has " + width);
-        }
-        for (var j = 0; j < width; j++) {
-          var item = value[i][j];
-          if (typeof item === "boolean") throw new TCBError("TypeError", name + " must be real numbers, not booleans");
-          if (!isReal(item)) {
-            throw new TCBError("TypeError", name + " must be real numbers; " + where(name, [i, j]) + "=" +
-              (item === null ? "None" : pyRepr(item)) + " is " + pyType(item));
-          }
-          flat.push(item);
-        }
-      }
-      return { data: flat, shape: [value.length, width] };
-    }
-    for (var k = 0; k < value.length; k++) {
-      if (typeof value[k] === "boolean") throw new TCBError("TypeError", name + " must be real numbers, not booleans");
-      if (!isReal(value[k])) {
-        throw new TCBError("TypeError", name + " must be real numbers; " + where(name, [k]) + "=" +
-          (value[k] === null ? "None" : pyRepr(value[k])) + " is " + pyType(value[k]));
-      }
-    }
-    return { data: value.slice(), shape: [value.length] };
+    var shape = shapeOf(value);
+    if (shape === null) throw new TCBError("ValueError", name + " must be a rectangular array" + raggedRow(value));
+    return { data: flatten(value, []), shape: shape };
   }
 
   function shapeText(shape) {
     return "(" + shape.join(", ") + (shape.length === 1 ? ",)" : ")");
   }
 
+  function unravel(i, shape) {
+    var index = [];
+    for (var k = shape.length - 1; k >= 0; k--) { index.unshift(i % shape[k]); i = Math.floor(i / shape[k]); }
+    return index;
+  }
+
   function checkFinite(array, name) {
     for (var i = 0; i < array.data.length; i++) {
       if (!Number.isFinite(array.data[i])) {
-        var index = array.shape.length === 2 ? [Math.floor(i / array.shape[1]), i % array.shape[1]] :
-          array.shape.length === 1 ? [i] : [];
-        throw new TCBError("ValueError", name + " must be finite: " + where(name, index) + "=" + pyFloat(array.data[i]));
+        throw new TCBError("ValueError", name + " must be finite: " + where(name, unravel(i, array.shape)) + "=" + pyFloat(array.data[i]));
       }
     }
   }
@@ -201,9 +245,9 @@
   function asChoice(value, name, choices) {
     var listed = choices.map(function (c) { return "'" + c + "'"; }).join(", ");
     if (typeof value !== "string") {
-      throw new TCBError("TypeError", name + " must be one of " + listed + "; got " + typeof value + " " + JSON.stringify(value));
+      throw new TCBError("TypeError", name + " must be one of " + listed + "; got " + pyType(value) + " " + pyRepr(value));
     }
-    if (choices.indexOf(value) < 0) throw new TCBError("ValueError", name + " must be one of " + listed + "; got '" + value + "'");
+    if (choices.indexOf(value) < 0) throw new TCBError("ValueError", name + " must be one of " + listed + "; got " + pyStr(value));
     return value;
   }
 
@@ -314,16 +358,46 @@
     return pLast.map(function (x, j) { return 0.5 * (3 * (x - pPrev[j]) / delta - outgoingPrev[j]); });
   }
 
-  /* Build a spline: the same keyword arguments as TCBSpline, with matchSpeed for match_speed. */
+  /* frexp's exponent: x = m * 2**e with 0.5 <= |m| < 1 (x finite, nonzero). */
+  function frexpExponent(x) {
+    var e = Math.floor(Math.log2(Math.abs(x))) + 1;
+    if (ldexp(Math.abs(x), -e) >= 1) e += 1;
+    else if (ldexp(Math.abs(x), -e) < 0.5) e -= 1;
+    return e;
+  }
+
+  /* x * 2**k, exact (as numpy.ldexp) while the result stays normal: powers in steps. */
+  function ldexp(x, k) {
+    while (k > 1000) { x *= Math.pow(2, 1000); k -= 1000; }
+    while (k < -1000) { x *= Math.pow(2, -1000); k += 1000; }
+    return x * Math.pow(2, k);
+  }
+
+  var POINT_LIMIT = 256, STEP_LIMIT = 64; // spline._POINT_LIMIT, _STEP_LIMIT
+
+  /* spline._binary_exponent: the power of two that brings the largest magnitude near 1, or 0. */
+  function binaryExponent(values, limit) {
+    var largest = 0;
+    values.forEach(function (x) { largest = Math.max(largest, Math.abs(x)); });
+    var exponent = largest > 0 ? frexpExponent(largest) : 0;
+    return Math.abs(exponent) > limit ? exponent : 0;
+  }
+
+  function scaled(rows, k) { return k ? rows.map(function (r) { return r.map(function (x) { return ldexp(x, k); }); }) : rows; }
+
+  /* Build a spline: the same keyword arguments as TCBSpline, with matchSpeed for match_speed.
+   * Like TCBSpline, it works on points scaled by 2**-e and time steps by 2**-te (exact powers
+   * of two) when they lie beyond 2**±256 and 2**±64, so that nothing overflows or underflows
+   * where the curve itself is representable; what it reports is scaled back. */
   function build(options) {
     var o = options || {};
     var ruleName = asChoice(o.rule === undefined ? "eberly" : o.rule, "rule", RULES);
     var match = o.matchSpeed === undefined ? false : o.matchSpeed;
     if (typeof match !== "boolean") {
-      throw new TCBError("TypeError", "match_speed must be True or False; got " + typeof match + " " + JSON.stringify(match));
+      throw new TCBError("TypeError", "match_speed must be True or False; got " + pyType(match) + " " + pyRepr(match));
     }
-    var points = asPoints(o.points);
-    var n = points.length, dim = points[0].length;
+    var given = asPoints(o.points);
+    var n = given.length, dim = given[0].length;
     var ends = o.ends === undefined ? "natural" : o.ends, endTangents = null;
     if (typeof ends === "string" || !Array.isArray(ends)) {
       ends = asChoice(ends, "ends", END_CONDITIONS);
@@ -340,12 +414,16 @@
     var continuity = asParameter(o.continuity === undefined ? 0 : o.continuity, "continuity", n);
     var bias = asParameter(o.bias === undefined ? 0 : o.bias, "bias", n);
 
+    var delta = [];
+    for (var i = 0; i < times.length - 1; i++) delta.push(times[i + 1] - times[i]);
+    var e = binaryExponent([].concat.apply([], given), POINT_LIMIT);
+    var te = binaryExponent(delta, STEP_LIMIT);
+    var points = scaled(given, -e);
+
     var nb = neighbours(points, times, ends);
     var t = rule(ruleName, nb, weights(tension, continuity, bias));
     var incoming = t.incoming, outgoing = t.outgoing;
     if (match) matchSpeed(incoming, outgoing);
-    var delta = [];
-    for (var i = 0; i < times.length - 1; i++) delta.push(times[i + 1] - times[i]);
     if (ends === "natural") {
       if (n === 2) {
         var line = sub(points[1], points[0]).map(function (x) { return x / delta[0]; });
@@ -358,30 +436,53 @@
       incoming[0] = outgoing[0].slice();
       outgoing[n - 1] = incoming[n - 1].slice();
     } else if (endTangents) {
-      incoming[0] = endTangents[0].slice(); outgoing[0] = endTangents[0].slice();
-      incoming[n - 1] = endTangents[1].slice(); outgoing[n - 1] = endTangents[1].slice();
+      var start = scaled([endTangents[0]], -e)[0], stop = scaled([endTangents[1]], -e)[0];
+      incoming[0] = start.slice(); outgoing[0] = start.slice();
+      incoming[n - 1] = stop.slice(); outgoing[n - 1] = stop.slice();
     }
-    // eq (1): A, B, C, D of every segment (hermite.hermite_coefficients)
-    var segments = [];
+    // eq (1): A, B, C, D of every segment (hermite.hermite_coefficients), then PPoly's power
+    // form over the scaled steps (hermite.power_coefficients)
+    var segments = [], power = [];
     for (var s = 0; s < delta.length; s++) {
       var p0 = points[s], p1 = points[(s + 1) % n], arriving = incoming[(s + 1) % n];
       var chord = sub(p1, p0);
       var stepOut = outgoing[s].map(function (x) { return delta[s] * x; });
       var stepIn = arriving.map(function (x) { return delta[s] * x; });
-      segments.push({
+      var g = {
         A: p0.slice(),
         B: stepOut,
         C: chord.map(function (x, j) { return 3 * x - 2 * stepOut[j] - stepIn[j]; }),
         D: chord.map(function (x, j) { return -2 * x + stepOut[j] + stepIn[j]; }),
-      });
+      };
+      var inv = 1 / ldexp(delta[s], -te);
+      power.push([
+        g.D.map(function (d) { return d * inv * inv * inv; }),
+        g.C.map(function (c) { return c * inv * inv; }),
+        g.B.map(function (b) { return b * inv; }),
+        g.A.slice(),
+      ]);
+      segments.push({ A: scaled([g.A], e)[0], B: scaled([g.B], e)[0], C: scaled([g.C], e)[0], D: scaled([g.D], e)[0] });
     }
-    var finite = [incoming, outgoing].every(function (rows) {
-      return rows.every(function (r) { return r.every(Number.isFinite); });
-    }) && segments.every(function (g) { return [g.A, g.B, g.C, g.D].every(function (r) { return r.every(Number.isFinite); }); });
-    if (!finite) {
-      throw new TCBError("ValueError", "the tangents overflow float64; rescale the points or the times");
-    }
-    return new Spline(points, times, tension, continuity, bias, ruleName, ends, match, incoming, outgoing, segments);
+    incoming = scaled(incoming, e);
+    outgoing = scaled(outgoing, e);
+    var allFinite = function (rows) { return rows.every(function (r) { return r.every(Number.isFinite); }); };
+    var largest = 0, shortest = Infinity, longest = 0;
+    given.forEach(function (r) { r.forEach(function (x) { largest = Math.max(largest, Math.abs(x)); }); });
+    delta.forEach(function (d) { shortest = Math.min(shortest, d); longest = Math.max(longest, d); });
+    var overflow = function (what) {
+      return new TCBError("ValueError", "the " + what + " overflow float64: points up to " + pyG3(largest) +
+        " over time steps from " + pyG3(shortest) + " to " + pyG3(longest) + "; rescale the points or the times");
+    };
+    if (!allFinite(incoming) || !allFinite(outgoing)) throw overflow("tangents");
+    var coefficientsFinite = segments.every(function (g) { return allFinite([g.A, g.B, g.C, g.D]); }) &&
+      power.every(function (c) { return allFinite(c); });
+    if (!coefficientsFinite) throw overflow("segment coefficients");
+    var spline = new Spline(given, times, tension, continuity, bias, ruleName, ends, match, incoming, outgoing, segments);
+    spline.power = power;
+    spline.exponent = e;
+    spline.timeExponent = te;
+    spline.breaks = times.map(function (x) { return ldexp(x, -te); });
+    return spline;
   }
 
   function Spline(points, times, tension, continuity, bias, ruleName, ends, match, incoming, outgoing, segments) {
@@ -389,28 +490,20 @@
     this.bias = bias; this.rule = ruleName; this.ends = ends; this.matchSpeed = match;
     this.incoming = incoming; this.outgoing = outgoing; this.segments = segments;
     this.dim = points[0].length;
-    var times_ = times;
-    this.power = segments.map(function (g, i) { // highest power first, as PPoly's c
-      var inv = 1 / (times_[i + 1] - times_[i]);
-      return [
-        g.D.map(function (d) { return d * inv * inv * inv; }),
-        g.C.map(function (c) { return c * inv * inv; }),
-        g.B.map(function (b) { return b * inv; }),
-        g.A.slice(),
-      ];
-    });
   }
 
-  /* The segment of time t: half-open [t_i, t_{i+1}), the last one closed (as PPoly). */
-  Spline.prototype.segmentOf = function (t) {
-    var times = this.times, lo = 0, hi = times.length - 2;
-    if (t >= times[times.length - 2]) return times.length - 2;
+  /* The segment of (scaled) time x: half-open [t_i, t_{i+1}), the last one closed (as PPoly). */
+  Spline.prototype.segmentOf = function (x) {
+    var times = this.breaks, lo = 0, hi = times.length - 2;
+    if (x >= times[times.length - 2]) return times.length - 2;
     while (lo < hi) {
       var mid = (lo + hi + 1) >> 1;
-      if (times[mid] <= t) lo = mid; else hi = mid - 1;
+      if (times[mid] <= x) lo = mid; else hi = mid - 1;
     }
     return lo;
   };
+
+  var ORDER_NAMES = ["position", "velocity", "acceleration", "jerk"];
 
   /* Derivative of the given order (0-3) at time t, as TCBSpline.derivative.
    * Evaluated as scipy's PPoly does (tcbviz evaluates through it): the power form in
@@ -419,18 +512,21 @@
   Spline.prototype.derivative = function (t, order) {
     order = order === undefined ? 1 : order;
     if (typeof order !== "number" || !Number.isInteger(order)) {
-      throw new TCBError("TypeError", "order must be an integer 0, 1, 2 or 3; got " + JSON.stringify(order));
+      throw new TCBError("TypeError", "order must be an integer 0, 1, 2 or 3; got " + pyRepr(order));
     }
     if (order < 0 || order > 3) throw new TCBError("ValueError", "order must be 0, 1, 2 or 3; got " + order);
     var start = this.times[0], stop = this.times[this.times.length - 1];
-    if (typeof t !== "number") throw new TCBError("TypeError", "t must be real numbers, not " + typeof t);
+    if (typeof t === "boolean") throw new TCBError("TypeError", "t must be real numbers, not booleans");
+    if (typeof t !== "number") throw new TCBError("TypeError", "t must be real numbers, not " + pyType(t) + " " + pyRepr(t));
     if (!Number.isFinite(t)) throw new TCBError("ValueError", "t must be finite: t=" + pyFloat(t));
     if (t < start || t > stop) {
       throw new TCBError("ValueError", "t=" + pyFloat(t) + " is outside the curve's time range [" +
         pyFloat(start) + ", " + pyFloat(stop) + "]");
     }
-    var i = this.segmentOf(t), c = this.power[i], x = t - this.times[i];
-    return c[0].map(function (unused, j) {
+    var tt = this.timeExponent ? ldexp(t, -this.timeExponent) : t;
+    var i = this.segmentOf(tt), c = this.power[i], x = tt - this.breaks[i];
+    var shift = this.exponent - this.timeExponent * order;
+    var values = c[0].map(function (unused, j) {
       var res = 0, z = 1;
       for (var kp = 0; kp < 4; kp++) {
         var prefactor = 1;
@@ -441,13 +537,17 @@
         res = res + c[3 - kp][j] * z * prefactor;
         if (kp < 3 && kp >= order) z *= x;
       }
-      return res;
+      return shift ? ldexp(res, shift) : res;
     });
+    if (!values.every(Number.isFinite)) {
+      throw new TCBError("ValueError", "the " + ORDER_NAMES[order] + " (order " + order + ") overflows float64 at t=" +
+        pyFloat(t) + "; rescale the points or the times");
+    }
+    return values;
   };
 
-  Spline.prototype.at = function (t) { return this.derivative(t, 0); };
-
-  var api = { build: build, RULES: RULES, END_CONDITIONS: END_CONDITIONS, TCBError: TCBError, pyFloat: pyFloat };
+  var api = { build: build, RULES: RULES, END_CONDITIONS: END_CONDITIONS, TCBError: TCBError, pyFloat: pyFloat,
+    pyRepr: pyRepr, pyType: pyType, pyStr: pyStr };
   if (typeof module !== "undefined" && module.exports) module.exports = api;
   else root.TCB = api;
 })(typeof window !== "undefined" ? window : this);

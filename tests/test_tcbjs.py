@@ -1,0 +1,190 @@
+"""The browser port ``tcb.js`` under node: the same messages as TCBSpline for every invalid
+input, and the same numbers at the ends of the float range.
+
+Oracle: tcbviz.TCBSpline itself, given the same JSON values (``json.loads``), so that an
+integral number is an ``int`` on both sides. Exact string equality of the messages.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+from importlib.resources import files
+
+import numpy as np
+import pytest
+
+from tcbviz import TCBSpline
+
+NODE = shutil.which("node")
+TCB_JS = str(files("tcbviz") / "explorer" / "tcb.js")
+
+HARNESS = r"""
+const TCB = require(process.argv[1]);
+const cases = JSON.parse(require("fs").readFileSync(0, "utf8"));
+const out = cases.map(function (c) {
+  try {
+    const s = TCB.build(JSON.parse(c.options));  // each side parses the same JSON text
+    const values = (c.t || []).map(function (t) {
+      return [0, 1, 2, 3].map(function (k) {
+        try { return s.derivative(t, k); } catch (e) { return { error: e.message }; }
+      });
+    });
+    return { ok: true, values: values, incoming: s.incoming, outgoing: s.outgoing };
+  } catch (e) {
+    return { ok: false, kind: e.name, message: e.message };
+  }
+});
+process.stdout.write(JSON.stringify(out));
+"""
+
+
+def run_node(cases: list[dict]) -> list[dict]:
+    if NODE is None:
+        pytest.fail("node is needed to test tcb.js (it is on every machine of this project's kind)")
+    done = subprocess.run(
+        [NODE, "-e", HARNESS, TCB_JS], input=json.dumps(cases), capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 0, done.stderr
+    return json.loads(done.stdout)
+
+
+def python_outcome(options: dict) -> tuple[str, str]:
+    kwargs = {k: v for k, v in options.items() if k not in ("points", "times", "matchSpeed")}
+    if "matchSpeed" in options:
+        kwargs["match_speed"] = options["matchSpeed"]
+    if isinstance(kwargs.get("ends"), list):
+        kwargs["ends"] = tuple(kwargs["ends"])
+    try:
+        TCBSpline(options.get("points"), options.get("times"), **kwargs)
+    except (TypeError, ValueError) as exc:
+        return type(exc).__name__, str(exc)
+    return "ok", ""
+
+
+P3 = [[0, 0], [1, 1], [2, 0]]
+#: Invalid inputs a page, a link or a key file can give, as JSON text (review B.5: 20 of 61
+#: such inputs had another message in the browser).
+INVALID = [
+    '{"points": [[0, 0]]}',
+    '{"points": []}',
+    '{"points": [[]]}',
+    '{"points": [[], []]}',
+    '{"points": [[0, 0], [1]]}',
+    '{"points": [[0, 0], 1]}',
+    '{"points": [1, [2, 3]]}',
+    '{"points": [[[0, 0]], [[1, 1]]]}',
+    '{"points": [[[0], [1, 2]]]}',
+    '{"points": [1, 2, 3]}',
+    '{"points": 3}',
+    '{"points": 3.5}',
+    '{"points": null}',
+    '{"points": {"x": 1}}',
+    '{"points": "01"}',
+    '{"points": "it\'s"}',
+    '{"points": true}',
+    '{"points": [["a", "b"], ["c", "d"]]}',
+    '{"points": [[0, 0], [1, "2"]]}',
+    '{"points": [[0, null], [1, 1]]}',
+    '{"points": [[0, 0], [true, 1]]}',
+    '{"points": [[true, false], [false, true]]}',
+    '{"points": [[0, 0], [1, {"a": 1}]]}',
+    '{"points": [[0, 0], [1, [1]]]}',
+    '{"points": [[0, 0], [1, 1e400]]}',
+    '{"points": [[0, 0], [1, -1e400]]}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "times": [0, 1]}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "times": [0, 1, 2], "ends": "closed"}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "times": [0, 2, 2]}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "times": [0, 3, 1]}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "times": [0, 1e400, 2]}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "times": [-1.7e308, 1.7e308, 1.75e308]}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "times": [0, true, 2]}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "times": [0, null, 2]}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "times": "0,1,2"}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "times": [[0, 1, 2]]}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "times": 5}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "tension": 2}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "tension": -1.5}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "tension": "0.5"}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "tension": true}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "tension": null}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "continuity": [0, -1.01, 0]}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "continuity": [0, true, 0]}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "bias": [0, 0]}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "bias": [[0, 0, 0]]}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "bias": 1e400}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "rule": "catmull"}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "rule": 3}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "rule": 3.5}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "rule": null}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "rule": ["span"]}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "rule": {"a": 1}}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "rule": true}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "ends": "open"}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "ends": 2}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "ends": null}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "ends": [[1, 0]]}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "ends": [[1, 0], [0, 1], [1, 1]]}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "ends": [[1, 0, 0], [0, 1]]}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "ends": [[1, 0], [0, null]]}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "ends": [[1, 0], [0, 1e400]]}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "ends": [[1, 0], "up"]}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "matchSpeed": "yes"}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "matchSpeed": 1}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "matchSpeed": null}',
+    '{"points": [[0, 0], [1e308, 1], [2, 0]], "times": [0, 1e-300, 1]}',
+    '{"points": [[0, 0], [1, 1], [2, 0]], "times": [0, 1e-320, 1]}',
+]
+
+
+def test_every_invalid_input_gets_pythons_exact_message():
+    got = run_node([{"options": text} for text in INVALID])
+    mismatches = []
+    for text, js in zip(INVALID, got):
+        kind, message = python_outcome(json.loads(text))
+        assert kind != "ok", f"Python accepts {text}"
+        if (js.get("kind"), js.get("message")) != (kind, message):
+            mismatches.append(f"{text}\n  python: {kind}: {message}\n  js:     {js}")
+    assert not mismatches, f"{len(mismatches)} of {len(INVALID)} differ:\n" + "\n".join(mismatches)
+
+
+EXTREMES = [
+    # (points, times): review B.6 found NaN or inf beyond about 1e±100 in the browser
+    (P3, [0, 1e-110, 3e-110]),
+    (P3, [0, 1e110, 3e110]),
+    ([[0, 0], [1e9, 1], [2e9, 0]], [0, 1e-100, 2e-100]),
+    ([[0, 0], [1e-200, 1e-200], [3e-200, 0]], [0, 1, 4]),
+    ([[0, 0], [1e300, 1e300], [3e300, 0]], [0, 1, 4]),
+    ([[1e-300, 0], [2e-300, 1e-300], [3e-300, 0]], [0, 1e-150, 2e-150]),
+    ([[0, 0, 0], [1e150, 2e150, 0], [0, 1e150, 1e150], [1e150, 0, 0]], [0, 1e150, 3e150, 4e150]),
+]
+
+
+@pytest.mark.parametrize(("points", "times"), EXTREMES, ids=[f"{p[1][0]:g}/{t[1]:g}" for p, t in EXTREMES])
+@pytest.mark.parametrize("rule", ["eberly", "kochanek-bartels", "span", "barry-goldman"])
+def test_the_ends_of_the_float_range_give_pythons_numbers(points, times, rule):
+    spline = TCBSpline(points, times, rule=rule, tension=[0, 0.3] + [0] * (len(points) - 2))
+    t = np.concatenate([spline.times, (spline.times[:-1] + spline.times[1:]) / 2]).tolist()
+    options = {"points": points, "times": times, "rule": rule, "tension": spline.tension.tolist()}
+    (js,) = run_node([{"options": json.dumps(options), "t": t}])
+    assert js["ok"], js
+    checked = 0
+    for k, time in enumerate(t):
+        for order in range(4):
+            got = js["values"][k][order]
+            try:
+                expected = spline.derivative(time, order)
+            except ValueError as exc:  # beyond float64 (a jerk of 1e330): both refuse alike
+                refused = str(exc)
+            else:
+                refused = None
+            if refused is not None:
+                assert got == {"error": refused}, (time, order, got)
+                continue
+            got = np.array(got, dtype=float)
+            assert np.isfinite(got).all(), (time, order, got)
+            scale = np.abs(expected).max() or 1.0
+            assert np.abs(got - expected).max() <= 1e-12 * scale, (time, order, got, expected)
+            checked += 1
+    assert checked >= 2 * len(t)  # positions and velocities at least
