@@ -10,7 +10,7 @@ from tcbviz.render import new_figure
 from tcbviz.spline import TCBSpline
 
 #: The six keys of the note's Figures 3–6 (those of Geometric Tools' unit test of its TCB
-#: curve), on a 300×300 canvas drawn with y pointing down (that test draws y up).
+#: curve), on a 300×300 canvas drawn with y pointing up, as that test draws its images.
 NOTE_KEYS = ((14, 256), (14, 86), (142, 86), (142, 256), (270, 256), (270, 86))
 #: The key the note colours red and varies in Figures 4–6.
 RED_KEY = 3
@@ -68,9 +68,10 @@ def panel_grid(
 
 
 def canvas(ax: Any, size: float = 300.0) -> None:
-    """A ``size`` × ``size`` canvas with y pointing down (the note's own images are lost)."""
+    """A ``size`` × ``size`` canvas with y pointing up, as the unit test the note's figures
+    most likely come from writes its images (pixel index ``sx + xSize·(ySize−1−sy)``)."""
     ax.set_xlim(0, size)
-    ax.set_ylim(size, 0)
+    ax.set_ylim(0, size)
     ax.set_aspect("equal")
     ax.set_xticks([])
     ax.set_yticks([])

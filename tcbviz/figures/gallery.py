@@ -85,7 +85,7 @@ def end_conditions(start_tangent: tuple[float, float], end_tangent: tuple[float,
         overlay,
         [(name, color) for (name, _), color in zip(open_ends, colors)],
         0.14,
-        0.93,
+        0.13,  # the empty band below the keys (y up: the curve's arches are at the top)
         column_width=0.4,
         row_height=0.055,
         size=7,
