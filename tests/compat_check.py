@@ -23,7 +23,10 @@ HERE = Path(__file__).parent
 ROOT = HERE.parent
 FIGURES = ROOT / "figures"
 sys.path.insert(0, str(HERE))
-from test_regression_sensitivity import MUST_FAIL  # noqa: E402  (one list of what must fail)
+from test_regression_sensitivity import (  # noqa: E402  (one list of what must fail)
+    IMAGE_ONLY_ON_A_DRIFTED_STACK,
+    MUST_FAIL,
+)
 
 pytest_plugins = ["pytester"]
 
@@ -53,11 +56,13 @@ def test_pytest_m_figures_has_no_hard_failure_and_reports_the_drift(pytester):
 @pytest.mark.parametrize("mutation", list(MUTATIONS))
 def test_every_real_change_still_fails_or_is_reported(mutation):
     """Every figure whose maths a mutation changes still fails; the image-only change (a
-    math font) must at least be reported as drift, since the image layer is advisory here."""
-    for name in MUST_FAIL[mutation]:
+    math font) must at least be reported as drift in the figures where it can be told apart
+    from drift, since the image layer is advisory here."""
+    math_font = mutation == "math typeset in another font"
+    for name in IMAGE_ONLY_ON_A_DRIFTED_STACK if math_font else MUST_FAIL[mutation]:
         with MUTATIONS[mutation]():
             outcome = check_figure(FIGURES, render(REGISTRY[name], graphics=False))
-        if mutation == "math typeset in another font":
+        if math_font:
             assert not outcome.passed or outcome.drift, name
         else:
             assert not outcome.passed, (mutation, name)

@@ -211,3 +211,15 @@ def test_review_page_works_offline_in_a_real_browser(tmp_path):
     assert "tcbviz figures --accept note-5-continuity" in text and header in text
     assert "data: " in text and "(fails)" in text  # the verdict, from the folder's summary.json
     assert "np.float64" not in text
+
+
+def test_the_committed_evidence_covers_every_figure_of_the_registry():
+    """The regression guide quotes docs/tolerance-summary.txt and -evidence.txt, written by
+    benchmarks/tolerance_evidence.py --write: a figure added without re-running it fails
+    here, instead of leaving the guide's counts stale (review A.13)."""
+    docs = Path(__file__).resolve().parent.parent / "docs"
+    table = (docs / "tolerance-evidence.txt").read_text().splitlines()[1:]
+    assert {line.split()[0] for line in table} == set(REGISTRY)
+    two_d = sum(spec.kind == "2d" for spec in REGISTRY.values())
+    first = (docs / "tolerance-summary.txt").read_text().splitlines()[0]
+    assert first == f"figures: {len(REGISTRY)} ({two_d} 2-D, {len(REGISTRY) - two_d} 3-D)"

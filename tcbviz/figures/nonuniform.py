@@ -11,7 +11,7 @@ from tcbviz.figures._draw import INK, draw_keys, fixed_legend
 from tcbviz.render import new_figure
 from tcbviz.spline import TCBSpline
 
-#: Five keys whose time steps differ: 1, 3, 1, 2, so every interior key sees Δ₋ ≠ Δ₊. The
+#: Five keys whose time steps differ: 1, 3, 1, 2, so every interior key sees Δᵢ₋₁ ≠ Δᵢ. The
 #: path doubles back (x falls from key 1 to key 2), so it cannot be read as a graph y(t).
 KEYS = ((0.0, 0.0), (3.0, 1.6), (1.6, 3.0), (4.4, 3.2), (6.0, 0.8))
 TIMES = (0.0, 1.0, 4.0, 5.0, 7.0)
@@ -87,7 +87,7 @@ def rules_and_speed(points: tuple, times: tuple, variants: tuple, title: str) ->
     return fig
 
 
-#: Three keys of a scalar motion x(t) at times 0, 1, 4: the middle key sees Δ₋ = 1, Δ₊ = 3.
+#: Three keys of a scalar motion x(t) at times 0, 1, 4: the middle key sees Δᵢ₋₁ = 1, Δᵢ = 3.
 MEANING_TIMES = (0.0, 1.0, 4.0)
 MEANING_VALUES = (0.0, 1.2, 2.0)
 
@@ -158,11 +158,12 @@ FIGURES = [
         tolerance={"image_unexplained": 0.0075},
         caption="Five keys with time steps 1, 3, 1, 2 and τ = γ = β = 0, under each rule for "
         "non-uniform times (eberly: the note's eqs 10–11; span: each chord over the whole span, "
-        "as LightWave, VTK and Doom 3 ship it; barry-goldman: the slope of the parabola through "
+        "as VTK, Doom 3 and the LightWave SDK's envelope.c sample compute it; barry-goldman: the slope "
+        "of the parabola through "
         "three keys, as the splines package has it; kochanek-bartels: the note's eqs 8–9 in "
-        "the per-segment reading). Only the last makes the speed jump, by (Δ₋/Δ₊)²: 1/9 at "
+        "the per-segment reading). Only the last makes the speed jump, by (Δᵢ₋₁/Δᵢ)²: 1/9 at "
         "t = 1, 9 at t = 4 and 1/4 at t = 5 (read as time derivatives, eqs 8–9 would give "
-        "Δ₋/Δ₊: 1/3, 3, 1/2). Dots mark the two one-sided speeds at each key.",
+        "Δᵢ₋₁/Δᵢ: 1/3, 3, 1/2). Dots mark the two one-sided speeds at each key.",
         source="new: §4, eqs 8–11",
         kind="2d",
         builder=rules_and_speed,
@@ -174,7 +175,7 @@ FIGURES = [
             "variants": (
                 ("eberly (eqs 10–11)", {"rule": "eberly"}),
                 ("kochanek-bartels (eqs 8–9)", {"rule": "kochanek-bartels"}),
-                ("span (LightWave, VTK, Doom 3)", {"rule": "span"}),
+                ("span (VTK, Doom 3)", {"rule": "span"}),
                 ("barry-goldman (splines)", {"rule": "barry-goldman"}),
             ),
         },

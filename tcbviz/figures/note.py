@@ -1,7 +1,8 @@
 """The note's own Figures 1–6, reconstructed from their captions and drawn by the evaluator.
 
-The note's images are lost and it gives no coordinates; the six keys of Figures 3–6 are
-those of Geometric Tools' unit test of its TCB curve, which the captions match."""
+Our text copy of the note (published as KBSplines.pdf) has its captions but not its images,
+and the note gives no coordinates; the six keys of Figures 3–6 are those of Geometric Tools'
+unit test of its TCB curve, which the captions match, drawn y up as that test draws them."""
 
 from __future__ import annotations
 
