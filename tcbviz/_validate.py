@@ -263,11 +263,28 @@ def as_ends(ends: object, names: Sequence[str], dim: int) -> tuple[str, tuple[Fl
     )
 
 
+#: Evaluation times checked per block: 64 Ki float64 (512 KiB) stay in a core's L2 cache, so
+#: the block's max reads what its min brought in, and the times come from memory once.
+_BLOCK = 65536
+
+
+def _within(array: FloatArray, start: float, stop: float) -> bool:
+    """Whether every entry lies in ``[start, stop]``; False for NaN (min and max propagate it)."""
+    if array.size <= 2 * _BLOCK or not array.flags.c_contiguous:
+        return bool(start <= array.min() and array.max() <= stop)
+    flat = array.reshape(-1)
+    for a in range(0, flat.size, _BLOCK):
+        block = flat[a : a + _BLOCK]
+        if not (start <= block.min() and block.max() <= stop):
+            return False
+    return True
+
+
 def as_query_times(t: ArrayLike, start: float, stop: float) -> FloatArray:
     """Validate evaluation times: finite reals within ``[start, stop]``, any shape.
 
-    The common case costs one ``min`` and one ``max``; the offending entry is located only
-    when there is one.
+    The common case costs one ``min`` and one ``max``, block by block so that the times are
+    read from memory once; the offending entry is located only when there is one.
     """
     if isinstance(t, (float, int)) and not isinstance(t, bool):
         array = np.asarray(t, dtype=np.float64)
@@ -277,8 +294,7 @@ def as_query_times(t: ArrayLike, start: float, stop: float) -> FloatArray:
         array = _real_array(t, "t")
     if array.size == 0:
         return array
-    low, high = array.min(), array.max()
-    if start <= low and high <= stop:  # also False when a NaN is present
+    if _within(array, start, stop):
         return array
     _check_finite(array, "t")
     bad = (array < start) | (array > stop)

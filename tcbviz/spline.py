@@ -6,7 +6,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.interpolate import PPoly
 
-try:  # PPoly's compiled kernel, called on chunks by TCBSpline._evaluate_chunked
+try:  # PPoly's compiled kernel, called directly by TCBSpline.derivative for large t
     from scipy.interpolate._ppoly import evaluate as _evaluate
 except ImportError:  # pragma: no cover - another scipy layout: PPoly.__call__ does it all
     _evaluate = None
@@ -32,9 +32,8 @@ def _frozen(array: FloatArray) -> FloatArray:
 #: power coefficient (D/Δ³ with Δ up to 1e300 underflowed to 0, and gave NaN) leaves float64.
 _POINT_LIMIT = 256
 _STEP_LIMIT = 64
-#: Evaluation times per chunk: 8,192 float64 (64 KiB) stay in a core's L2 cache between the
-#: range check and the kernel.
-_CHUNK = 8192
+#: From this many evaluation times on, PPoly's compiled kernel is called directly.
+_DIRECT = 256
 
 
 def _binary_exponent(values: FloatArray, limit: int) -> int:
@@ -305,20 +304,18 @@ class TCBSpline:
         if not 0 <= order <= 3:
             raise ValueError(f"order must be 0, 1, 2 or 3; got {order}")
         start, stop = float(self.times[0]), float(self.times[-1])
+        t_ = _validate.as_query_times(t, start, stop)
         if self._time_exponent:
-            t_ = _validate.as_query_times(t, start, stop)
             values = self._ppoly(np.ldexp(t_, -self._time_exponent), nu=int(order))
-        elif (
-            _evaluate is not None
-            and isinstance(t, np.ndarray)
-            and type(t) is np.ndarray
-            and t.dtype == np.float64
-            and t.size > _CHUNK
-        ):
-            t_ = t
-            values = self._evaluate_chunked(t, int(order), start, stop)
+        elif _evaluate is not None and t_.size > _DIRECT:
+            # PPoly's compiled kernel without PPoly.__call__'s copies and reshapes (t_ is a
+            # checked float64 array: the range check above is the only pass over it)
+            ppoly = self._ppoly
+            coefficients = ppoly.c.reshape(ppoly.c.shape[0], ppoly.c.shape[1], -1)
+            out = np.empty((t_.size, coefficients.shape[2]))
+            _evaluate(coefficients, ppoly.x, np.ascontiguousarray(t_).reshape(-1), int(order), False, out)
+            values = out.reshape((*t_.shape, coefficients.shape[2]))
         else:
-            t_ = _validate.as_query_times(t, start, stop)
             values = self._ppoly(t_, nu=int(order))
         if self._scale(order):
             with np.errstate(over="ignore"):
@@ -332,25 +329,6 @@ class TCBSpline:
                 f"rescale the points or the times"
             )
         return values
-
-    def _evaluate_chunked(self, t: FloatArray, order: int, start: float, stop: float) -> FloatArray:
-        """PPoly's compiled kernel over ``t`` in cache-sized chunks, each range-checked first.
-
-        The check (a ``min`` and a ``max``, which also catch NaN) reads a chunk that the
-        kernel then reads again from cache, so ``t`` comes from memory once: the whole
-        validation costs about what one pass over ``t`` in cache costs.
-        """
-        flat = t.reshape(-1) if t.flags.c_contiguous else np.ascontiguousarray(t).reshape(-1)
-        ppoly = self._ppoly
-        coefficients = ppoly.c.reshape(ppoly.c.shape[0], ppoly.c.shape[1], -1)
-        breakpoints = ppoly.x
-        out = np.empty((flat.size, coefficients.shape[2]))
-        for a in range(0, flat.size, _CHUNK):
-            chunk = flat[a : a + _CHUNK]
-            if not (start <= chunk.min() and chunk.max() <= stop):  # also False for NaN
-                _validate.as_query_times(t, start, stop)  # raises, naming the first bad entry
-            _evaluate(coefficients, breakpoints, chunk, order, False, out[a : a + _CHUNK])
-        return out.reshape((*t.shape, coefficients.shape[2]))
 
     def __repr__(self) -> str:
         n, d = self.points.shape
