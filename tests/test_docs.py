@@ -18,15 +18,6 @@ from tcbviz.compare import compare_images
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
-CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
-CHROMIUM_FLAGS = [
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-]
 
 
 def sphinx(
@@ -114,50 +105,45 @@ CHECK_PAGE = """async () => {
 }"""
 
 
-def test_every_page_in_a_real_browser(site, served, tmp_path_factory):
+def test_every_page_in_a_real_browser(site, served, tmp_path_factory, browser):
     """Headless Chromium opens every page: images load, maths is typeset, no error logged,
     and nothing is fetched from outside this machine. Screenshots go beside the site."""
-    from playwright import sync_api as playwright  # a test dependency: missing means failed
-
-    assert Path(CHROMIUM).exists(), "Debian's chromium is needed (bash .ci/setup installs it)"
     shots = site.parent / "screenshots"
     shots.mkdir(exist_ok=True)
     pages = sorted(p.relative_to(site).as_posix() for p in site.rglob("*.html"))
     problems: list[str] = []
-    with playwright.sync_playwright() as pw:
-        browser = pw.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_FLAGS)
-        context = browser.new_context(viewport={"width": 1280, "height": 900})
+    context = browser.new_context(viewport={"width": 1280, "height": 900})
 
-        def only_local(route):
-            if route.request.url.startswith(served):
-                return route.continue_()
-            problems.append(f"external request: {route.request.url}")
-            return route.abort()
+    def only_local(route):
+        if route.request.url.startswith(served):
+            return route.continue_()
+        problems.append(f"external request: {route.request.url}")
+        return route.abort()
 
-        context.route("**/*", only_local)
-        for page_name in pages:
-            page = context.new_page()
-            page.on(
-                "console",
-                lambda m, n=page_name: (
-                    problems.append(f"{n}: console {m.type}: {m.text}") if m.type == "error" else None
-                ),
-            )
-            page.on("pageerror", lambda e, n=page_name: problems.append(f"{n}: {e}"))
-            page.on("requestfailed", lambda r, n=page_name: problems.append(f"{n}: failed {r.url}"))
-            page.goto(f"{served}/{page_name}", wait_until="load")
-            state = page.evaluate(CHECK_PAGE)
-            for src, width in state["images"]:
-                if not width:
-                    problems.append(f"{page_name}: image {src} did not load")
-            if state["maths"] and state["typeset"] < state["maths"]:
-                problems.append(f"{page_name}: {state['maths'] - state['typeset']} formulas not typeset")
-            problems.extend(f"{page_name}: raw TeX left: {t}" for t in state["raw"])
-            if state["errors"]:
-                problems.append(f"{page_name}: {state['errors']} MathJax errors")
-            page.screenshot(path=str(shots / (page_name.replace("/", "-") + ".png")), full_page=True)
-            page.close()
-        browser.close()
+    context.route("**/*", only_local)
+    for page_name in pages:
+        page = context.new_page()
+        page.on(
+            "console",
+            lambda m, n=page_name: (
+                problems.append(f"{n}: console {m.type}: {m.text}") if m.type == "error" else None
+            ),
+        )
+        page.on("pageerror", lambda e, n=page_name: problems.append(f"{n}: {e}"))
+        page.on("requestfailed", lambda r, n=page_name: problems.append(f"{n}: failed {r.url}"))
+        page.goto(f"{served}/{page_name}", wait_until="load")
+        state = page.evaluate(CHECK_PAGE)
+        for src, width in state["images"]:
+            if not width:
+                problems.append(f"{page_name}: image {src} did not load")
+        if state["maths"] and state["typeset"] < state["maths"]:
+            problems.append(f"{page_name}: {state['maths'] - state['typeset']} formulas not typeset")
+        problems.extend(f"{page_name}: raw TeX left: {t}" for t in state["raw"])
+        if state["errors"]:
+            problems.append(f"{page_name}: {state['errors']} MathJax errors")
+        page.screenshot(path=str(shots / (page_name.replace("/", "-") + ".png")), full_page=True)
+        page.close()
+    context.close()
     assert problems == []
     assert len(list(shots.glob("*.png"))) == len(pages)
 

@@ -176,10 +176,8 @@ def test_pytest_m_figures_passes_untouched_and_flags_missing_and_orphan_baseline
     )
 
 
-def test_review_page_works_offline_in_a_real_browser(tmp_path):
+def test_review_page_works_offline_in_a_real_browser(tmp_path, browser):
     """The review page loads with no network and no console error, and its slider moves."""
-    from playwright import sync_api
-
     from tcbviz.review import write_failure, write_review
     from tcbviz.testing import weight_sign_error
 
@@ -190,19 +188,14 @@ def test_review_page_works_offline_in_a_real_browser(tmp_path):
     approve = "To approve: tcbviz figures --accept note-5-continuity"
     page_path = write_review(tmp_path, Path(BASELINES), [outcome.name], header, approve)
     errors, requests = [], []
-    with sync_api.sync_playwright() as pw:
-        browser = pw.chromium.launch(
-            executable_path="/usr/bin/chromium",
-            args=["--no-sandbox", "--disable-gpu", "--disable-background-networking"],
-        )
-        page = browser.new_page()
-        page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
-        page.on("request", lambda r: requests.append(r.url))
-        page.goto(page_path.as_uri())
-        page.locator("input[type=range]").first.fill("30")
-        clip = page.evaluate("document.querySelector('.slider .over').style.clipPath")
-        sizes = page.evaluate("Array.from(document.images).map(i => i.naturalWidth)")
-        browser.close()
+    page = browser.new_page()
+    page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+    page.on("request", lambda r: requests.append(r.url))
+    page.goto(page_path.as_uri())
+    page.locator("input[type=range]").first.fill("30")
+    clip = page.evaluate("document.querySelector('.slider .over').style.clipPath")
+    sizes = page.evaluate("Array.from(document.images).map(i => i.naturalWidth)")
+    page.close()
     assert errors == []
     assert [u for u in requests if not u.startswith(("file:", "data:"))] == []
     assert clip == "inset(0px 0px 0px 30%)"
