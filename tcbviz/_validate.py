@@ -18,6 +18,7 @@ from numpy.typing import ArrayLike, NDArray
 __all__ = [
     "as_choice",
     "as_ends",
+    "as_lengths",
     "as_parameter",
     "as_points",
     "as_query_times",
@@ -302,4 +303,20 @@ def as_query_times(t: ArrayLike, start: float, stop: float) -> FloatArray:
     raise ValueError(
         f"{_where('t', index)}={float(array[index])!r} is outside the curve's time range "
         f"[{start!r}, {stop!r}]"
+    )
+
+
+def as_lengths(s: ArrayLike, total: float) -> FloatArray:
+    """Validate arc lengths: finite reals within ``[0, total]``, any shape."""
+    if isinstance(s, (float, int)) and not isinstance(s, bool):
+        array = np.asarray(s, dtype=np.float64)
+    else:
+        array = _real_array(s, "s")
+    if array.size == 0 or _within(array, 0.0, total):
+        return array
+    _check_finite(array, "s")
+    bad = (array < 0.0) | (array > total)
+    index = tuple(np.argwhere(bad)[0]) if array.ndim else ()
+    raise ValueError(
+        f"{_where('s', index)}={float(array[index])!r} is outside the curve's length range [0.0, {total!r}]"
     )
