@@ -9,23 +9,27 @@ local parameter :math:`u = (t - t_i)/\Delta_i`), the velocity per unit of :math:
     L_i(u) = \int_0^u |P'(v)|\,dv = \int_0^u \sqrt{q(v)}\,dv, \qquad
     q(v) = |P'(v)|^2, \text{ a quartic.}
 
-:math:`\sqrt q` is analytic wherever :math:`q > 0`, so Gauss–Legendre quadrature converges
-geometrically, at a rate set by how close the complex zeros of :math:`q` come to the
-interval. They come close only near a minimum of :math:`q`: a key with :math:`\tau = 1`, a
-cusp, a 1-D motion that turns back. So each segment is cut at the minima and maxima of
-:math:`q` (the real roots in (0, 1) of the cubic :math:`q' = 2P'\cdot P''`), which leaves
-pieces on which the speed is monotone, and a piece whose smallest speed is small next to
-its largest is graded geometrically towards that end, halving the width until it is below
-the distance to the nearest zero of :math:`q` (:math:`\sqrt{q_0/a}` for a quadratic
-minimum :math:`q_0 + a(u-u_0)^2`, :math:`q_0/|q'|` at a sloping end). Every piece then gets a
-16-point Gauss–Legendre rule, whose error on such a piece is far below float64 rounding.
+:math:`\sqrt q` is analytic except at the zeros of :math:`q`, its branch points, so
+Gauss–Legendre quadrature converges geometrically, at a rate set by how close those zeros
+come to the interval: a 16-point rule on a piece that lies at least its own width from every
+zero has an error below float64 rounding (the Bernstein ellipse through the zero has
+:math:`\rho \ge 2.9`, and :math:`\rho^{-32} < 2\cdot 10^{-15}`). Zeros come close near a key
+with :math:`\tau = 1`, a cusp, a 1-D motion that turns back, a sharp continuity corner; and,
+less visibly, as complex pairs :math:`x \pm iy` beside a stretch of low speed.
 
-Where the speed is exactly zero (:math:`q_0 = 0`), :math:`\sqrt q = |u - u_0|\,\sqrt{r(u)}`
-with :math:`r > 0`: smooth on each side of the cut, so the rule is exact to rounding there
-too. The pieces are kept in one table ordered along the curve, with the length accumulated
-at each piece's start; :meth:`ArcLength.at` adds one Gauss–Legendre sum over the partial
-piece, and :meth:`ArcLength.time_at` inverts it by safeguarded Newton iteration (Newton
-steps on the monotone length, bisection when a step leaves the bracket).
+So each segment is cut using all four roots of its quartic (batched companion matrices):
+for a root at distance :math:`\delta < 1/2` from its nearest point :math:`g` of [0, 1], at
+:math:`g` and at :math:`g \pm \delta 2^k`, :math:`k = 0, 1, \dots`; each piece is then at least
+its own width from that root. An exact double real root (:math:`\delta = 0`: the speed is
+zero there) needs only the cut, since :math:`\sqrt q = |u - x|\,\sqrt{r(u)}` is smooth on each
+side. (A first version cut only at the speed's real minima and missed a complex pair beside
+a zero-speed key; the browser port's independent quadrature found it.)
+
+The pieces are kept in one table ordered along the curve, with the length accumulated at
+each piece's start; :meth:`ArcLength.at` adds one Gauss–Legendre sum over the partial piece,
+and :meth:`ArcLength.time_at` inverts it by safeguarded Newton iteration (Newton steps on the
+monotone length, bisection when a step leaves the bracket), ending with one step on the
+exact speed.
 """
 
 from __future__ import annotations
@@ -38,12 +42,6 @@ FloatArray = NDArray[np.float64]
 #: Nodes and weights of the 16-point Gauss–Legendre rule on [0, 1].
 _X, _W = np.polynomial.legendre.leggauss(16)
 NODES, WEIGHTS = (_X + 1.0) / 2.0, _W / 2.0
-#: A piece may need grading when its smallest squared speed is below this share of its
-#: largest (and then does when the nearest zero of q is closer than the piece is wide).
-_GRADE_BELOW = 0.25
-#: At most this many halvings towards a slow end (2**-60 of a segment is below float64's
-#: resolution of u).
-_MAX_LEVELS = 60
 #: Safeguarded Newton iterations of the inverse, at most (a bisection step at least halves
 #: the bracket, so 60 reach float64's resolution of u from any start).
 _NEWTON_STEPS = 60
@@ -51,46 +49,26 @@ _NEWTON_STEPS = 60
 _CHUNK = 16384
 
 
-def _critical_points(b: FloatArray, c: FloatArray, d: FloatArray) -> FloatArray:
-    """Per segment, the real roots in (0, 1) of q'(u)/2 = P'(u)·P''(u), shape (m, 3), NaN
-    where there is none; vectorised (companion matrices for the cubics, closed forms for the
-    degenerate lower degrees), then polished by Newton steps on the cubic itself."""
-    # P'·P'' = 18D·D u³ + 18C·D u² + (6B·D + 4C·C)u + 2B·C
-    a3 = 18.0 * np.einsum("ij,ij->i", d, d)
-    a2 = 18.0 * np.einsum("ij,ij->i", c, d)
-    a1 = 6.0 * np.einsum("ij,ij->i", b, d) + 4.0 * np.einsum("ij,ij->i", c, c)
-    a0 = 2.0 * np.einsum("ij,ij->i", b, c)
-    scale = np.maximum.reduce([np.abs(a3), np.abs(a2), np.abs(a1), np.abs(a0)])
-    tiny = 1e-13 * scale
-    roots = np.full((len(a3), 3), np.nan)
-    cubic = np.abs(a3) > tiny
-    if cubic.any():
-        p2, p1, p0 = (x[cubic] / a3[cubic] for x in (a2, a1, a0))
-        companion = np.zeros((int(cubic.sum()), 3, 3))
-        companion[:, 0, :] = np.stack([-p2, -p1, -p0], axis=1)
-        companion[:, 1, 0] = companion[:, 2, 1] = 1.0
-        found = np.linalg.eigvals(companion)
-        real = np.abs(found.imag) <= 1e-7 * (1.0 + np.abs(found.real))
-        roots[cubic] = np.where(real, found.real, np.nan)
-    quadratic = ~cubic & (np.abs(a2) > tiny)
-    if quadratic.any():
-        qa, qb, qc = a2[quadratic], a1[quadratic], a0[quadratic]
-        disc = qb * qb - 4.0 * qa * qc
-        with np.errstate(invalid="ignore", divide="ignore"):
-            root = np.sqrt(np.where(disc >= 0, disc, np.nan))
-            big = -0.5 * (qb + np.copysign(root, qb))  # the stable pair of roots
-            roots[quadratic, 0] = big / qa
-            roots[quadratic, 1] = np.where(big != 0, qc / big, np.nan)
-    linear = ~cubic & ~quadratic & (np.abs(a1) > tiny)
-    roots[linear, 0] = -a0[linear] / a1[linear]
-    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-        for _ in range(3):  # polish: each root of a well-separated cubic to the last bits
-            u = roots
-            f = ((a3[:, None] * u + a2[:, None]) * u + a1[:, None]) * u + a0[:, None]
-            df = (3.0 * a3[:, None] * u + 2.0 * a2[:, None]) * u + a1[:, None]
-            step = np.where(df != 0, f / df, 0.0)
-            roots = np.where(np.abs(step) < 1e-3, u - step, u)
-    return np.where((roots > 0.0) & (roots < 1.0), roots, np.nan)
+def _quartic_roots(quartic: FloatArray) -> NDArray[np.complex128]:
+    """The complex roots of each segment's q(u) = q4 u⁴ + ... + q0, shape (m, 4), NaN where the
+    degree is lower: companion matrices, all segments at once, with the degenerate degrees
+    (no cubic term in the speed, a straight segment) handled by the same eigenvalue route."""
+    q = quartic.T  # (m, 5), highest power first
+    m = q.shape[0]
+    scale = np.abs(q).max(axis=1)
+    roots = np.full((m, 4), np.nan + 0j)
+    for degree in (4, 3, 2):
+        lead = q[:, 4 - degree]
+        higher = np.abs(q[:, : 4 - degree]).max(axis=1) if degree < 4 else np.zeros(m)
+        rows = (np.abs(lead) > 1e-13 * scale) & (higher <= 1e-13 * scale)
+        if not rows.any():
+            continue
+        monic = q[rows, 4 - degree + 1 :] / lead[rows, None]  # (k, degree)
+        companion = np.zeros((int(rows.sum()), degree, degree))
+        companion[:, 0, :] = -monic
+        companion[:, np.arange(1, degree), np.arange(degree - 1)] = 1.0
+        roots[rows, :degree] = np.linalg.eigvals(companion)
+    return roots
 
 
 def _speeds(b: FloatArray, c: FloatArray, d: FloatArray, u: FloatArray) -> FloatArray:
@@ -130,15 +108,7 @@ class ArcLength:
                 np.einsum("ij,ij->i", b, b),
             ]
         )
-        # every segment cut at its critical points: edges 0, roots (sorted, NaN last), 1
-        edges = np.sort(
-            np.concatenate([np.zeros((m, 1)), _critical_points(b, c, d), np.ones((m, 1))], axis=1)
-        )
-        lo_all, hi_all = edges[:, :-1], edges[:, 1:]
-        keep = np.isfinite(hi_all) & (hi_all > lo_all)
-        seg_ = np.broadcast_to(np.arange(m)[:, None], keep.shape)[keep]
-        lo_, hi_ = lo_all[keep], hi_all[keep]
-        seg_, lo_, hi_ = self._graded(seg_, lo_, hi_)
+        seg_, lo_, hi_ = self._pieces(m)
         self.segment, self.start, self.stop = seg_, lo_, hi_
         lengths = self._integrate(seg_, lo_, hi_)
         # position of each piece along the curve: segment index + u (monotone)
@@ -148,58 +118,44 @@ class ArcLength:
 
     # -- construction -------------------------------------------------------------------
 
-    def _graded(self, seg: FloatArray, lo: FloatArray, hi: FloatArray) -> tuple[FloatArray, ...]:
-        """Split each piece whose slow end is near a zero of q into a geometric mesh."""
-        b, c, d = self._b[seg], self._c[seg], self._d[seg]
-        ends = np.stack([lo, hi], axis=1)
-        q = _speeds(b, c, d, ends) ** 2
-        slow_at_lo = q[:, 0] <= q[:, 1]
-        q0 = np.minimum(q[:, 0], q[:, 1])
-        q1 = np.maximum(q[:, 0], q[:, 1])
-        # an exact zero (below (1e-17)² of the largest: √q0 shifts the length by less than
-        # float64 resolves) needs no grading: √q = |u − u0|·|R(u)| is smooth on each side
-        maybe = (q0 < _GRADE_BELOW * q1) & (q0 > 1e-34 * q1)
-        if not maybe.any():
-            return seg, lo, hi
-        u0 = np.where(slow_at_lo, lo, hi)
-        velocity = b + u0[:, None] * (2.0 * c + 3.0 * d * u0[:, None])
-        acceleration = 2.0 * c + 6.0 * d * u0[:, None]
-        slope = 2.0 * np.abs(np.einsum("ij,ij->i", velocity, acceleration))  # |q'(u0)|
-        curvature = 2.0 * (np.einsum("ij,ij->i", acceleration, acceleration)  # q''(u0)
-                           + np.einsum("ij,ij->i", velocity, 6.0 * d))  # fmt: skip
-        with np.errstate(divide="ignore", invalid="ignore"):
-            quadratic = np.sqrt(q0 / np.maximum(np.abs(curvature) / 2.0, 1e-300))
-            linear = np.where(slope > 0, q0 / slope, np.inf)
-        distance = np.minimum(quadratic, linear)
-        width = hi - lo
-        # the 16-point rule is exact to rounding while the zero of q lies half a piece's width
-        # away or more: the Bernstein ellipse through it then has ρ ≥ 2.9, and ρ^-32 < 2e-15
-        needs = maybe & (distance < width / 2)
-        if not needs.any():
-            return seg, lo, hi
-        with np.errstate(divide="ignore"):
-            levels = np.ceil(np.log2(width / np.maximum(distance, 1e-300))) + 1
-        levels = np.where(needs, np.clip(levels, 1, _MAX_LEVELS), 0).astype(int)
-        # piece k becomes levels[k] + 1 pieces: fractions [2^-(j+1), 2^-j] of its width from
-        # its slow end u0, j = 0 .. levels-1, and the innermost [0, 2^-levels]
-        graded = np.flatnonzero(needs)
-        counts = levels[graded] + 1
-        owner = np.repeat(graded, counts)
-        j = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
-        far = np.ldexp(1.0, -j)
-        near = np.where(j == levels[owner], 0.0, np.ldexp(1.0, -(j + 1)))
-        toward = np.where(slow_at_lo[owner], 1.0, -1.0)
-        ends = u0[owner, None] + toward[:, None] * width[owner, None] * np.stack([near, far], axis=1)
-        sub_lo, sub_hi = (
-            np.clip(ends.min(axis=1), lo[owner], hi[owner]),
-            np.clip(ends.max(axis=1), lo[owner], hi[owner]),
-        )
-        keep = sub_hi > sub_lo
-        seg_ = np.concatenate([seg[~needs], seg[owner][keep]])
-        lo_ = np.concatenate([lo[~needs], sub_lo[keep]])
-        hi_ = np.concatenate([hi[~needs], sub_hi[keep]])
-        order = np.lexsort((lo_, seg_))
-        return seg_[order], lo_[order], hi_[order]
+    def _pieces(self, m: int) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Cut every segment so that each piece lies at least its own width from every zero
+        of q, where √q has its branch points.
+
+        The zeros of the quartic q come in conjugate pairs x ± iy (or as double real roots,
+        y = 0, where the speed is exactly zero). For each with distance δ = |(x, y) − g| < 1/2
+        from its nearest point g = clip(x, 0, 1), the segment is cut at g and at g ± δ·2^k,
+        k = 0, 1, ... up to the segment's ends; then every piece is at least its width from
+        that zero (the Bernstein ellipse of a 16-point rule through it has ρ ≥ 2.9). An exact
+        double root (δ = 0) is cut at only: there √q = |u − x|·√r(u) is smooth on each side.
+        """
+        roots = _quartic_roots(self._quartic)  # (m, 4) complex, NaN where there is none
+        x = np.clip(roots.real, 0.0, 1.0)
+        delta = np.abs(roots - x)
+        near = np.isfinite(delta) & (delta < 0.5)
+        owners, marks = [np.arange(m), np.arange(m)], [np.zeros(m), np.ones(m)]
+        segs, centres, scales = np.nonzero(near)[0], x[near], delta[near]
+        owners.append(segs)
+        marks.append(centres)
+        graded = scales > 0
+        segs, centres, scales = segs[graded], centres[graded], scales[graded]
+        if len(scales):
+            # δ·2^k from δ up to 1 (at most 60 levels: δ below 2^-60 is below u's resolution)
+            scales = np.maximum(scales, 2.0**-60)
+            levels = np.ceil(np.log2(1.0 / scales)).astype(int) + 1
+            owner = np.repeat(np.arange(len(scales)), levels)
+            k = np.arange(levels.sum()) - np.repeat(np.cumsum(levels) - levels, levels)
+            step = scales[owner] * np.ldexp(1.0, k)
+            for sign in (-1.0, 1.0):
+                points = centres[owner] + sign * step
+                inside = (points > 0.0) & (points < 1.0)
+                owners.append(segs[owner][inside])
+                marks.append(points[inside])
+        seg_all, mark_all = np.concatenate(owners), np.concatenate(marks)
+        order = np.lexsort((mark_all, seg_all))
+        seg_all, mark_all = seg_all[order], mark_all[order]
+        same = (seg_all[1:] == seg_all[:-1]) & (mark_all[1:] > mark_all[:-1])
+        return seg_all[:-1][same], mark_all[:-1][same], mark_all[1:][same]
 
     def _integrate(self, seg: FloatArray, lo: FloatArray, hi: FloatArray) -> FloatArray:
         """Gauss–Legendre length of each piece ``[lo, hi]`` of segment ``seg`` (unit scale),

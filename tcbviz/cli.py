@@ -121,6 +121,19 @@ def build_parser() -> argparse.ArgumentParser:
         help="with --ends closed: how long the loop takes, so the closing time is the first "
         "time plus DURATION (or end the keys with a row that repeats the first point)",
     )
+    plot.add_argument(
+        "--beads",
+        type=_at_least_two,
+        default=0,
+        metavar="N",
+        help="mark N beads on the curve, at equal steps of arc length (or of time with --by time)",
+    )
+    plot.add_argument(
+        "--by",
+        choices=("length", "time"),
+        default="length",
+        help="space the beads by arc length (default: a constant-speed motion) or by time",
+    )
     plot.add_argument("--title", default="", help="title above the plot ($...$ is mathtext)")
     return parser
 
@@ -132,6 +145,13 @@ def _positive(text: str) -> int:
         raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
     if value < 1:
         raise argparse.ArgumentTypeError(f"expected at least 1, got {value}")
+    return value
+
+
+def _at_least_two(text: str) -> int:
+    value = _positive(text)
+    if value < 2:
+        raise argparse.ArgumentTypeError(f"expected at least 2 beads, got {value}")
     return value
 
 
@@ -371,6 +391,8 @@ def _plot(args: argparse.Namespace) -> int:
         spline = TCBSpline(keys.pop("points"), keys.pop("times", None), **keys)
         if spline.dim > 3:
             raise ValueError(f"plot draws keys of 1, 2 or 3 coordinates; these have {spline.dim}")
+        if args.beads and args.by == "length" and spline.length == 0.0:
+            raise ValueError("--beads by length: the curve has length 0 (every key at one point)")
     except KeyFileError as exc:
         _error(str(exc), sys.stderr)
         return 1
@@ -380,7 +402,7 @@ def _plot(args: argparse.Namespace) -> int:
         return 1
     try:
         with render.style():
-            blob = render.save(plot_spline(spline, title=args.title), fmt)
+            blob = render.save(plot_spline(spline, title=args.title, beads=args.beads, by=args.by), fmt)
     except ValueError as exc:  # the only user text drawn is the title: bad mathtext
         _error(f"--title {args.title!r}: {' '.join(str(exc).split())}", sys.stderr)
         return 1

@@ -10,13 +10,15 @@ from tcbviz.figures._draw import CURVE, INCOMING, INK, OUTGOING, SAMPLES_PER_SEG
 from tcbviz.render import new_figure
 from tcbviz.spline import TCBSpline
 
-__all__ = ["HANDLE_LIMIT", "SAMPLE_BUDGET", "handle_segments", "plot_spline"]
+__all__ = ["HANDLE_LIMIT", "SAMPLE_BUDGET", "bead_times", "handle_segments", "plot_spline"]
 
 #: At most this many curve samples are drawn: a 6 × 5 inch figure at 100 dpi is 600 pixels
 #: wide, so more would only cost time and memory (10⁶ keys × 80 samples was 29 GB).
 SAMPLE_BUDGET = 200_000
 #: Tangent handles are drawn for at most this many keys; beyond, they would be a smear.
 HANDLE_LIMIT = 2_000
+#: The colour of beads (as in the arc-length figure's constant-speed panel).
+BEAD = "#2ca02c"
 
 
 def handle_segments(spline: TCBSpline) -> tuple[np.ndarray, np.ndarray]:
@@ -44,7 +46,21 @@ def handle_segments(spline: TCBSpline) -> tuple[np.ndarray, np.ndarray]:
     return incoming, outgoing
 
 
-def plot_spline(spline: TCBSpline, *, title: str = "", tangents: bool = True) -> Any:
+def bead_times(spline: TCBSpline, beads: int, by: str = "length") -> np.ndarray:
+    """The times of ``beads`` points on the curve, first and last key included, at equal
+    steps of arc length (``by="length"``: a constant-speed motion) or of time."""
+    if by == "time":
+        return np.linspace(spline.times[0], spline.times[-1], beads)
+    if by != "length":
+        raise ValueError(f"by must be 'length' or 'time'; got {by!r}")
+    if spline.length == 0.0:
+        raise ValueError("the curve has length 0 (every key at one point): no beads to space by length")
+    return spline.at_constant_speed(beads)
+
+
+def plot_spline(
+    spline: TCBSpline, *, title: str = "", tangents: bool = True, beads: int = 0, by: str = "length"
+) -> Any:
     """A figure of ``spline``: 1-D keys against time, 2-D in the plane, 3-D in perspective.
 
     Every sample is drawn at its own time, so the curve passes through every key. Large
@@ -59,6 +75,10 @@ def plot_spline(spline: TCBSpline, *, title: str = "", tangents: bool = True) ->
     tangents : bool
         Draw each key's incoming and outgoing tangents as Bézier handles (Δ/3 · T), see
         :func:`handle_segments`.
+    beads : int
+        Mark this many beads along the curve (none when 0), see :func:`bead_times`.
+    by : {"length", "time"}
+        Space the beads by arc length or by time.
 
     Returns
     -------
@@ -102,5 +122,24 @@ def plot_spline(spline: TCBSpline, *, title: str = "", tangents: bool = True) ->
         ax = fig.add_axes((0.02, 0.02, 0.96, 0.9), projection="3d")
         ax.plot(xy[:, 0], xy[:, 1], xy[:, 2], color=CURVE)
         ax.plot(keys[:, 0], keys[:, 1], keys[:, 2], **key_style)
-    ax.set_title(title or f"{len(spline.points)} keys, rule {spline.rule}, ends {spline.ends}", fontsize=10)
+    if beads:
+        at = bead_times(spline, beads, by)
+        where = spline(at)
+        bead_style = {
+            "color": BEAD,
+            "linestyle": "none",
+            "marker": "o",
+            "markersize": 3,
+            "zorder": 3.5,
+        }  # under the keys
+        if dim == 1:
+            ax.plot(at, where[:, 0], **bead_style)
+        elif dim == 2:
+            ax.plot(where[:, 0], where[:, 1], **bead_style)
+        else:
+            ax.plot(where[:, 0], where[:, 1], where[:, 2], **bead_style)
+    default = f"{len(spline.points)} keys, rule {spline.rule}, ends {spline.ends}"
+    if beads:
+        default += f", {beads} beads by {by}"
+    ax.set_title(title or default, fontsize=10)
     return fig

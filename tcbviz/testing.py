@@ -25,7 +25,8 @@ __all__ = [
 
 @contextlib.contextmanager
 def perturbed_parameter(name: str = "tension", index: int = 3, delta: float = 0.01) -> Iterator[None]:
-    """Add ``delta`` to one key's tension, continuity or bias in every spline built."""
+    """Add ``delta`` to one key's tension, continuity or bias in every spline built; where that
+    would leave [-1, 1] (a key already at 1), subtract it instead: a change all the same."""
     from tcbviz import _validate
 
     original = _validate.as_parameter
@@ -34,7 +35,8 @@ def perturbed_parameter(name: str = "tension", index: int = 3, delta: float = 0.
         array = original(value, which, length)
         if which == name and index < length:
             array = array.copy()
-            array[index] = min(1.0, array[index] + delta) if delta > 0 else array[index] + delta
+            moved = array[index] + delta
+            array[index] = moved if -1.0 <= moved <= 1.0 else array[index] - delta
         return array
 
     with mock.patch.object(_validate, "as_parameter", perturbed):

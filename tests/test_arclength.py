@@ -251,3 +251,24 @@ def test_a_speed_table_is_integrated_exactly():
 def test_bad_motions_get_one_line_errors(kwargs, error, match):
     with pytest.raises(error, match=match):
         TCBSpline([[0, 0], [3, 4]]).motion(**kwargs)
+
+
+def test_a_zero_speed_key_beside_a_complex_zero_of_the_speed():
+    """Regression (found by the browser's independent quadrature): at a key with τ = 1 the
+    speed is exactly zero, q = u²·|R(u)|², and |R|² may have a complex zero pair close to
+    the segment (here about 0.36 ± 0.13i) that the speed's real critical points do not
+    show. The pieces must respect every zero of the quartic; the first version was 6.6e-7
+    off on segment 0."""
+    import json
+    from pathlib import Path
+
+    # the curve as tests/test_tcbjs.py's seeded case 48 drew it
+    options = json.loads((Path(__file__).parent / "data" / "arc_complex_zero.json").read_text())
+    spline = TCBSpline(options.pop("points"), options.pop("times"), **options)
+    _, b, c, d = spline.coefficients
+    assert np.all(b[0] == 0)  # the zero-speed key
+    table = spline.arc_length(spline.times)
+    for i in range(len(b)):
+        expected = _mp_segment(None, b[i], c[i], d[i], 1.0)
+        got = table[i + 1] - table[i]
+        assert abs(mpmath.mpf(float(got)) - expected) <= 1e-13 * expected, i

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from tcbviz import TCBSpline
+from tcbviz.cli import main
 from tcbviz.figures._draw import CURVE
 from tcbviz.keyfile import KeyFileError, close_loop, read_keys
 from tcbviz.plot import handle_segments, plot_spline
@@ -117,3 +118,31 @@ def test_close_loop_by_a_repeated_row_or_a_period():
     assert close_loop(open_keys, 5.0, "k.csv")["times"] == [0.0, 1.0, 2.0, 5.0]
     with pytest.raises(KeyFileError, match=r"k.csv: a closed curve needs one time more than its 3 keys"):
         close_loop(open_keys, None, "k.csv")
+
+
+@pytest.mark.parametrize("by", ["length", "time"])
+def test_beads_are_drawn_at_equal_steps_of_arc_length_or_time(by):
+    """Oracle: the spline's own arc length (tested against mpmath in test_arclength.py) and
+    its key times; the beads are read back from the drawn artist."""
+    from tcbviz.plot import BEAD, plot_spline
+
+    spline = TCBSpline([[14, 256], [14, 86], [142, 86], [142, 256]], ends="duplicate", tension=[0, 0.5, 0, 0])
+    fig = plot_spline(spline, beads=9, by=by)
+    (line,) = [a for a in fig.axes[0].lines if a.get_color() == BEAD]
+    xy = np.c_[line.get_xdata(), line.get_ydata()]
+    times = spline.at_constant_speed(9) if by == "length" else np.linspace(0, 3, 9)
+    np.testing.assert_allclose(xy, spline(times), rtol=1e-12)
+    if by == "length":
+        np.testing.assert_allclose(np.diff(spline.arc_length(times)), spline.length / 8, rtol=1e-12)
+
+
+def test_beads_through_the_cli(tmp_path, capsys):
+    keys = tmp_path / "k.csv"
+    keys.write_text("t,x,y\n0,0,0\n1,1,1\n2,3,0\n")
+    assert main(["plot", str(keys), "--beads", "12", "--out", str(tmp_path / "a.png")]) == 0
+    assert main(["plot", str(keys), "--beads", "1", "--out", str(tmp_path / "a.png")]) == 2
+    assert "expected at least 2 beads, got 1" in capsys.readouterr().err
+    dot = tmp_path / "dot.csv"
+    dot.write_text("t,x,y\n0,1,1\n1,1,1\n")
+    assert main(["plot", str(dot), "--beads", "3", "--out", str(tmp_path / "b.png")]) == 1
+    assert "--beads by length: the curve has length 0" in capsys.readouterr().err

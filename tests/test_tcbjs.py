@@ -31,7 +31,12 @@ const out = cases.map(function (c) {
         try { return s.derivative(t, k); } catch (e) { return { error: e.message }; }
       });
     });
-    return { ok: true, values: values, incoming: s.incoming, outgoing: s.outgoing };
+    const arc = c.arc ? {
+      length: s.length(),
+      at: c.arc.t.map(function (t) { return s.arcLength(t); }),
+      times: c.arc.s.map(function (x) { return s.timeAtLength(x); }),
+    } : null;
+    return { ok: true, values: values, incoming: s.incoming, outgoing: s.outgoing, arc: arc };
   } catch (e) {
     return { ok: false, kind: e.name, message: e.message };
   }
@@ -188,3 +193,66 @@ def test_the_ends_of_the_float_range_give_pythons_numbers(points, times, rule):
             assert np.abs(got - expected).max() <= 1e-12 * scale, (time, order, got, expected)
             checked += 1
     assert checked >= 2 * len(t)  # positions and velocities at least
+
+
+def _arc_cases():
+    """Seeded configurations for the arc length: every rule and end condition, uneven steps,
+    τ = 1 keys, 1-D turn-backs, repeated keys and the float range's ends."""
+    rng = np.random.default_rng(20261215)
+    cases = []
+    for k in range(60):
+        n = int(rng.integers(2, 8))
+        dim = int(rng.integers(1, 4))
+        points = rng.normal(size=(n, dim)) * 10.0 ** float(rng.choice([-100, 0, 3, 100]))
+        if k % 7 == 0 and n >= 3:
+            points[:] = 0.0
+            points[1, 0] = 1.0  # out and back
+        if k % 5 == 0 and n >= 3:
+            points[2] = points[1]  # a zero chord
+        ends = str(rng.choice(["natural", "duplicate", "reflect", "closed"]))
+        steps = np.exp(rng.uniform(0, np.log(1e3), n if ends == "closed" else n - 1))
+        times = np.concatenate([[0.0], np.cumsum(steps)]) * 10.0 ** float(rng.choice([-50, 0, 50]))
+        tension = rng.uniform(-1, 1, n) * float(rng.integers(0, 2))
+        if k % 3 == 0:
+            tension[int(rng.integers(0, n))] = 1.0
+        options = {
+            "points": points.tolist(),
+            "times": times.tolist(),
+            "tension": tension.tolist(),
+            "continuity": (rng.uniform(-1, 1, n) * float(rng.integers(0, 2))).tolist(),
+            "bias": (rng.uniform(-1, 1, n) * float(rng.integers(0, 2))).tolist(),
+            "rule": str(rng.choice(["eberly", "kochanek-bartels", "span", "barry-goldman"])),
+            "ends": ends,
+            "matchSpeed": bool(rng.integers(0, 2)),
+        }
+        cases.append(options)
+    return cases
+
+
+def test_the_arc_length_of_tcb_js_equals_pythons():
+    """Oracle: TCBSpline.arc_length / time_at_length (themselves tested against mpmath): the
+    browser's length within 1e-12 relative, and its inverse within 1e-12 of the length."""
+    cases, jobs = [], []
+    for options in _arc_cases():
+        kwargs = {k: v for k, v in options.items() if k not in ("points", "times", "matchSpeed")}
+        spline = TCBSpline(options["points"], options["times"], match_speed=options["matchSpeed"], **kwargs)
+        t = np.concatenate([spline.times, np.linspace(spline.times[0], spline.times[-1], 9)]).tolist()
+        # strictly inside: the two totals may differ in their last bits
+        s = np.linspace(0, spline.length * (1 - 1e-9), 9).tolist() if spline.length > 0 else []
+        cases.append((spline, t, s))
+        jobs.append({"options": json.dumps(options), "arc": {"t": t, "s": s}})
+    results = run_node(jobs)
+    worst = 0.0
+    for (spline, t, s), js in zip(cases, results):
+        assert js["ok"], js
+        total = spline.length
+        assert js["arc"]["length"] == pytest.approx(total, rel=1e-12, abs=0.0)
+        ours = spline.arc_length(t)
+        got = np.array(js["arc"]["at"])
+        scale = np.maximum(np.abs(ours), 1e-300)
+        worst = max(worst, float((np.abs(got - ours) / scale).max()))
+        assert np.all(np.abs(got - ours) <= 1e-12 * scale + 1e-12 * total * (ours == 0)), (t, got, ours)
+        if s:
+            back = spline.arc_length(np.clip(js["arc"]["times"], spline.times[0], spline.times[-1]))
+            assert np.abs(back - np.array(s)).max() <= 1e-12 * total
+    assert worst < 1e-12

@@ -124,10 +124,10 @@ class UnknownFigureError(ValueError):
 
 
 def _collect() -> dict[str, FigureSpec]:
-    from tcbviz.figures import gallery, nonuniform, note, space
+    from tcbviz.figures import gallery, motion, nonuniform, note, space
 
     registry: dict[str, FigureSpec] = {}
-    for family in (note, nonuniform, gallery, space):
+    for family in (note, nonuniform, motion, gallery, space):
         for spec in family.FIGURES:
             if spec.name in registry:
                 raise RuntimeError(f"two figures are named {spec.name!r}")
