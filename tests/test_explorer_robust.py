@@ -318,3 +318,50 @@ def test_explorer_assets_only_on_pages_with_an_explorer(tmp_path):
         html = (out / f"{name}.html").read_text()
         assert ("explorer.js" in html) is wanted and ("tcb.js" in html) is wanted, name
         assert ("explorer.css" in html) is wanted, name
+
+
+# -- arc length in the explorer (issue 17) --------------------------------------------------
+
+
+def _note_spline():
+    from tcbviz import TCBSpline
+
+    return TCBSpline(NOTE_KEYS, ends="duplicate")
+
+
+def test_beads_sit_at_equal_arc_length_as_python_puts_them(browser, site):
+    """Oracle: TCBSpline.time_at_length (tested against mpmath)."""
+    import numpy as np
+
+    url = (site / "index.html").as_uri() + "#" + urllib.parse.quote('{"show":{"beads":true}}')
+    ctx, page, problems = _open(browser, url)
+    assert page.locator(".tx-bead").count() == 24
+    times = page.evaluate("TCBExplorer.instances[0].beadTimes")
+    spline = _note_spline()
+    expected = spline.time_at_length(np.linspace(0, spline.length, 24))
+    np.testing.assert_allclose(times, expected, atol=1e-9)
+    assert page.inner_text(".tx-length") == f"length {float(f'{spline.length:.6g}')!r}"
+    assert problems == []
+    ctx.close()
+
+
+def test_constant_speed_play_follows_the_arc_length(browser, site):
+    """With 'constant speed' the dot covers equal lengths in equal times: its curve time is
+    Python's time_at_length of the played fraction of the length (on Playwright's clock)."""
+    ctx, page, problems = _open(browser, (site / "index.html").as_uri(), clock=True)
+    page.check("input[aria-label='play at constant speed']")
+    assert "played at constant speed" in page.inner_text(".tx-length")
+    page.click("text=play")
+    page.clock.run_for(1500)
+    page.click("text=pause")
+    fraction, played = page.evaluate(
+        "[TCBExplorer.instances[0].playFraction, TCBExplorer.instances[0].playTime]"
+    )
+    spline = _note_spline()
+    assert 0.25 <= fraction <= 0.31
+    assert abs(played - float(spline.time_at_length(fraction * spline.length))) <= 1e-9
+    page.uncheck("input[aria-label='play at constant speed']")
+    page.fill("input[aria-label='scrub the time']", "0.5")
+    assert page.evaluate("TCBExplorer.instances[0].playTime") == 2.5  # the key times' own clock
+    assert problems == []
+    ctx.close()

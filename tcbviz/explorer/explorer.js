@@ -29,7 +29,7 @@
       times: [0, 1, 2, 3, 4, 5],
       tension: [0, 0, 0, 0, 0, 0], continuity: [0, 0, 0, 0, 0, 0], bias: [0, 0, 0, 0, 0, 0],
       rule: "eberly", ends: "duplicate", matchSpeed: false,
-      yDown: false, show: { handles: true, ghost: false, allRules: false },
+      yDown: false, constantSpeed: false, show: { handles: true, ghost: false, allRules: false, beads: false },
     };
   }
 
@@ -44,8 +44,10 @@
     return t.concat([t[n - 1] + (t[n - 1] - t[0]) / Math.max(1, n - 1)]);
   }
 
-  var FIELDS = ["points", "times", "tension", "continuity", "bias", "rule", "ends", "matchSpeed", "match_speed", "yDown", "show"];
-  var SHOW = ["handles", "ghost", "allRules"];
+  var FIELDS = ["points", "times", "tension", "continuity", "bias", "rule", "ends", "matchSpeed", "match_speed", "yDown",
+    "constantSpeed", "show"];
+  var SHOW = ["handles", "ghost", "allRules", "beads"];
+  var BEADS = 24; // beads at equal arc length, when shown
 
   /* A state from a link, a page's configuration or a key file, checked field by field: the
    * dials default per key (0) and times to 0, 1, ... (n + 1 of them when closed), as in key
@@ -66,10 +68,11 @@
     ["times", "tension", "continuity", "bias", "rule", "ends"].forEach(function (k) { if (k in given) st[k] = given[k]; });
     if ("match_speed" in given) st.matchSpeed = given.match_speed;
     if ("matchSpeed" in given) st.matchSpeed = given.matchSpeed;
-    if ("yDown" in given) {
-      if (typeof given.yDown !== "boolean") throw new Error("yDown must be true or false");
-      st.yDown = given.yDown;
-    }
+    ["yDown", "constantSpeed"].forEach(function (k) {
+      if (!(k in given)) return;
+      if (typeof given[k] !== "boolean") throw new Error(k + " must be true or false");
+      st[k] = given[k];
+    });
     if ("show" in given) {
       var show = given.show;
       if (show === null || typeof show !== "object" || Array.isArray(show)) throw new Error("show must be an object of " + SHOW.join(", "));
@@ -334,6 +337,7 @@
     check("handles", function (s) { return s.show.handles; }, function (s, v) { s.show.handles = v; });
     check("Catmull–Rom", function (s) { return s.show.ghost; }, function (s, v) { s.show.ghost = v; });
     check("all four rules", function (s) { return s.show.allRules; }, function (s, v) { s.show.allRules = v; });
+    check("beads", function (s) { return s.show.beads; }, function (s, v) { s.show.beads = v; });
 
     this.legend = el("p", { "class": "tx-legend", "aria-label": "rule colours" }, root);
     TCB.RULES.forEach(function (r) {
@@ -396,11 +400,20 @@
     this.playButton.addEventListener("click", function () { self.togglePlay(); });
     this.scrub = el("input", { type: "range", min: "0", max: "1", step: "0.001", value: "0", "aria-label": "scrub the time" }, playRow);
     this.scrub.addEventListener("input", function () { self.stopPlay(); self.showTime(Number(self.scrub.value)); });
+    var constWrap = el("label", {}, playRow);
+    this.constantBox = el("input", { type: "checkbox", "aria-label": "play at constant speed" }, constWrap);
+    constWrap.appendChild(document.createTextNode(" constant speed"));
+    this.constantBox.addEventListener("change", function () {
+      var checked = self.constantBox.checked;
+      self.change(function (st) { st.constantSpeed = checked; });
+    });
+    this.refreshers.push(function () { self.constantBox.checked = !!self.state.constantSpeed; });
     var undo = el("button", { type: "button", text: "undo" }, playRow);
     undo.addEventListener("click", function () { self.undo(); });
     var redo = el("button", { type: "button", text: "redo" }, playRow);
     redo.addEventListener("click", function () { self.redo(); });
 
+    this.lengthLabel = el("p", { "class": "tx-length", "aria-live": "polite" }, panel);
     this.message = el("p", { "class": "tx-error", role: "alert" }, panel);
     var files = el("details", { "class": "tx-files" }, panel);
     el("summary", { text: "key file, Python, import" }, files);
@@ -587,6 +600,7 @@
     });
     // a redraw replaces the key circles: keep the keyboard focus on the same key
     if (focused >= 0 && this.keyNodes[focused]) this.keyNodes[focused].focus({ preventScroll: true });
+    this.drawBeads();
     if (this.playTime !== null) {
       var last = this.spline.times[this.spline.times.length - 1];
     var q = this.spline.derivative(Math.min(last, Math.max(this.spline.times[0], this.playTime)), 0);
@@ -595,6 +609,22 @@
     this.drawSpeed();
     this.drawTimeline();
     this.refresh();
+  };
+
+  /* Beads at equal steps of arc length (a constant-speed motion), under the keys. */
+  Explorer.prototype.drawBeads = function () {
+    if (this.beadGroup && this.beadGroup.parentNode) this.beadGroup.parentNode.removeChild(this.beadGroup);
+    this.beadTimes = [];
+    if (!this.state.show.beads) return;
+    var s = this.spline, total = s.length(), self = this;
+    if (!(total > 0)) return;
+    this.beadGroup = el("svg:g", { "class": "tx-beads" }, null);
+    this.scene.insertBefore(this.beadGroup, this.scene.querySelector(".tx-keydot"));
+    for (var k = 0; k < BEADS; k++) {
+      var t = s.timeAtLength(total * k / (BEADS - 1)), q = s.derivative(t, 0);
+      this.beadTimes.push(t);
+      el("svg:circle", { cx: q[0], cy: q[1] || 0, r: 2.5 * self.unit, "class": "tx-bead" }, this.beadGroup);
+    }
   };
 
   /* Given end tangents: the tips of the two end handles, draggable; the tip is P ± Δ/3 · T. */
@@ -669,6 +699,8 @@
       });
     });
     if (!this.updateSpeed(segs)) this.rescaleSpeed();
+    if (this.state.show.beads) this.drawBeads();
+    this.lengthLabel.textContent = "length " + TCB.pyFloat(Number(this.spline.length().toPrecision(6)));
   };
 
   /* A drag made a speed outgrow the plot: a new scale with headroom, the same nodes. */
@@ -775,6 +807,9 @@
       self.sliders[name].number.value = v;
     });
     this.timeInput.value = i >= 0 ? st.times[i] : "";
+    var total = this.spline.length();
+    this.lengthLabel.textContent = "length " + TCB.pyFloat(Number(total.toPrecision(6))) +
+      (st.constantSpeed ? ", played at constant speed " + TCB.pyFloat(Number((total / (this.spline.times[this.spline.times.length - 1] - this.spline.times[0])).toPrecision(6))) : "");
     this.keyText.value = keyFile(st);
     this.pyText.value = pythonSnippet(st);
     this.root.setAttribute("data-state", JSON.stringify(st));
@@ -924,16 +959,25 @@
     return true;
   };
 
-  Explorer.prototype.showTime = function (fraction) {
+  /* The curve time at a fraction of the motion: the key times' own clock, or, at constant
+   * speed, the time at that fraction of the length (TCBSpline.time_at_length). */
+  Explorer.prototype.timeAt = function (fraction) {
     var s = this.spline, t0 = s.times[0], t1 = s.times[s.times.length - 1];
-    this.playTime = t0 + fraction * (t1 - t0);
+    fraction = Math.min(1, Math.max(0, fraction));
+    if (this.state.constantSpeed && s.length() > 0) return s.timeAtLength(fraction * s.length());
+    return t0 + fraction * (t1 - t0);
+  };
+
+  Explorer.prototype.showTime = function (fraction) {
+    this.playFraction = fraction;
+    this.playTime = this.timeAt(fraction);
     this.draw();
   };
 
   Explorer.prototype.togglePlay = function () {
     if (this.playing) { this.stopPlay(); return; }
     var self = this, s = this.spline, t0 = s.times[0], t1 = s.times[s.times.length - 1];
-    var start = performance.now() - ((this.playTime === null ? t0 : this.playTime) - t0) * 1000;
+    var start = performance.now() - Number(this.scrub.value) * (t1 - t0) * 1000;
     this.playing = true;
     this.playButton.textContent = "pause";
     var frame = function (now) {
@@ -941,8 +985,10 @@
       var t = t0 + (now - start) / 1000; // real time: one time unit per second
       if (t > t1) { start = now; t = t0; }
       t = Math.min(t1, Math.max(t0, t)); // the first frame's time can precede the click's
-      self.playTime = t;
-      self.scrub.value = (t - t0) / (t1 - t0);
+      var fraction = (t - t0) / (t1 - t0);
+      self.playFraction = fraction; // the slider rounds to its step; this is exact
+      self.playTime = self.timeAt(fraction);
+      self.scrub.value = fraction;
       self.draw();
       requestAnimationFrame(frame);
     };

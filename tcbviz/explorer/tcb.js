@@ -551,7 +551,7 @@
   /* ---- arc length (tcbviz/arclength.py computes the same to float64 rounding) ----
    * Per segment, the length is the integral over u in [0, 1] of |P'(u)| = |B + 2Cu + 3Du²|.
    * Here by adaptive 16-point Gauss–Legendre: an interval is halved until its two halves
-   * agree with the whole to 1e-15, which resolves the near-zeros of the speed (τ = 1 keys,
+   * agree with the whole to 1e-14, which resolves the near-zeros of the speed (τ = 1 keys,
    * turn-backs; cut first at the speed's critical points, where a kink can fool the test).
    * tcbviz/arclength.py cuts around every root of the quartic q instead. Both are accurate to
    * rounding; tests/test_tcbjs.py holds them to 1e-12 of each other. */
