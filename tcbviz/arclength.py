@@ -19,8 +19,8 @@ less visibly, as complex pairs :math:`x \pm iy` beside a stretch of low speed.
 
 So each segment is cut using all four roots of its quartic (batched companion matrices):
 for a root at distance :math:`\delta < 1/2` from its nearest point :math:`g` of [0, 1], at
-:math:`g` and at :math:`g \pm \delta 2^k`, :math:`k = 0, 1, \dots`; each piece is then at least
-its own width from that root. An exact double real root (:math:`\delta = 0`: the speed is
+:math:`g` and at :math:`g \pm \delta 3^k`, :math:`k = 0, 1, \dots`; each piece is then at least
+half its width from that root. An exact double real root (:math:`\delta = 0`: the speed is
 zero there) needs only the cut, since :math:`\sqrt q = |u - x|\,\sqrt{r(u)}` is smooth on each
 side. (A first version cut only at the speed's real minima and missed a complex pair beside
 a zero-speed key; the browser port's independent quadrature found it.)
@@ -124,9 +124,9 @@ class ArcLength:
 
         The zeros of the quartic q come in conjugate pairs x ± iy (or as double real roots,
         y = 0, where the speed is exactly zero). For each with distance δ = |(x, y) − g| < 1/2
-        from its nearest point g = clip(x, 0, 1), the segment is cut at g and at g ± δ·2^k,
-        k = 0, 1, ... up to the segment's ends; then every piece is at least its width from
-        that zero (the Bernstein ellipse of a 16-point rule through it has ρ ≥ 2.9). An exact
+        from its nearest point g = clip(x, 0, 1), the segment is cut at g and at g ± δ·3^k,
+        k = 0, 1, ... up to the segment's ends; then every piece is at least half its width
+        from that zero (the Bernstein ellipse of a 16-point rule through it has ρ ≥ 2.9). An exact
         double root (δ = 0) is cut at only: there √q = |u − x|·√r(u) is smooth on each side.
         """
         roots = _quartic_roots(self._quartic)  # (m, 4) complex, NaN where there is none
@@ -140,12 +140,14 @@ class ArcLength:
         graded = scales > 0
         segs, centres, scales = segs[graded], centres[graded], scales[graded]
         if len(scales):
-            # δ·2^k from δ up to 1 (at most 60 levels: δ below 2^-60 is below u's resolution)
-            scales = np.maximum(scales, 2.0**-60)
-            levels = np.ceil(np.log2(1.0 / scales)).astype(int) + 1
+            # δ·3^k from δ up to 1: the piece [g + δ3^k, g + δ3^(k+1)] is 2δ3^k wide and at
+            # least δ3^k, half its width, from the root, which is what ρ ≥ 2.9 needs (at most
+            # 38 levels: δ below 3^-38 ≈ 2^-60 is below u's resolution)
+            scales = np.maximum(scales, 3.0**-38)
+            levels = np.ceil(np.log(1.0 / scales) / np.log(3.0)).astype(int) + 1
             owner = np.repeat(np.arange(len(scales)), levels)
             k = np.arange(levels.sum()) - np.repeat(np.cumsum(levels) - levels, levels)
-            step = scales[owner] * np.ldexp(1.0, k)
+            step = scales[owner] * 3.0**k
             for sign in (-1.0, 1.0):
                 points = centres[owner] + sign * step
                 inside = (points > 0.0) & (points < 1.0)
