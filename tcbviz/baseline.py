@@ -38,6 +38,7 @@ __all__ = [
     "BaselineError",
     "BaselinePaths",
     "data_bytes",
+    "entry_stack",
     "figure_stack",
     "load_data",
     "orphans",
@@ -125,7 +126,11 @@ def read_manifest(root: Path | str) -> dict[str, Any]:
 
 def figure_stack(root: Path | str, name: str) -> dict[str, Any] | None:
     """The stack recorded for figure ``name``'s baselines, or None when none is recorded."""
-    entry = read_manifest(root)["figures"].get(name)
+    return entry_stack(read_manifest(root)["figures"].get(name))
+
+
+def entry_stack(entry: Any) -> dict[str, Any] | None:
+    """The stack a manifest entry records, or None when it records none."""
     recorded = entry.get("stack") if isinstance(entry, dict) else None
     return recorded if isinstance(recorded, dict) else None
 

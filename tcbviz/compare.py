@@ -265,23 +265,20 @@ class FigureCheck:
     stack: dict[str, tuple[Any, Any]] = field(default_factory=dict)
 
 
-def _recorded_digest(root: Path | str, name: str, layer: str) -> str | None:
-    """The SHA-256 the manifest records for one layer of figure ``name``, if any."""
-    from tcbviz import baseline
-
-    entry = baseline.read_manifest(root)["figures"].get(name)
+def _recorded_digest(entry: Any, layer: str) -> str | None:
+    """The SHA-256 a figure's manifest ``entry`` records for one layer, if any."""
     recorded = entry.get("sha256", {}) if isinstance(entry, dict) else {}
     value = recorded.get(layer) if isinstance(recorded, dict) else None
     return value if isinstance(value, str) else None
 
 
-def _graphics_baseline_intact(root: Path | str, name: str, path: Path, png: bytes) -> bool:
+def _graphics_baseline_intact(entry: Any, path: Path, png: bytes) -> bool:
     """On the fast path (identical PNG), whether the graphics baseline can still be trusted.
 
     It must be the file the manifest recorded, or, without a record, a readable image of the
     figure's size: a junk or truncated graphics baseline must not pass unseen.
     """
-    recorded = _recorded_digest(root, name, "graphics")
+    recorded = _recorded_digest(entry, "graphics")
     blob = path.read_bytes()
     if recorded is not None:
         return _digest(blob) == recorded
@@ -333,7 +330,8 @@ def check_figure(
     tol = tolerance or replace(DEFAULT_TOLERANCE, **dict(spec.tolerance))
     where = baseline.paths(root, spec.name)
     results = {"png": rendered.files["png"], "graphics": rendered.graphics, "data": rendered.data}
-    recorded = baseline.figure_stack(root, spec.name) or {}
+    entry = baseline.read_manifest(root)["figures"].get(spec.name)  # read once per check
+    recorded = baseline.entry_stack(entry) or {}
     stack = stacks.differences(recorded, stacks.for_kind(spec.kind)) if recorded else {}
     raster_drift = any(key in stack for key in stacks.RASTERISERS[spec.kind]) and not strict
     # On the stack that wrote the baselines the same figure is the same bytes, so there any
@@ -362,11 +360,11 @@ def check_figure(
         )
     expected_png = where.png.read_bytes()
     if expected_png == rendered.files["png"]:  # the fast path of every clean run
-        if _graphics_baseline_intact(root, spec.name, where.graphics, expected_png):
+        if _graphics_baseline_intact(entry, where.graphics, expected_png):
             return verdict(reasons, data=data)
         graphics = _compare_graphics(where.graphics, rendered, results, tol, reasons)
         return verdict(reasons, data=data, graphics=graphics)
-    recorded_png = _recorded_digest(root, spec.name, "png")
+    recorded_png = _recorded_digest(entry, "png")
     if recorded_png is not None and recorded_png != _digest(expected_png):
         reasons.append(
             f"image: baseline {where.png} is not the PNG the manifest records (SHA-256 "
