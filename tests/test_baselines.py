@@ -86,6 +86,39 @@ def test_two_runs_into_one_folder_keep_every_manifest_entry(tmp_path):
         _manifest_matches_files(out)
 
 
+def test_the_folder_lock_serialises_manifest_updates(tmp_path):
+    """The race above needs the two runs to overlap, which a machine's timing may not give;
+    this holds the lock itself. An update waits while another holds the folder's lock (a
+    loaded machine can only make it wait longer, never pass wrongly) and then merges, so
+    neither entry is lost."""
+    import threading
+
+    (tmp_path / "MANIFEST.json").write_text('{"figures": {}}')
+    inside, release = threading.Event(), threading.Event()
+
+    def holder():
+        with baseline._locked(tmp_path):
+            figures = baseline.read_manifest(tmp_path)["figures"]
+            inside.set()
+            release.wait(60)
+            figures[NAME] = {"kind": "2d"}
+            (tmp_path / "MANIFEST.json").write_text(json.dumps({"figures": figures}))
+
+    first = threading.Thread(target=holder)
+    first.start()
+    assert inside.wait(60)
+    second = threading.Thread(
+        target=baseline._update_manifest, args=(tmp_path, "note-4-tension", {"kind": "2d"})
+    )
+    second.start()
+    second.join(0.5)
+    assert second.is_alive(), "the update did not wait for the lock"
+    release.set()
+    first.join(60)
+    second.join(60)
+    assert sorted(baseline.read_manifest(tmp_path)["figures"]) == sorted([NAME, "note-4-tension"])
+
+
 def test_a_killed_run_leaves_a_manifest_that_describes_the_files(tmp_path):
     """SIGKILL as soon as the first figure is recorded: every entry matches its files."""
     process = subprocess.Popen(

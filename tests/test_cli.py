@@ -124,7 +124,13 @@ def test_killed_run_leaves_every_existing_file_whole(tmp_path):
         process = subprocess.Popen(
             [sys.executable, "-m", "tcbviz", "figures", "--out", str(tmp_path), "-j", "1", "-q"]
         )
-        time.sleep(2.0)
+        # kill it mid-run: once it has rewritten its first figure (a sleep of a fixed time
+        # proved nothing on a slow or loaded machine), and before it has finished
+        stale = [p for p in originals if p.suffix == ".png" and p.parent == tmp_path]
+        deadline = time.monotonic() + 120
+        while all(p.read_bytes() == b"stale" for p in stale) and time.monotonic() < deadline:
+            time.sleep(0.005)
+        assert any(p.read_bytes() != b"stale" for p in stale), "no figure was written in 120 s"
         assert process.poll() is None, "the run finished before it could be interrupted"
         process.send_signal(sig)
         process.wait(timeout=60)
