@@ -18,7 +18,9 @@ from numpy.typing import ArrayLike, NDArray
 __all__ = [
     "as_choice",
     "as_ends",
+    "as_flag",
     "as_lengths",
+    "as_order",
     "as_parameter",
     "as_points",
     "as_query_times",
@@ -320,3 +322,20 @@ def as_lengths(s: ArrayLike, total: float) -> FloatArray:
     raise ValueError(
         f"{_where('s', index)}={float(array[index])!r} is outside the curve's length range [0.0, {total!r}]"
     )
+
+
+def as_flag(value: object, name: str) -> bool:
+    """Validate a switch: True or False (a numpy bool too), never a truthy number or string."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name} must be True or False; got {type(value).__name__} {value!r}")
+    return bool(value)
+
+
+def as_order(order: object, highest: int, what: str = "") -> int:
+    """Validate a derivative order: an integer from 0 to ``highest``."""
+    listed = ", ".join(map(str, range(highest))) + f" or {highest}"
+    if isinstance(order, bool) or not isinstance(order, (int, np.integer)):
+        raise TypeError(f"order must be an integer {listed}{what}; got {order!r}")
+    if not 0 <= order <= highest:
+        raise ValueError(f"order must be {listed}{what}; got {order}")
+    return int(order)

@@ -136,8 +136,7 @@ class AlongTheCurve:
             curvature is not defined there). At a point of zero speed the unit tangent is the
             direction of the acceleration, the limit of the tangent from after it.
         """
-        if isinstance(order, bool) or not isinstance(order, (int, np.integer)) or not 0 <= order <= 2:
-            raise ValueError(f"order must be 0, 1 or 2 for at_length; got {order!r}")
+        order = _validate.as_order(order, 2, " for at_length")
         t = self.time_at_length(s)
         if order == 0:
             return self(t)

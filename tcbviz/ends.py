@@ -16,6 +16,7 @@ from numpy.typing import NDArray
 __all__ = [
     "END_CONDITIONS",
     "Neighbours",
+    "apply_end_condition",
     "natural_end",
     "natural_start",
     "neighbours",
@@ -108,3 +109,32 @@ def natural_end(
               - T^O_{n-2}\right)
     """
     return 0.5 * (3.0 * (p_last - p_prev) / delta - outgoing_prev)
+
+
+def apply_end_condition(
+    incoming: FloatArray,
+    outgoing: FloatArray,
+    points: FloatArray,
+    times: FloatArray,
+    ends: str,
+    given: tuple[FloatArray, FloatArray] | None = None,
+) -> tuple[FloatArray, FloatArray]:
+    """Set the end keys' tangents for ``ends`` (in place), after the rule and eqs (12)–(13).
+
+    ``"natural"`` puts :func:`natural_start` and :func:`natural_end` on the two ends (with
+    two keys, the straight segment's velocity on both); ``"tangents"`` puts the ``given``
+    pair; the phantom-key conditions and ``"closed"`` need nothing more (:func:`neighbours`
+    did their work). An end key's unused side gets its used side's tangent.
+    """
+    if ends == "natural":
+        delta = np.diff(times)
+        if len(points) == 2:  # both ends natural: the straight segment
+            incoming[:] = outgoing[:] = (points[1] - points[0]) / delta[0]
+        else:
+            outgoing[0] = natural_start(points[0], points[1], delta[0], incoming[1])
+            incoming[-1] = natural_end(points[-2], points[-1], delta[-1], outgoing[-2])
+        incoming[0], outgoing[-1] = outgoing[0], incoming[-1]
+    elif given is not None:
+        incoming[0] = outgoing[0] = given[0]
+        incoming[-1] = outgoing[-1] = given[1]
+    return incoming, outgoing

@@ -15,7 +15,7 @@ except ImportError:  # pragma: no cover - another scipy layout: PPoly.__call__ d
 
 from tcbviz import _validate
 from tcbviz.along import AlongTheCurve
-from tcbviz.ends import END_CONDITIONS, natural_end, natural_start, neighbours
+from tcbviz.ends import END_CONDITIONS, apply_end_condition, neighbours
 from tcbviz.hermite import hermite_coefficients, power_coefficients
 from tcbviz.tangents import RULES, match_speed, tcb_weights
 
@@ -152,11 +152,7 @@ class TCBSpline(AlongTheCurve):
         ends: Ends = "natural",
     ) -> None:
         self.rule = _validate.as_choice(rule, "rule", tuple(RULES))
-        if not isinstance(match_speed, (bool, np.bool_)):
-            raise TypeError(
-                f"match_speed must be True or False; got {type(match_speed).__name__} {match_speed!r}"
-            )
-        self.match_speed = bool(match_speed)
+        self.match_speed = _validate.as_flag(match_speed, "match_speed")
         points_ = _validate.as_points(points)
         n, dim = points_.shape
         self.ends, end_tangents = _validate.as_ends(ends, END_CONDITIONS, dim)
@@ -234,18 +230,8 @@ class TCBSpline(AlongTheCurve):
         incoming, outgoing = RULES[self.rule](*around, weights)
         if self.match_speed:
             incoming, outgoing = match_speed(incoming, outgoing)
-        if self.ends == "natural":
-            delta = np.diff(times)
-            if len(points) == 2:  # both ends natural: the straight segment
-                incoming[:] = outgoing[:] = (points[1] - points[0]) / delta[0]
-            else:
-                outgoing[0] = natural_start(points[0], points[1], delta[0], incoming[1])
-                incoming[-1] = natural_end(points[-2], points[-1], delta[-1], outgoing[-2])
-            incoming[0], outgoing[-1] = outgoing[0], incoming[-1]
-        elif end_tangents is not None:
-            incoming[0] = outgoing[0] = np.ldexp(end_tangents[0], -exponent)
-            incoming[-1] = outgoing[-1] = np.ldexp(end_tangents[1], -exponent)
-        return incoming, outgoing
+        given = None if end_tangents is None else tuple(np.ldexp(v, -exponent) for v in end_tangents)
+        return apply_end_condition(incoming, outgoing, points, times, self.ends, given)
 
     @property
     def domain(self) -> tuple[float, float]:
@@ -303,10 +289,7 @@ class TCBSpline(AlongTheCurve):
         TypeError
             If ``order`` is not an integer or ``t`` is not real numbers.
         """
-        if isinstance(order, bool) or not isinstance(order, (int, np.integer)):
-            raise TypeError(f"order must be an integer 0, 1, 2 or 3; got {order!r}")
-        if not 0 <= order <= 3:
-            raise ValueError(f"order must be 0, 1, 2 or 3; got {order}")
+        order = _validate.as_order(order, 3)
         start, stop = float(self.times[0]), float(self.times[-1])
         t_ = _validate.as_query_times(t, start, stop)
         if self._time_exponent:
