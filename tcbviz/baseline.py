@@ -28,6 +28,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from tcbviz.advice import DEFAULT_BASELINES
 from tcbviz.atomic import ensure_folder, write_bytes_atomic
 from tcbviz.datadiff import canonical, compare_data
 from tcbviz.figures import REGISTRY, Rendered
@@ -48,7 +49,7 @@ __all__ = [
     "write_formats",
 ]
 
-DEFAULT_ROOT = Path("figures")
+DEFAULT_ROOT = DEFAULT_BASELINES  # the one default, in tcbviz.advice
 MANIFEST = "MANIFEST.json"
 
 

@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from tcbviz import END_CONDITIONS, RULES, __version__
+from tcbviz.advice import DEFAULT_BASELINES
 from tcbviz.render import FORMATS as _RENDER_FORMATS
 
 __all__ = ["build_parser", "main"]
@@ -49,7 +50,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     figures.add_argument("names", nargs="*", metavar="NAME", help="figures to make (default: all)")
     figures.add_argument(
-        "--out", type=Path, default=Path("figures"), metavar="DIR", help="output folder (default: figures)"
+        "--out",
+        type=Path,
+        default=DEFAULT_BASELINES,
+        metavar="DIR",
+        help=f"output folder (default: {DEFAULT_BASELINES})",
     )
     figures.add_argument(
         "--format",

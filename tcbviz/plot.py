@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from tcbviz.figures._draw import CURVE, INCOMING, INK, OUTGOING, SAMPLES_PER_SEGMENT, sample_times
+from tcbviz.figures.style import CURVE, INCOMING, INK, OUTGOING, SAMPLES_PER_SEGMENT, sample_times
 from tcbviz.render import new_figure
 from tcbviz.spline import TCBSpline
 

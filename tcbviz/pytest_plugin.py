@@ -19,6 +19,8 @@ from typing import Any
 
 import pytest
 
+from tcbviz.advice import DEFAULT_BASELINES
+
 __all__ = ["FigureRegression"]
 
 _RECORD = "tcbviz_figure"
@@ -38,7 +40,10 @@ _SESSION = pytest.StashKey[_Session]()
 
 def pytest_addoption(parser: pytest.Parser) -> None:
     parser.addini(
-        "tcbviz_baselines", "folder of the committed figure baselines", type="string", default="figures"
+        "tcbviz_baselines",
+        "folder of the committed figure baselines",
+        type="string",
+        default=str(DEFAULT_BASELINES),
     )
     parser.addini(
         "tcbviz_results",

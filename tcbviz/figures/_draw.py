@@ -6,6 +6,16 @@ from typing import Any
 
 import numpy as np
 
+from tcbviz.figures.style import (  # noqa: F401  (the figure families import them from here)
+    CURVE,
+    FAINT,
+    INCOMING,
+    INK,
+    OUTGOING,
+    RED,
+    SAMPLES_PER_SEGMENT,
+    sample_times,
+)
 from tcbviz.render import new_figure
 from tcbviz.spline import TCBSpline
 
@@ -14,26 +24,6 @@ from tcbviz.spline import TCBSpline
 NOTE_KEYS = ((14, 256), (14, 86), (142, 86), (142, 256), (270, 256), (270, 86))
 #: The key the note colours red and varies in Figures 4–6.
 RED_KEY = 3
-
-INK = "#222222"
-RED = "#d62728"
-FAINT = "#b8b8b8"
-CURVE = "#1f4e99"
-INCOMING = "#e07b00"
-OUTGOING = "#2a9d3f"
-SAMPLES_PER_SEGMENT = 80
-
-
-def sample_times(times: np.ndarray, per_segment: int = SAMPLES_PER_SEGMENT) -> np.ndarray:
-    """``per_segment`` evenly spaced times on every segment, starting at its key; the last key too.
-
-    Every key time is among them, so a curve drawn through the samples passes through
-    every key exactly.
-    """
-    times = np.asarray(times, dtype=np.float64)
-    # the arithmetic of np.linspace(a, b, per_segment, endpoint=False), for all segments at once
-    inner = np.arange(per_segment) * (np.diff(times) / per_segment)[:, None] + times[:-1, None]
-    return np.concatenate([inner.ravel(), times[-1:]])
 
 
 def sample(spline: TCBSpline, per_segment: int = SAMPLES_PER_SEGMENT) -> np.ndarray:
@@ -146,7 +136,7 @@ def at_red_key(name: str, value: float) -> dict[str, np.ndarray]:
 
 
 def signed(value: float) -> str:
-    """``+0.5``, ``−1`` and ``0`` as mathtext."""
+    """``+0.5``, ``-1`` and ``0`` as mathtext (which typesets the hyphen as a minus sign)."""
     return "0" if value == 0 else f"{value:+g}"
 
 
