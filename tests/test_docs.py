@@ -141,7 +141,7 @@ def test_every_page_in_a_real_browser(site, served, tmp_path_factory, browser):
         problems.extend(f"{page_name}: raw TeX left: {t}" for t in state["raw"])
         if state["errors"]:
             problems.append(f"{page_name}: {state['errors']} MathJax errors")
-        page.screenshot(path=str(shots / (page_name.replace("/", "-") + ".png")), full_page=True)
+        page.screenshot(path=str(shots / (page_name.replace("/", "-") + ".png")))  # the first screen
         page.close()
     context.close()
     assert problems == []

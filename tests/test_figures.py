@@ -71,12 +71,19 @@ for name in sys.argv[1:]:
 def test_fresh_processes_give_identical_bytes_in_every_format():
     """Reproducible: PNG, SVG and PDF are the same bytes from two separate processes."""
     names = ["note-4-tension", "nonuniform-rules", "sweep-bias"]
-    runs = [
-        subprocess.run(
-            [sys.executable, "-c", RENDER_SCRIPT, *names], capture_output=True, text=True, check=True
-        ).stdout
+    # two processes side by side (they are independent; the machine has two cores)
+    processes = [
+        subprocess.Popen(
+            [sys.executable, "-c", RENDER_SCRIPT, *names],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
         for _ in range(2)
     ]
+    outputs = [p.communicate(timeout=300) for p in processes]
+    assert [p.returncode for p in processes] == [0, 0], [err[-2000:] for _, err in outputs]
+    runs = [out for out, _ in outputs]
     assert runs[0] == runs[1]
     assert len(runs[0].splitlines()) == 3 * 4
 

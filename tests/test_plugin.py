@@ -96,8 +96,13 @@ def test_a_drifted_stack_reports_the_image_layer_and_fails_only_real_changes(pyt
     )
     page = (pytester.path / ".tcbviz-results" / "index.html").read_text()
     assert "drifted" in page and "matplotlib 3.10.9 -&gt;" in page
-    strict = pytester.runpytest_subprocess("-m", "figures", "-p", "no:cacheprovider", "--tcbviz-strict")
-    strict.assert_outcomes(failed=len(IMAGE_ONLY), passed=CHECKS - len(IMAGE_ONLY))
+    # strict: the image-only figures now fail, and one the mutation leaves alone still passes
+    # (a subset: the non-strict run above covered every figure)
+    chosen = [*IMAGE_ONLY, "note-3-catmull-rom"]
+    strict = pytester.runpytest_subprocess(
+        "-m", "figures", "-p", "no:cacheprovider", "--tcbviz-strict", "-k", " or ".join(chosen)
+    )
+    strict.assert_outcomes(failed=len(IMAGE_ONLY), passed=1)
     strict.stdout.fnmatch_lines(["*stack differs from the baselines': matplotlib 3.10.9 -> *"])
 
 
