@@ -142,15 +142,19 @@ class AlongTheCurve:
             return self(t)
         from tcbviz.tangents import lengths
 
-        v, a = self.derivative(t, 1), self.derivative(t, 2)
-        flat_v, flat_a = v.reshape(-1, self.dim), a.reshape(-1, self.dim)
+        v = self.derivative(t, 1)
+        flat_v = v.reshape(-1, self.dim)
         speed = lengths(flat_v)
+        still = speed[:, 0] == 0
         if order == 1:
-            direction = np.where(speed > 0, flat_v, flat_a)
+            direction = flat_v.copy()
+            if still.any():  # the acceleration only where it is needed: at zero speed
+                direction[still] = self.derivative(t.reshape(-1)[still], 2)
             return (direction / lengths(direction)).reshape(v.shape)
-        if (speed == 0).any():
-            where = float(np.asarray(s, dtype=float).reshape(-1)[int(np.flatnonzero(speed[:, 0] == 0)[0])])
+        if still.any():
+            where = float(np.asarray(s, dtype=float).reshape(-1)[int(np.flatnonzero(still)[0])])
             raise ValueError(f"the curvature is not defined where the speed is zero (s={where!r})")
+        flat_a = self.derivative(t, 2).reshape(-1, self.dim)
         tangent = flat_v / speed
         normal = flat_a - np.einsum("ij,ij->i", flat_a, tangent)[:, None] * tangent
         return (normal / speed**2).reshape(v.shape)

@@ -114,7 +114,6 @@ class ArcLength:
         # position of each piece along the curve: segment index + u (monotone)
         self.key = seg_ + lo_
         self.before = np.concatenate([[0.0], np.cumsum(lengths)])  # unit length at piece starts
-        self.segments = m
 
     # -- construction -------------------------------------------------------------------
 
@@ -223,11 +222,9 @@ class ArcLength:
         u = lo + (hi - lo) * share  # the speed is monotone on a piece: a close first guess
         low, high = lo.copy(), hi.copy()
         active = np.flatnonzero(hi > lo)
-        self.iterations = 0  # of the last block: reported by the benchmark
         for _ in range(_NEWTON_STEPS):
             if not active.size:
                 break
-            self.iterations += 1
             k = active
             f = self._integrate_fast(seg[k], lo[k], u[k]) - rest[k]
             low[k] = np.where(f <= 0, u[k], low[k])
