@@ -140,6 +140,39 @@ def build_parser() -> argparse.ArgumentParser:
         help="space the beads by arc length (default: a constant-speed motion) or by time",
     )
     plot.add_argument("--title", default="", help="title above the plot ($...$ is mathtext)")
+
+    vectors = commands.add_parser(
+        "vectors",
+        help="write the conformance vectors, or run an implementation against them",
+        description="Write the conformance vectors (JSON: inputs and exact expected outputs of "
+        "every case), their JSON Schema, or an example harness in C or JavaScript; or run "
+        "tcbviz, VTK's vtkKochanekSpline or the splines package against them and say which "
+        "cases pass.",
+    )
+    vectors.add_argument(
+        "--out",
+        type=Path,
+        metavar="PATH",
+        help="where to write the vectors (or, with --harness or --schema, that file); - for stdout",
+    )
+    what = vectors.add_mutually_exclusive_group()
+    what.add_argument("--schema", action="store_true", help="write the JSON Schema instead of the vectors")
+    what.add_argument(
+        "--harness",
+        choices=("c", "js"),
+        help="write the example harness: c (tcb_conformance.c, needs libcjson) or js (for tcb.js)",
+    )
+    what.add_argument(
+        "--run",
+        choices=("tcbviz", "vtk", "splines"),
+        help="run this implementation against the vectors and print which cases fail (exit 1 when one does)",
+    )
+    what.add_argument(
+        "--regenerate",
+        action="store_true",
+        help="compute the vectors afresh in 200-bit arithmetic (needs mpmath) instead of "
+        "copying the shipped file; the bytes are the same on every machine",
+    )
     return parser
 
 
@@ -185,7 +218,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(exc.code or 0)
     previous = signal.signal(signal.SIGTERM, _terminate)
     try:
-        return {"list": _list, "figures": _figures, "plot": _plot}[args.command](args)
+        commands = {"list": _list, "figures": _figures, "plot": _plot, "vectors": _vectors}
+        return commands[args.command](args)
     except ModuleNotFoundError as exc:  # an optional dependency of a base install
         from tcbviz.advice import missing_extra
 
@@ -417,4 +451,44 @@ def _plot(args: argparse.Namespace) -> int:
         _error(_os_error(exc, args.out), sys.stderr)
         return 1
     print(f"tcbviz: {len(spline.points)} keys plotted into {args.out}")
+    return 0
+
+
+def _vectors(args: argparse.Namespace) -> int:
+    from importlib import resources
+
+    from tcbviz.atomic import write_bytes_atomic
+    from tcbviz.conformance import vectors
+
+    if args.run is not None:
+        from tcbviz.conformance import harness, peers
+
+        implementation = harness.tcbviz_implementation if args.run == "tcbviz" else peers.PEERS[args.run]
+        report = harness.run(implementation)
+        print(report.summary())
+        return 1 if report.failed else 0
+    here = resources.files("tcbviz.conformance")
+    if args.schema:
+        blob, default = here.joinpath("data/vectors.schema.json").read_bytes(), "vectors.schema.json"
+    elif args.harness == "c":
+        blob, default = here.joinpath("c/tcb_conformance.c").read_bytes(), "tcb_conformance.c"
+    elif args.harness == "js":
+        blob, default = here.joinpath("run_vectors.js").read_bytes(), "run_vectors.js"
+    elif args.regenerate:
+        blob, default = vectors.dumps(vectors.generate()), "vectors.json"
+    else:
+        blob, default = vectors.shipped_bytes(), "vectors.json"
+    if args.out is None:
+        _error(f"give --out PATH for {default} (or --out - to write it to stdout)", sys.stderr)
+        return 2
+    if str(args.out) == "-":
+        sys.stdout.buffer.write(blob)
+        sys.stdout.flush()
+        return 0
+    try:
+        write_bytes_atomic(args.out, blob)
+    except OSError as exc:
+        _error(_os_error(exc, args.out), sys.stderr)
+        return 1
+    print(f"tcbviz: wrote {args.out} ({len(blob):,} bytes)")
     return 0

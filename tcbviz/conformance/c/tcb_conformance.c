@@ -1,0 +1,309 @@
+/*
+ * tcb_conformance.c: a reference C implementation of Kochanek-Bartels (TCB) splines, run
+ * against tcbviz's conformance vectors. Copy it as the start of your own engine's harness:
+ * replace tcb_build() and tcb_eval() with calls into your code, keep the rest.
+ *
+ *   cc -std=c99 -O2 -Wall -Wextra -o tcb_conformance tcb_conformance.c -lcjson -lm
+ *   tcbviz vectors --out vectors.json && ./tcb_conformance vectors.json
+ *   ./tcb_conformance --rule span vectors.json     # a tool that always uses the span rule
+ *
+ * It prints one FAIL line per failing case (with the case id and what differed) and a
+ * summary; the exit status is 0 when every case passes, 1 when one fails, 2 on bad input.
+ * Numbers are read from the C99 hex floats of the file (strtod reads them exactly).
+ *
+ * The equations are those of D. Eberly, "Kochanek-Bartels Cubic Splines (TCB Splines)"
+ * (2003): the chord weights of eqs (6)-(7), the rules for uneven key times (eqs 8-11 and
+ * the two rules shipped by VTK and the splines package), eqs (12)-(13) and eq (1).
+ */
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define MAXD 3
+
+typedef struct {
+    int n, dim, closed, match_speed;
+    const char *rule, *ends;
+    double *P, *t, *tau, *gam, *bet; /* P: n x dim; t: n (n + 1 when closed) */
+    double given[2][MAXD];           /* end tangents, when ends is "tangents" */
+    double *tin, *tout;              /* n x dim: incoming and outgoing tangents */
+} Spline;
+
+/* ---- the implementation under test ---------------------------------------------------- */
+
+/* the largest-component-scaled Euclidean length: no overflow at 1e150, no underflow at 1e-150 */
+static double length(const double *v, int dim) {
+    double big = 0.0, sum = 0.0;
+    for (int k = 0; k < dim; k++) big = fmax(big, fabs(v[k]));
+    if (big == 0.0) return 0.0;
+    for (int k = 0; k < dim; k++) sum += (v[k] / big) * (v[k] / big);
+    return big * sqrt(sum);
+}
+
+/* Key i's neighbours: previous and next point and step, with the phantom keys of the ends. */
+static void neighbours(const Spline *s, int i, double *prev, double *dp, double *next, double *dn) {
+    int n = s->n, d = s->dim;
+    const double *P = s->P, *t = s->t;
+    if (s->closed) {
+        memcpy(prev, P + ((i + n - 1) % n) * d, d * sizeof(double));
+        memcpy(next, P + ((i + 1) % n) * d, d * sizeof(double));
+        *dp = i > 0 ? t[i] - t[i - 1] : t[n] - t[n - 1];
+        *dn = t[i + 1] - t[i];
+        return;
+    }
+    int dup = strcmp(s->ends, "duplicate") == 0;
+    if (i == 0) { /* phantom: the end point again, or its mirror 2 P0 - P1; other ends replace it */
+        for (int k = 0; k < d; k++) prev[k] = dup ? P[k] : 2 * P[k] - P[d + k];
+        memcpy(next, P + d, d * sizeof(double));
+        *dp = *dn = t[1] - t[0];
+    } else if (i == n - 1) {
+        memcpy(prev, P + (n - 2) * d, d * sizeof(double));
+        for (int k = 0; k < d; k++) next[k] = dup ? P[i * d + k] : 2 * P[i * d + k] - P[(n - 2) * d + k];
+        *dp = *dn = t[n - 1] - t[n - 2];
+    } else {
+        memcpy(prev, P + (i - 1) * d, d * sizeof(double));
+        memcpy(next, P + (i + 1) * d, d * sizeof(double));
+        *dp = t[i] - t[i - 1];
+        *dn = t[i + 1] - t[i];
+    }
+}
+
+static int tcb_build(Spline *s) {
+    int n = s->n, d = s->dim;
+    s->tin = calloc((size_t)n * d, sizeof(double));
+    s->tout = calloc((size_t)n * d, sizeof(double));
+    if (!s->tin || !s->tout) return -1;
+    for (int i = 0; i < n; i++) {
+        double prev[MAXD], next[MAXD], dp, dn;
+        neighbours(s, i, prev, &dp, next, &dn);
+        double k1 = 1 - s->tau[i]; /* eqs (6)-(7): the chord weights a, b, c, d */
+        double a = k1 * (1 + s->gam[i]) * (1 + s->bet[i]), b = k1 * (1 - s->gam[i]) * (1 - s->bet[i]);
+        double c = k1 * (1 - s->gam[i]) * (1 + s->bet[i]), e = k1 * (1 + s->gam[i]) * (1 - s->bet[i]);
+        double wp = dp / (dp + dn), wn = dn / (dp + dn); /* each step's share of the span */
+        for (int k = 0; k < d; k++) {
+            double cp = s->P[i * d + k] - prev[k], cn = next[k] - s->P[i * d + k];
+            double vp = cp / dp, vn = cn / dn, *ti = s->tin + i * d + k, *to = s->tout + i * d + k;
+            if (strcmp(s->rule, "eberly") == 0) { /* eqs (10)-(11) */
+                *ti = 0.5 * (c * vp + e * vn);
+                *to = 0.5 * (a * vp + b * vn);
+            } else if (strcmp(s->rule, "kochanek-bartels") == 0) { /* eqs (8)-(9), per segment */
+                *ti = wn * (c * vp + e * (dn / dp) * vn);
+                *to = wp * (a * vp * (dp / dn) + b * vn);
+            } else if (strcmp(s->rule, "span") == 0) { /* chords over the whole span */
+                *ti = c * wp * vp + e * wn * vn;
+                *to = a * wp * vp + b * wn * vn;
+            } else if (strcmp(s->rule, "barry-goldman") == 0) {
+                *ti = c * wn * vp + e * wp * vn;
+                *to = a * wn * vp + b * wp * vn;
+            } else {
+                return -2;
+            }
+        }
+        if (s->match_speed) { /* eqs (12)-(13): both sides to the harmonic mean of the lengths */
+            double li = length(s->tin + i * d, d), lo = length(s->tout + i * d, d);
+            double big = fmax(li, lo);
+            if (big > 0.0) {
+                double ri = li / big, ro = lo / big;
+                for (int k = 0; k < d; k++) {
+                    s->tin[i * d + k] *= 2 * ro / (ri + ro);
+                    s->tout[i * d + k] *= 2 * ri / (ri + ro);
+                }
+            }
+        }
+    }
+    if (strcmp(s->ends, "natural") == 0) { /* second derivative zero at both ends */
+        for (int k = 0; k < d; k++) {
+            double d0 = s->t[1] - s->t[0], d1 = s->t[n - 1] - s->t[n - 2];
+            double c0 = s->P[d + k] - s->P[k], c1 = s->P[(n - 1) * d + k] - s->P[(n - 2) * d + k];
+            if (n == 2) {
+                s->tout[k] = s->tin[d + k] = c0 / d0;
+            } else {
+                s->tout[k] = 0.5 * (3 * c0 / d0 - s->tin[d + k]);
+                s->tin[(n - 1) * d + k] = 0.5 * (3 * c1 / d1 - s->tout[(n - 2) * d + k]);
+            }
+        }
+    } else if (strcmp(s->ends, "tangents") == 0) {
+        for (int k = 0; k < d; k++) {
+            s->tout[k] = s->given[0][k];
+            s->tin[(n - 1) * d + k] = s->given[1][k];
+        }
+    }
+    return 0;
+}
+
+/* Eq (1) on segment i at time x: position, velocity and acceleration (order 0, 1, 2). */
+static void tcb_eval(const Spline *s, int i, double x, int order, double *out) {
+    int d = s->dim, j = (i + 1) % s->n;
+    double t0 = s->t[i], delta = s->t[i + 1] - t0, u = (x - t0) / delta;
+    for (int k = 0; k < d; k++) {
+        double p0 = s->P[i * d + k], chord = s->P[j * d + k] - p0;
+        double B = delta * s->tout[i * d + k], E = delta * s->tin[j * d + k];
+        double C = 3 * chord - 2 * B - E, D = -2 * chord + B + E;
+        if (order == 0) out[k] = p0 + u * (B + u * (C + u * D));
+        else if (order == 1) out[k] = (B + u * (2 * C + 3 * u * D)) / delta;
+        else out[k] = (2 * C + 6 * u * D) / (delta * delta);
+    }
+}
+
+/* ---- reading the vectors and comparing ------------------------------------------------- */
+
+static int bad_input = 0;
+
+static double num(const cJSON *pair) { /* [decimal, hex]: the hex float, read exactly */
+    const cJSON *hex = cJSON_GetArrayItem(pair, 1);
+    if (!cJSON_IsString(hex)) { bad_input = 1; return NAN; }
+    return strtod(hex->valuestring, NULL);
+}
+
+static double *nums(const cJSON *array, int *count) {
+    int m = cJSON_GetArraySize(array);
+    double *out = calloc(m ? (size_t)m : 1, sizeof(double));
+    if (!out) { bad_input = 1; return NULL; }
+    for (int i = 0; i < m; i++) out[i] = num(cJSON_GetArrayItem(array, i));
+    if (count) *count = m;
+    return out;
+}
+
+static const char *text(const cJSON *obj, const char *key) {
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
+    if (!cJSON_IsString(v)) { bad_input = 1; return ""; }
+    return v->valuestring;
+}
+
+static const cJSON *item(const cJSON *obj, const char *key) {
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
+    if (!v) bad_input = 1;
+    return v;
+}
+
+/* 1 when got is within rtol * scale of the expected vector (null: nothing to compare). */
+static int close_to(const double *got, const cJSON *want, int dim, double scale, double rtol,
+                    char *why, size_t size, const char *what) {
+    if (cJSON_IsNull(want)) return 1;
+    for (int k = 0; k < dim; k++) {
+        double w = num(cJSON_GetArrayItem(want, k));
+        if (!(fabs(got[k] - w) <= rtol * scale)) {
+            snprintf(why, size, "%s: coordinate %d is %.17g, expected %.17g", what, k, got[k], w);
+            return 0;
+        }
+    }
+    return 1;
+}
+
+static int run_case(const cJSON *c, const cJSON *rtol, const char *forced_rule, char *why, size_t size) {
+    Spline s = {0};
+    int ok = 1, nt = 0;
+    const cJSON *points = item(c, "points");
+    s.n = cJSON_GetArraySize(points);
+    s.dim = (int)item(c, "dim")->valuedouble;
+    if (s.dim < 1 || s.dim > MAXD || s.n < 2) { bad_input = 1; return 0; }
+    s.rule = forced_rule ? forced_rule : text(c, "rule");
+    s.ends = text(c, "ends");
+    s.closed = strcmp(s.ends, "closed") == 0;
+    s.match_speed = cJSON_IsTrue(item(c, "match_speed"));
+    s.P = calloc((size_t)s.n * s.dim, sizeof(double));
+    for (int i = 0; i < s.n; i++)
+        for (int k = 0; k < s.dim; k++) s.P[i * s.dim + k] = num(cJSON_GetArrayItem(cJSON_GetArrayItem(points, i), k));
+    s.t = nums(item(c, "times"), &nt);
+    s.tau = nums(item(c, "tension"), NULL);
+    s.gam = nums(item(c, "continuity"), NULL);
+    s.bet = nums(item(c, "bias"), NULL);
+    if (strcmp(s.ends, "tangents") == 0) {
+        const cJSON *given = item(c, "end_tangents");
+        for (int e = 0; e < 2; e++)
+            for (int k = 0; k < s.dim; k++) s.given[e][k] = num(cJSON_GetArrayItem(cJSON_GetArrayItem(given, e), k));
+    }
+    if (bad_input || tcb_build(&s) != 0) { bad_input = 1; ok = 0; goto done; }
+
+    const cJSON *key;
+    double tol_t = num(item(rtol, "tangent"));
+    cJSON_ArrayForEach(key, item(c, "keys")) {
+        int i = (int)item(key, "index")->valuedouble;
+        double scale = num(item(key, "scale"));
+        char what[64];
+        snprintf(what, sizeof what, "incoming tangent of key %d", i);
+        ok = ok && close_to(s.tin + i * s.dim, item(key, "incoming"), s.dim, scale, tol_t, why, size, what);
+        snprintf(what, sizeof what, "outgoing tangent of key %d", i);
+        ok = ok && close_to(s.tout + i * s.dim, item(key, "outgoing"), s.dim, scale, tol_t, why, size, what);
+    }
+    static const char *quantity[3] = {"position", "velocity", "acceleration"};
+    const cJSON *sample;
+    cJSON_ArrayForEach(sample, item(c, "samples")) {
+        int i = (int)item(sample, "segment")->valuedouble;
+        double x = num(item(sample, "t")), delta = s.t[i + 1] - s.t[i];
+        double scale = num(item(cJSON_GetArrayItem(item(c, "segments"), i), "scale"));
+        for (int order = 0; order < 3 && ok; order++) {
+            double got[MAXD];
+            char what[128];
+            tcb_eval(&s, i, x, order, got);
+            snprintf(what, sizeof what, "%s of segment %d at t=%.17g (%s)", quantity[order], i, x, text(sample, "where"));
+            ok = close_to(got, item(sample, quantity[order]), s.dim, scale / pow(delta, order),
+                          num(item(rtol, quantity[order])), why, size, what);
+        }
+    }
+done:
+    free(s.P); free(s.t); free(s.tau); free(s.gam); free(s.bet); free(s.tin); free(s.tout);
+    return ok;
+}
+
+static char *slurp(const char *path) {
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    size_t cap = 1 << 20, len = 0, got;
+    char *buf = malloc(cap + 1);
+    while (buf && (got = fread(buf + len, 1, cap - len, f)) > 0) {
+        len += got;
+        if (len == cap) {
+            char *bigger = realloc(buf, 2 * cap + 1);
+            if (!bigger) { free(buf); buf = NULL; break; }
+            buf = bigger;
+            cap *= 2;
+        }
+    }
+    fclose(f);
+    if (buf) buf[len] = '\0';
+    return buf;
+}
+
+int main(int argc, char **argv) {
+    const char *forced_rule = NULL, *path = NULL;
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--rule") == 0 && i + 1 < argc) forced_rule = argv[++i];
+        else path = argv[i];
+    }
+    if (!path) {
+        fprintf(stderr, "usage: %s [--rule eberly|kochanek-bartels|span|barry-goldman] VECTORS.json\n", argv[0]);
+        return 2;
+    }
+    char *body = slurp(path);
+    if (!body) { fprintf(stderr, "tcb_conformance: cannot read %s\n", path); return 2; }
+    cJSON *doc = cJSON_Parse(body);
+    free(body);
+    if (!doc) { fprintf(stderr, "tcb_conformance: %s is not JSON\n", path); return 2; }
+    const cJSON *rtol = item(item(doc, "tolerance"), "rtol"), *cases = item(doc, "cases"), *c;
+    int passed = 0, failed = 0;
+    if (bad_input || !cJSON_IsArray(cases) || cJSON_GetArraySize(cases) == 0) {
+        fprintf(stderr, "tcb_conformance: %s holds no conformance vectors (no tolerance or no cases)\n", path);
+        cJSON_Delete(doc);
+        return 2;
+    }
+    cJSON_ArrayForEach(c, cases) {
+        char why[512] = "";
+        if (run_case(c, rtol, forced_rule, why, sizeof why)) {
+            passed++;
+        } else {
+            failed++;
+            printf("FAIL %s: %s\n", text(c, "id"), why);
+        }
+        if (bad_input) {
+            fprintf(stderr, "tcb_conformance: case %s of %s is malformed\n", text(c, "id"), path);
+            cJSON_Delete(doc);
+            return 2;
+        }
+    }
+    printf("%d passed, %d failed, of %d cases\n", passed, failed, passed + failed);
+    cJSON_Delete(doc);
+    return failed ? 1 : 0;
+}

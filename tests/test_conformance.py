@@ -1,0 +1,261 @@
+"""The conformance vectors: what they hold, that they are right, and that they tell tools apart.
+
+Oracles: the note's equations in 200-bit arithmetic (``tcbviz.conformance.exact``, a second
+implementation written from the equations), against which tcbviz's float64 evaluator, the
+browser port ``tcb.js`` and the C reference harness are each held; VTK's vtkKochanekSpline
+and the ``splines`` package, which must pass exactly the cases of their own rule; and
+``jsonschema`` for the file's form.
+"""
+
+from __future__ import annotations
+
+import copy
+import itertools
+import json
+import shutil
+import subprocess
+from importlib.resources import files
+from pathlib import Path
+
+import jsonschema
+import pytest
+
+from tcbviz.cli import main
+from tcbviz.conformance import harness, peers, vectors
+from tcbviz.tangents import RULES
+
+HERE = files("tcbviz.conformance")
+VECTORS = Path(str(HERE / "data" / "vectors.json"))
+DOC = vectors.load()
+CASES = {case["id"]: case for case in DOC["cases"]}
+
+
+def test_the_file_validates_against_its_schema():
+    jsonschema.Draft202012Validator.check_schema(vectors.schema())
+    jsonschema.validate(DOC, vectors.schema(), cls=jsonschema.Draft202012Validator)
+
+
+def test_the_schema_refuses_a_malformed_file():
+    """The schema can fail: a number that is not a [decimal, hex] pair is refused."""
+    broken = {**DOC, "cases": [copy.deepcopy(DOC["cases"][0])]}
+    jsonschema.validate(broken, vectors.schema(), cls=jsonschema.Draft202012Validator)
+    broken["cases"][0]["times"][0] = 0.0
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate(broken, vectors.schema(), cls=jsonschema.Draft202012Validator)
+
+
+def test_regenerating_gives_the_shipped_bytes():
+    """Exact arithmetic rounded once: the same file on any machine (and the shipped file is current)."""
+    assert vectors.dumps(vectors.generate()) == VECTORS.read_bytes()
+
+
+def _floats(node):
+    pair = isinstance(node, list) and len(node) == 2 and all(isinstance(x, str) for x in node)
+    if pair and node[1].lstrip("-").startswith("0x"):
+        yield node
+        return
+    if isinstance(node, list):
+        for x in node:
+            yield from _floats(x)
+    elif isinstance(node, dict):
+        for x in node.values():
+            yield from _floats(x)
+
+
+def test_every_decimal_and_hex_name_the_same_float64_and_the_decimal_is_shortest():
+    pairs = list(_floats(DOC["cases"]))
+    assert len(pairs) > 40_000
+    for decimal, hexadecimal in pairs:
+        value = float.fromhex(hexadecimal)
+        assert float(decimal) == value, (decimal, hexadecimal)
+        assert repr(value) == decimal  # the shortest round-trip repr
+
+
+def test_ids_are_unique_and_say_what_a_mismatch_means():
+    assert len(CASES) == len(DOC["cases"])
+    for case in DOC["cases"]:
+        assert case["id"].split("/")[:4] == [
+            case["id"].split("/")[0],
+            case["rule"],
+            case["ends"],
+            "matched" if case["match_speed"] else "free",
+        ]
+        assert case["rule"] in case["rules"]
+        assert len(case["mismatch"]) > 40 and len(case["about"]) > 20
+
+
+def test_coverage_is_what_the_issue_asks_for():
+    cases = DOC["cases"]
+    combos = {(c["rule"], c["ends"], c["match_speed"]) for c in cases}
+    for rule in RULES:
+        for ends in ("natural", "duplicate", "reflect", "closed", "tangents"):
+            for match in (False, True):
+                assert (rule, ends, match) in combos
+    for dial in ("tension", "continuity", "bias"):
+        values = {float(x[0]) for c in cases for x in c[dial]}
+        assert {-1.0, 0.0, 1.0} <= values and any(-1 < v < 1 and v != 0 for v in values), dial
+    n_open = {len(c["points"]) for c in cases if c["ends"] != "closed"}
+    n_closed = {len(c["points"]) for c in cases if c["ends"] == "closed"}
+    assert {2, 3} <= n_open and {2, 3} <= n_closed
+    assert {c["dim"] for c in cases} == {1, 2, 3}
+    magnitudes = {max(abs(float(x[0])) for row in c["points"] for x in row) for c in cases}
+    assert max(magnitudes) >= 1e150 and min(magnitudes) <= 1e-149
+    ratios = []
+    for c in cases:
+        times = [float(x[0]) for x in c["times"]]
+        steps = [b - a for a, b in itertools.pairwise(times)]
+        ratios.append(max(steps) / min(steps))
+    assert max(ratios) >= 1e3
+    keys = {c["id"].split("/")[0] for c in cases}
+    assert {"collinear", "repeated"} <= keys
+    # the key times, the midpoints and random times; both sides of every interior key
+    wheres = {s["where"] for c in cases for s in c["samples"]}
+    assert wheres == {"start", "middle", "inside", "end"}
+
+
+def test_tcbviz_passes_every_case_well_inside_the_tolerance():
+    report = harness.run(harness.tcbviz_implementation)
+    assert report.failed == [] and report.not_applicable == []
+    worst = max(r.worst for r in report.results)
+    # measured 0.0032 of the tolerance (about 28 roundings of the scale)
+    assert worst < 0.05, worst
+
+
+def test_the_checker_fails_a_value_just_outside_the_tolerance():
+    """The harness can fail: one expected coordinate moved by 2 tolerances fails that case only."""
+    doc = copy.deepcopy(DOC)
+    case = next(c for c in doc["cases"] if c["id"] == "wave5/span/reflect/free/per-key")
+    sample = case["samples"][7]
+    scale = float(case["segments"][sample["segment"]]["scale"][0])
+    for factor, fails in ((2.0, True), (0.5, False)):
+        moved = copy.deepcopy(doc)
+        target = next(c for c in moved["cases"] if c["id"] == case["id"])
+        value = float(sample["position"][0][0]) + factor * 1e-12 * scale
+        target["samples"][7]["position"][0] = vectors.encode(value)
+        report = harness.run(harness.tcbviz_implementation, moved)
+        assert report.failed == ([case["id"]] if fails else [])
+
+
+NODE = shutil.which("node")
+
+
+def test_tcb_js_passes_every_case_through_the_shipped_js_harness():
+    assert NODE is not None, "node runs the browser port's tests on every machine of this kind"
+    done = subprocess.run(
+        [NODE, str(HERE / "run_vectors.js"), str(VECTORS)], capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr
+    assert done.stdout.strip().endswith(f"{len(CASES)} passed, 0 failed, of {len(CASES)} cases")
+
+
+@pytest.fixture(scope="module")
+def c_harness(tmp_path_factory) -> Path:
+    """The C reference harness, compiled with cc against Debian's libcjson (.ci/setup)."""
+    cc = shutil.which("cc")
+    assert cc is not None, "cc (Debian's gcc) is installed by .ci/setup"
+    binary = tmp_path_factory.mktemp("c") / "tcb_conformance"
+    source = str(HERE / "c" / "tcb_conformance.c")
+    flags = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Wpedantic", "-Werror"]
+    done = subprocess.run(
+        [cc, *flags, "-o", str(binary), source, "-lcjson", "-lm"], capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stderr
+    return binary
+
+
+def _failing_ids(stdout: str) -> set[str]:
+    return {line[5:].split(": ", 1)[0] for line in stdout.splitlines() if line.startswith("FAIL ")}
+
+
+def test_the_c_harness_passes_every_case(c_harness):
+    done = subprocess.run([c_harness, str(VECTORS)], capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0, done.stdout[-2000:]
+    assert done.stdout.strip() == f"{len(CASES)} passed, 0 failed, of {len(CASES)} cases"
+
+
+@pytest.mark.parametrize("rule", RULES)
+def test_the_c_harness_with_one_fixed_rule_fails_exactly_the_other_rules_cases(c_harness, rule):
+    """A tool with one rule for uneven times: the FAIL lines name exactly the cases it cannot pass."""
+    done = subprocess.run([c_harness, "--rule", rule, str(VECTORS)], capture_output=True, text=True)
+    assert done.returncode == 1
+    expected = {cid for cid, case in CASES.items() if rule not in case["rules"]}
+    assert _failing_ids(done.stdout) == expected
+
+
+def test_the_c_harness_refuses_what_is_not_a_vectors_file(c_harness, tmp_path):
+    for text in ("{}", "[", '{"tolerance": {"rtol": {}}, "cases": []}'):
+        path = tmp_path / "bad.json"
+        path.write_text(text)
+        done = subprocess.run([c_harness, str(path)], capture_output=True, text=True)
+        assert done.returncode == 2 and "tcb_conformance:" in done.stderr
+    done = subprocess.run([c_harness, str(tmp_path / "missing.json")], capture_output=True, text=True)
+    assert done.returncode == 2 and "cannot read" in done.stderr
+
+
+def _pattern(report: harness.Report, rule: str) -> tuple[set[str], set[str]]:
+    """The applicable cases that break the one-rule pattern: own cases failed, others passed."""
+    own_failed = {r.id for r in report.results if r.status == "fail" and rule in r.rules}
+    other_passed = {r.id for r in report.results if r.status == "pass" and rule not in r.rules}
+    return own_failed, other_passed
+
+
+def test_vtk_passes_exactly_the_span_cases_but_for_two_keys_with_natural_ends():
+    """Oracle VTK 9 vtkKochanekSpline. The exception is VTK's own: Fit1D (vtkKochanekSpline.cxx)
+    computes the left end constraint 2 from coefficients[1][2] before the right end sets it, so
+    with two keys the "natural" ends are 1.5 and 0.75 chords, not the straight line."""
+    report = harness.run(peers.vtk_kochanek_spline)
+    own_failed, other_passed = _pattern(report, "span")
+    assert other_passed == set()
+    assert own_failed == {f"two/{rule}/natural/free/global" for rule in RULES}
+    assert report.best_rule() == "span"
+    assert len(report.passed) >= 40
+    applicable = {CASES[cid]["ends"] for cid in report.passed + report.failed}
+    assert applicable == {"natural", "tangents"}
+
+
+def test_splines_passes_exactly_the_barry_goldman_cases_but_for_two_keys_with_given_tangents():
+    """Oracle splines 0.3 KochanekBartels. The exception is the package's own: with two vertices
+    its _check_tangents draws the straight line whatever end tangents are given."""
+    report = harness.run(peers.splines_kochanek_bartels)
+    own_failed, other_passed = _pattern(report, "barry-goldman")
+    assert other_passed == set()
+    assert own_failed == {f"two/{rule}/tangents/free/global" for rule in RULES}
+    assert report.best_rule() == "barry-goldman"
+    closed = [cid for cid in report.passed if CASES[cid]["ends"] == "closed"]
+    assert closed, "the closed cases of barry-goldman apply to splines and pass"
+
+
+def test_cli_writes_the_shipped_vectors_schema_and_harnesses(tmp_path, capsys):
+    for extra, source in (
+        ([], VECTORS),
+        (["--schema"], HERE / "data" / "vectors.schema.json"),
+        (["--harness", "c"], HERE / "c" / "tcb_conformance.c"),
+        (["--harness", "js"], HERE / "run_vectors.js"),
+    ):
+        out = tmp_path / "out"
+        assert main(["vectors", *extra, "--out", str(out)]) == 0
+        assert out.read_bytes() == Path(str(source)).read_bytes()
+    assert main(["vectors"]) == 2
+    assert "give --out PATH" in capsys.readouterr().err
+
+
+def test_cli_unwritable_output_is_one_error_line(tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    assert main(["vectors", "--out", str(blocker / "vectors.json")]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("tcbviz: error: cannot write") and err.count("\n") == 1
+
+
+def test_cli_run_names_the_best_rule_and_the_failing_cases(capsys):
+    assert main(["vectors", "--run", "vtk"]) == 1
+    out = capsys.readouterr().out
+    assert "<- the best fit" in out.split("span", 1)[1].splitlines()[0]
+    assert "FAIL two/span/natural/free/global" in out
+    assert main(["vectors", "--run", "tcbviz"]) == 0
+    assert capsys.readouterr().out.startswith(f"{len(CASES)} passed, 0 failed")
+
+
+def test_the_shipped_file_is_json_a_browser_reads():
+    """No NaN or Infinity tokens (not JSON): a strict parser reads the file."""
+    json.loads(VECTORS.read_text(), parse_constant=lambda name: pytest.fail(f"{name} in the file"))
