@@ -1,0 +1,622 @@
+r"""Which TCB made this curve? The rule, the end condition and the dials that reproduce it.
+
+A TCB curve is a cubic Hermite curve whose one-sided tangents at each key follow from the
+neighbouring chords by eqs (6)–(11). Given those tangents (a key table), or dense samples of
+the curve from which one cubic per segment is fitted, :func:`identify` solves, under each
+of the four rules for uneven times and with and without eqs (12)–(13), for the τ, γ, β of
+every key that reproduce the key's incoming and outgoing tangents, and reports how well
+they do.
+
+Per key the tangents are linear in the chord weights of eqs (6)–(7),
+:math:`T^O = a\,u^O + b\,v^O` and :math:`T^I = c\,u^I + d\,v^I`, where the vectors
+:math:`u, v` are the rule's multiples of the two chords. In 2-D and 3-D this gives four or
+six equations for the three dials, so a rule that did not make the curve leaves a residual;
+in 1-D it gives two, so the dials are a one-parameter family unless an assumption is named
+(one dial fixed, or the same dials at every key, as VTK has them). The weights give the
+dials back in closed form:
+
+.. math::
+
+    a + b + c + d = 4(1-τ),\qquad a + c = 2(1-τ)(1+β),\qquad a + d = 2(1-τ)(1+γ),
+
+and a bounded least-squares step (scipy) polishes them on the full, nonlinear model (the
+weights also obey :math:`ab = cd`, and eqs (12)–(13) rescale the tangents).
+
+The verdict is honest about noise: each key's residual is compared with the noise floor of
+the input (float32 or float64 rounding of the values, or the fitted cubics' own
+uncertainty), a rule "fits" only within that floor, and rules whose residuals are within
+noise of each other are reported as indistinguishable, not ranked.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from tcbviz.ends import natural_end, natural_start
+from tcbviz.tangents import RULES, lengths, tcb_weights
+from tcbviz.tangents import match_speed as _match_speed
+
+__all__ = [
+    "ASSUMPTIONS",
+    "Candidate",
+    "HermiteKeys",
+    "Identification",
+    "IdentifyError",
+    "identify",
+    "keys_from_samples",
+]
+
+FloatArray = NDArray[np.float64]
+DIAL_NAMES = ("tension", "continuity", "bias")
+#: What ``assume`` may name: a dial fixed at a value, or the same dials at every key.
+ASSUMPTIONS = ("tension=VALUE", "continuity=VALUE", "bias=VALUE", "global")
+_EPS64 = float(np.finfo(np.float64).eps)
+_EPS32 = float(np.finfo(np.float32).eps)
+_NOISE_FACTOR = 64.0  # how many input roundings a key's residual may hold and still "fit"
+
+
+class IdentifyError(ValueError):
+    """The input cannot be identified; the message says what is missing."""
+
+
+@dataclass(frozen=True)
+class HermiteKeys:
+    """Key times, values and one-sided tangents (dX/dt), as a tool's key table holds them.
+
+    ``incoming[0]`` and ``outgoing[-1]`` of an open curve are not used (NaN is fine).
+    ``tangent_noise`` is the uncertainty of each tangent, shape ``(n,)``, when known (keys
+    recovered from samples); otherwise it follows from the values' float precision.
+    """
+
+    times: FloatArray
+    values: FloatArray
+    incoming: FloatArray
+    outgoing: FloatArray
+    closed: bool = False
+    tangent_noise: FloatArray | None = None
+    source: str = "key table"
+    #: Per segment, how far the samples lie from the fitted cubic, over the curve's size.
+    fit_residual: FloatArray | None = None
+    #: The float precision of the data the keys came from (default: judged from the values).
+    input_precision: float | None = None
+
+    @classmethod
+    def of(
+        cls,
+        times: ArrayLike,
+        values: ArrayLike,
+        incoming: ArrayLike,
+        outgoing: ArrayLike,
+        *,
+        closed: bool = False,
+        tangent_noise: ArrayLike | None = None,
+        source: str = "key table",
+        fit_residual: ArrayLike | None = None,
+        input_precision: float | None = None,
+    ) -> HermiteKeys:
+        """Validated keys: shapes agree, times increase, every used number is finite."""
+        t = np.asarray(times, dtype=np.float64)
+        x = np.asarray(values, dtype=np.float64)
+        if x.ndim == 1:
+            x = x[:, None]
+        tin = np.asarray(incoming, dtype=np.float64).reshape(x.shape)
+        tout = np.asarray(outgoing, dtype=np.float64).reshape(x.shape)
+        n = len(x)
+        if n < 3:
+            raise IdentifyError(f"identify needs at least 3 keys (one interior key); got {n}")
+        if x.shape[1] > 3:
+            raise IdentifyError(f"identify takes 1-, 2- or 3-D keys; these have {x.shape[1]} coordinates")
+        if t.shape != (n + closed,):
+            raise IdentifyError(
+                f"times must have {n + closed} entries for {n} keys"
+                + (" of a closed curve (the last is the return to the first key)" if closed else "")
+                + f"; got {t.size}"
+            )
+        steps = np.diff(t)
+        if not np.all(np.isfinite(t)) or np.any(steps <= 0):
+            bad = int(np.argmax(~(steps > 0))) if np.any(~(steps > 0)) else 0
+            raise IdentifyError(
+                f"times must be finite and strictly increasing; times[{bad + 1}]={float(t[bad + 1])!r} "
+                f"follows times[{bad}]={float(t[bad])!r}"
+            )
+        used_in = tin if closed else tin[1:]
+        used_out = tout if closed else tout[:-1]
+        for name, array in (("values", x), ("incoming", used_in), ("outgoing", used_out)):
+            if not np.all(np.isfinite(array)):
+                row = int(np.argwhere(~np.isfinite(array))[0][0]) + (name == "incoming" and not closed)
+                raise IdentifyError(f"{name}[{row}] is not finite")
+        noise = None if tangent_noise is None else np.asarray(tangent_noise, dtype=np.float64)
+        fit = None if fit_residual is None else np.asarray(fit_residual, dtype=np.float64)
+        return cls(t, x, tin, tout, closed, noise, source, fit, input_precision)
+
+    @property
+    def precision(self) -> float:
+        """The float precision the values carry: float32's when they all fit in float32."""
+        if self.input_precision is not None:
+            return self.input_precision
+        used = np.concatenate([self.values.ravel(), self.times])
+        return _EPS32 if np.array_equal(used.astype(np.float32).astype(np.float64), used) else _EPS64
+
+
+def keys_from_samples(
+    t: ArrayLike, x: ArrayLike, key_times: ArrayLike, *, closed: bool = False
+) -> HermiteKeys:
+    """Fit one cubic per segment to dense samples and read off the keys' one-sided tangents.
+
+    Parameters
+    ----------
+    t : array_like, shape (m,)
+        Sample times, increasing.
+    x : array_like, shape (m,) or (m, d)
+        The curve at those times.
+    key_times : array_like, shape (n,)
+        The key times, each one of the sample times (for a closed curve, ``n + 1``: the
+        last is the return to the first key).
+
+    Returns
+    -------
+    HermiteKeys
+        With ``tangent_noise`` from the least-squares fits (their residual and conditioning).
+
+    Raises
+    ------
+    IdentifyError
+        If a key time is not a sample time, or a segment has fewer than 5 samples (4 fix a
+        cubic; the fifth shows whether it is one).
+    """
+    t = np.asarray(t, dtype=np.float64)
+    x = np.asarray(x, dtype=np.float64)
+    if x.ndim == 1:
+        x = x[:, None]
+    keys = np.asarray(key_times, dtype=np.float64)
+    if t.ndim != 1 or len(t) != len(x):
+        raise IdentifyError(f"samples: {t.size} times for {len(x)} values")
+    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(x))):
+        row = int(np.argwhere(~(np.isfinite(t) & np.isfinite(x).all(axis=1)))[0][0])
+        raise IdentifyError(f"sample {row} is not finite")
+    if np.any(np.diff(t) <= 0):
+        row = int(np.argmax(np.diff(t) <= 0)) + 1
+        raise IdentifyError(f"sample times must increase strictly; row {row} has t={float(t[row])!r}")
+    if keys.ndim != 1 or len(keys) < 2 or np.any(np.diff(keys) <= 0):
+        raise IdentifyError(f"key times must be at least 2 increasing times; got {keys.tolist()!r}")
+    if t[0] < keys[0] or t[-1] > keys[-1]:
+        outside = t[0] if t[0] < keys[0] else t[-1]
+        raise IdentifyError(
+            f"the samples run from t={float(t[0])!r} to t={float(t[-1])!r}, beyond the key times "
+            f"({float(keys[0])!r} to {float(keys[-1])!r}; t={float(outside)!r} lies outside): "
+            "give every key time"
+        )
+    for i, key in enumerate(keys):
+        if not np.any(t == key):
+            raise IdentifyError(f"key time {i} ({float(key)!r}) is not one of the sample times")
+    size = float(np.abs(x).max()) or 1.0
+    n_points = len(keys) - closed
+    dim = x.shape[1]
+    values = np.empty((n_points, dim))
+    incoming = np.full((n_points, dim), np.nan)
+    outgoing = np.full((n_points, dim), np.nan)
+    noise = np.zeros(n_points)
+    fit = np.zeros(len(keys) - 1)
+    precision = _EPS32 if np.array_equal(x.astype(np.float32).astype(np.float64), x) else _EPS64
+    for i in range(len(keys) - 1):
+        inside = (t >= keys[i]) & (t <= keys[i + 1])
+        if inside.sum() < 5:
+            raise IdentifyError(
+                f"segment {i} (t = {float(keys[i])!r} to {float(keys[i + 1])!r}) has "
+                f"{int(inside.sum())} samples; "
+                "a cubic needs at least 5 to be fitted and checked"
+            )
+        delta = keys[i + 1] - keys[i]
+        s = (t[inside] - keys[i]) / delta
+        design = np.vander(s, 4, increasing=True)  # 1, s, s², s³
+        coefficients, *_ = np.linalg.lstsq(design, x[inside], rcond=None)
+        residual = design @ coefficients - x[inside]
+        fit[i] = float(np.abs(residual).max()) / size
+        sigma = max(float(np.sqrt(np.mean(residual**2))), precision * size)
+        covariance = np.linalg.inv(design.T @ design)
+        start, stop = np.array([0, 1, 0, 0.0]), np.array([0, 1, 2, 3.0])
+        spread = sigma * math.sqrt(max(start @ covariance @ start, stop @ covariance @ stop)) / delta
+        A, B, C, D = coefficients
+        j = (i + 1) % n_points
+        values[i] = A
+        if i == len(keys) - 2 and not closed:
+            values[j] = A + B + C + D
+        outgoing[i] = B / delta
+        incoming[j] = (B + 2 * C + 3 * D) / delta
+        noise[i] = max(noise[i], spread)
+        noise[j] = max(noise[j], spread)
+    source = f"samples fitted by {len(keys) - 1} cubics"
+    return HermiteKeys.of(
+        keys,
+        values,
+        incoming,
+        outgoing,
+        closed=closed,
+        tangent_noise=noise,
+        source=source,
+        fit_residual=fit,
+        input_precision=precision,
+    )
+
+
+# -- the model --------------------------------------------------------------------------
+
+
+def _around(keys: HermiteKeys) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Chords and steps around each key that has two real neighbours, and those keys' indices."""
+    P, t = keys.values, keys.times
+    n = len(P)
+    if keys.closed:
+        loop = np.vstack([P, P[:1]])
+        chords, steps = np.diff(loop, axis=0), np.diff(t)
+        return (np.roll(chords, 1, axis=0), chords, np.roll(steps, 1), steps, np.arange(n))
+    chords, steps = np.diff(P, axis=0), np.diff(t)
+    return chords[:-1], chords[1:], steps[:-1], steps[1:], np.arange(1, n - 1)
+
+
+def _predict(
+    rule: str, matched: bool, dials: FloatArray, around: tuple[FloatArray, ...]
+) -> tuple[FloatArray, FloatArray]:
+    chord_prev, chord_next, delta_prev, delta_next = around[:4]
+    weights = tcb_weights(dials[:, 0], dials[:, 1], dials[:, 2])
+    incoming, outgoing = RULES[rule](chord_prev, chord_next, delta_prev, delta_next, weights)
+    if matched:
+        incoming, outgoing = _match_speed(incoming, outgoing)
+    return incoming, outgoing
+
+
+def _basis(rule: str, around: tuple[FloatArray, ...]) -> tuple[FloatArray, ...]:
+    """The vectors u, v with T^O = a u^O + b v^O and T^I = c u^I + d v^I (the rule with unit weights)."""
+    chord_prev, chord_next, delta_prev, delta_next = around[:4]
+    m = len(delta_prev)
+    one, zero = np.ones((m, 1)), np.zeros((m, 1))
+    from tcbviz.tangents import TCBWeights
+
+    def part(w: TCBWeights) -> tuple[FloatArray, FloatArray]:
+        return RULES[rule](chord_prev, chord_next, delta_prev, delta_next, w)
+
+    u_in, u_out = part(TCBWeights(one, zero, one, zero))  # a = c = 1: the previous chord's share
+    v_in, v_out = part(TCBWeights(zero, one, zero, one))  # b = d = 1: the next chord's share
+    return u_out, v_out, u_in, v_in
+
+
+def _dials_from_weights(a: float, b: float, c: float, d: float) -> FloatArray:
+    slack = (a + b + c + d) / 4.0
+    if abs(slack) < 1e-300:
+        return np.array([1.0, 0.0, 0.0])  # τ = 1: γ and β do not enter
+    return np.clip(np.array([1.0 - slack, (a + d) / (2 * slack) - 1, (a + c) / (2 * slack) - 1]), -1, 1)
+
+
+@dataclass
+class Candidate:
+    """One hypothesis (rule, speed matching) with the dials that fit best and how well."""
+
+    rule: str
+    match_speed: bool
+    dials: FloatArray  # (k, 3): τ, γ, β of each interior key (or each key, when closed)
+    residual: FloatArray  # (k,): each key's largest tangent error over its scale
+    floor: FloatArray  # (k,): each key's noise floor on the same scale
+    fits: bool = False
+    note: str = ""
+
+    @property
+    def worst(self) -> float:
+        """The largest residual over the noise floor: at most 1 when the rule fits."""
+        return float(np.max(self.residual / self.floor))
+
+
+@dataclass
+class Identification:
+    """The verdict of :func:`identify`, with every candidate and the end condition."""
+
+    keys: HermiteKeys
+    candidates: list[Candidate]
+    indices: FloatArray  # the keys whose dials were solved for
+    assume: dict[str, Any]
+    ends: list[tuple[str, float, str]] = field(default_factory=list)  # (condition, residual, note)
+    verdict: str = ""
+
+    @property
+    def fitting(self) -> list[Candidate]:
+        return [c for c in self.candidates if c.fits]
+
+    def to_json(self) -> dict[str, Any]:
+        """Everything, as plain JSON values (``tcbviz identify --json``)."""
+        return {
+            "verdict": self.verdict,
+            "source": self.keys.source,
+            "assume": self.assume,
+            "keys": [int(i) for i in self.indices],
+            "candidates": [
+                {
+                    "rule": c.rule,
+                    "match_speed": c.match_speed,
+                    "fits": c.fits,
+                    "residual": float(np.max(c.residual)),
+                    "noise_floor": float(np.min(c.floor)),
+                    "dials": {name: [float(v) for v in c.dials[:, k]] for k, name in enumerate(DIAL_NAMES)},
+                    "note": c.note,
+                }
+                for c in self.candidates
+            ],
+            "ends": [{"condition": e, "residual": r, "note": note} for e, r, note in self.ends],
+        }
+
+    def report(self) -> str:
+        """The verdict, a line per candidate, the dials of the fitting rules, the ends."""
+        lines = [self.verdict, "", f"{'rule':<17} {'match_speed':<12} {'residual':>10}  fits"]
+        for c in sorted(self.candidates, key=lambda c: c.worst):
+            lines.append(
+                f"{c.rule:<17} {c.match_speed!s:<12} {float(np.max(c.residual)):>10.3g}  "
+                f"{'yes' if c.fits else 'no'}{'  ' + c.note if c.note else ''}"
+            )
+        for c in self.fitting:
+            lines += ["", f"dials under {c.rule} (match_speed={c.match_speed}):"]
+            lines.append(f"{'key':>5} {'t':>12} {'tension':>12} {'continuity':>12} {'bias':>12}")
+            for index, row in zip(self.indices, c.dials):
+                t = self.keys.times[int(index)]
+                lines.append(f"{int(index):>5} {t:>12.6g} " + " ".join(f"{v:>12.9f}" for v in row))
+        if self.ends:
+            lines += ["", "ends:"]
+            lines += [
+                f"  {name}: residual {r:.3g}{'  ' + note if note else ''}" for name, r, note in self.ends
+            ]
+        return "\n".join(lines)
+
+
+def _parse_assume(assume: Sequence[str] | Mapping[str, Any] | None) -> dict[str, Any]:
+    if assume is None:
+        return {}
+    if isinstance(assume, Mapping):
+        items = dict(assume)
+    else:
+        items = {}
+        for text in assume:
+            name, _, value = str(text).partition("=")
+            items[name.strip()] = value.strip() if value else True
+    out: dict[str, Any] = {}
+    for name, value in items.items():
+        if name == "global":
+            out["global"] = True
+            continue
+        if name not in DIAL_NAMES:
+            raise IdentifyError(f"assume: unknown assumption {name!r}; use {', '.join(ASSUMPTIONS)}")
+        try:
+            number = float(value)
+        except (TypeError, ValueError):
+            raise IdentifyError(f"assume: {name} needs a value, as {name}=0; got {value!r}") from None
+        if not -1.0 <= number <= 1.0:
+            raise IdentifyError(f"assume: {name} must lie in [-1, 1]; got {number!r}")
+        out[name] = number
+    return out
+
+
+def _fit(
+    keys: HermiteKeys,
+    rule: str,
+    matched: bool,
+    assume: dict[str, Any],
+    around: tuple[FloatArray, ...],
+    scale: FloatArray,
+) -> tuple[FloatArray, FloatArray]:
+    """Best dials (k, 3) and per-key residuals (over ``scale``) for one hypothesis."""
+    from scipy.optimize import least_squares
+
+    index = around[4]
+    given_in, given_out = keys.incoming[index], keys.outgoing[index]
+    m = len(index)
+    # 1. the linear estimate: T^O = a u + b v and T^I = c u' + d v' in least squares
+    u_out, v_out, u_in, v_in = _basis(rule, around)
+    start = np.zeros((m, 3))
+    for k in range(m):
+        ab = np.linalg.lstsq(np.stack([u_out[k], v_out[k]], axis=1), given_out[k], rcond=None)[0]
+        cd = np.linalg.lstsq(np.stack([u_in[k], v_in[k]], axis=1), given_in[k], rcond=None)[0]
+        start[k] = _dials_from_weights(ab[0], ab[1], cd[0], cd[1])
+    fixed = {DIAL_NAMES.index(n): v for n, v in assume.items() if n in DIAL_NAMES}
+    free = [j for j in range(3) if j not in fixed]
+    for j, value in fixed.items():
+        start[:, j] = value
+    shared = bool(assume.get("global"))
+    if shared:
+        start = np.repeat(np.median(start, axis=0, keepdims=True), m, axis=0)
+
+    def unpack(theta: FloatArray) -> FloatArray:
+        dials = start.copy()
+        values = theta.reshape(1 if shared else m, len(free))
+        dials[:, free] = values
+        return dials
+
+    def errors(theta: FloatArray) -> FloatArray:
+        tin, tout = _predict(rule, matched, unpack(theta), around)
+        return (np.concatenate([tin - given_in, tout - given_out], axis=1) / scale[:, None]).ravel()
+
+    theta0 = (start[:1] if shared else start)[:, free].ravel()
+    if free:
+        theta0 = np.clip(theta0, -1 + 1e-12, 1 - 1e-12)
+        solved = least_squares(errors, theta0, bounds=(-1.0, 1.0), xtol=1e-15, ftol=1e-15, gtol=1e-15)
+        theta = solved.x
+    else:
+        theta = theta0
+    dials = unpack(theta)
+    tin, tout = _predict(rule, matched, dials, around)
+    residual = np.maximum(np.abs(tin - given_in).max(axis=1), np.abs(tout - given_out).max(axis=1)) / scale
+    return dials, residual
+
+
+def _end_conditions(
+    keys: HermiteKeys, floor: float, scale0: float, scale1: float
+) -> list[tuple[str, float, str]]:
+    """What the first and last tangents say about the end condition (open curves)."""
+    P, t = keys.values, keys.times
+    start_t, end_t = keys.outgoing[0], keys.incoming[-1]
+    natural = max(
+        float(np.abs(natural_start(P[0], P[1], t[1] - t[0], keys.incoming[1]) - start_t).max()) / scale0,
+        float(np.abs(natural_end(P[-2], P[-1], t[-1] - t[-2], keys.outgoing[-2]) - end_t).max()) / scale1,
+    )
+    found = [("natural", natural, "second derivative zero at both ends" if natural <= floor else "")]
+    # duplicate and reflect give an end tangent along the first (last) chord: a multiple of it
+    along = []
+    for tangent, chord, scale in ((start_t, P[1] - P[0], scale0), (end_t, P[-1] - P[-2], scale1)):
+        unit = chord / max(float(lengths(chord[None])[0, 0]), 1e-300)
+        along.append(float(np.abs(tangent - (tangent @ unit) * unit).max()) / scale)
+    parallel = max(along)
+    found.append(
+        (
+            "duplicate or reflect",
+            parallel,
+            "end tangents along the end chords, as both phantom-key conditions give for some "
+            "dials at the end keys (one tangent cannot fix three dials)"
+            if parallel <= floor
+            else "",
+        )
+    )
+    found.append(("tangents", 0.0, "given end tangents reproduce any ends (the values are the tangents)"))
+    return found
+
+
+def identify(
+    keys: HermiteKeys,
+    *,
+    assume: Sequence[str] | Mapping[str, Any] | None = None,
+) -> Identification:
+    """Which of the four rules, with or without eqs (12)–(13), and which dials fit the keys.
+
+    Parameters
+    ----------
+    keys : HermiteKeys
+        From a key table (:meth:`HermiteKeys.of`) or from samples (:func:`keys_from_samples`).
+    assume : sequence of str or mapping, optional
+        ``"continuity=0"`` (any dial at a value) or ``"global"`` (the same dials at every key).
+        1-D keys need one: their two tangents per key cannot fix three dials.
+
+    Returns
+    -------
+    Identification
+        ``verdict`` is one sentence: the rule that fits, that several fit and the keys cannot
+        tell them apart, or that no rule does (not a TCB curve under any of the four rules).
+
+    Raises
+    ------
+    IdentifyError
+        If the keys are 1-D and no assumption fixes the dials.
+    """
+    assumptions = _parse_assume(assume)
+    dim = keys.values.shape[1]
+    n_fixed = sum(name in DIAL_NAMES for name in assumptions)
+    if dim == 1 and not assumptions.get("global") and n_fixed == 0:
+        raise IdentifyError(
+            "1-D keys give two tangents per key for three dials, so every rule fits with a "
+            "one-parameter family of dials; name an assumption: --assume continuity=0 (or "
+            "tension=..., bias=...) or --assume global (one τ, γ, β for every key, as VTK has)"
+        )
+    around = _around(keys)
+    index = around[4]
+    P = keys.values
+    velocity = np.concatenate(
+        [np.abs(around[0] / around[2][:, None]), np.abs(around[1] / around[3][:, None])], axis=1
+    ).max(axis=1)
+    tangents = np.maximum(np.abs(keys.incoming[index]).max(axis=1), np.abs(keys.outgoing[index]).max(axis=1))
+    scale = np.maximum(np.maximum(velocity, tangents), 1e-300)
+    # the noise floor: the values' rounding carried into chords over steps, or the fits' own
+    size = float(np.abs(P).max())
+    step = np.minimum(around[2], around[3])
+    rounding = keys.precision * (size / step + tangents)
+    floor = _NOISE_FACTOR * rounding
+    if keys.tangent_noise is not None:
+        floor = np.maximum(floor, 8.0 * keys.tangent_noise[index])
+    floor = np.maximum(floor / scale, 1e-13)
+    candidates = []
+    for rule in RULES:
+        for matched in (False, True):
+            dials, residual = _fit(keys, rule, matched, assumptions, around, scale)
+            candidate = Candidate(rule, matched, dials, residual, floor)
+            candidate.fits = bool(np.all(residual <= floor)) and not _not_cubic(keys)
+            candidates.append(candidate)
+    result = Identification(keys, candidates, index, assumptions)
+    if not keys.closed:
+        end_scale = [
+            max(float(np.abs((P[1] - P[0]) / (keys.times[1] - keys.times[0])).max()), 1e-300),
+            max(float(np.abs((P[-1] - P[-2]) / (keys.times[-1] - keys.times[-2])).max()), 1e-300),
+        ]
+        result.ends = _end_conditions(keys, float(np.max(floor)), *end_scale)
+    result.verdict = _verdict(result)
+    return result
+
+
+#: Samples further than this many roundings of the curve's size from their segment's cubic
+#: are not one cubic: the key times are wrong, or the curve is not piecewise cubic.
+_CUBIC_FLOOR = 256.0
+
+
+def _not_cubic(keys: HermiteKeys) -> str:
+    if keys.fit_residual is None:
+        return ""
+    limit = _CUBIC_FLOOR * keys.precision
+    bad = np.flatnonzero(keys.fit_residual > limit)
+    if not len(bad):
+        return ""
+    i = int(bad[0])
+    return (
+        f"Not a TCB curve with these key times: the samples of segment {i} (t = {keys.times[i]:g} "
+        f"to {keys.times[i + 1]:g}) are not one cubic; they miss the best cubic by "
+        f"{keys.fit_residual[i]:.3g} of the curve's size (noise floor {limit:.2g}). Check the key "
+        f"times{f' ({len(bad)} segments are off)' if len(bad) > 1 else ''}."
+    )
+
+
+def _verdict(result: Identification) -> str:
+    not_cubic = _not_cubic(result.keys)
+    if not_cubic:
+        return not_cubic
+    fitting = result.fitting
+    assumed = ""
+    if result.assume:
+        named = [k if v is True else f"{k}={v:g}" for k, v in result.assume.items()]
+        assumed = f" (assuming {', '.join(named)})"
+    if len(fitting) == 1:
+        c = fitting[0]
+        return (
+            f"TCB with the {c.rule} rule{', match_speed' if c.match_speed else ''}{assumed}: "
+            f"the dials below reproduce every key's tangents to {float(np.max(c.residual)):.2g} "
+            f"of their size (noise floor {float(np.min(c.floor)):.2g})."
+        )
+    if fitting:
+        names = ", ".join(f"{c.rule}{' + match_speed' if c.match_speed else ''}" for c in fitting)
+        steps = np.diff(result.keys.times)
+        if np.allclose(steps, steps[0], rtol=1e-12):
+            reason = " The key times are uniform, and there every rule is eqs (6)-(7)."
+        elif not result.assume.get("global") and not any(k in DIAL_NAMES for k in result.assume):
+            reason = (
+                " With a τ, γ, β of its own at every key, the eberly, span and barry-goldman "
+                "rules reach the same curves (each only rescales the two chords' weights, which "
+                "the dials absorb), so only the dials' range [-1, 1] tells them apart. Name an "
+                "assumption to choose: --assume global (one τ, γ, β for every key) or a dial "
+                "fixed, e.g. --assume tension=0."
+            )
+        else:
+            reason = ""
+        return (
+            f"TCB{assumed}, but {len(fitting)} hypotheses fit within noise ({names}); these keys "
+            f"cannot tell them apart, so none is chosen.{reason}"
+        )
+    ranked = sorted(result.candidates, key=lambda c: c.worst)
+    best = ranked[0]
+    rival = next((c for c in ranked[1:] if c.rule != best.rule), best)
+    if best.worst < 100 and rival.worst < 2 * best.worst:
+        return (
+            f"No rule fits within noise{assumed}, but the best ({best.rule}, {rival.rule}) miss by "
+            f"only {best.worst:.3g} and {rival.worst:.3g} times the noise floor, too close to "
+            "prefer either: the data are too noisy to identify (give more samples per segment, "
+            "or the keys' tangents)."
+        )
+    return (
+        f"Not a TCB curve under any of the four rules{assumed}: the closest, {best.rule}"
+        f"{' + match_speed' if best.match_speed else ''}, misses some key's tangents by "
+        f"{float(np.max(best.residual)):.3g} of their size, {best.worst:.3g} times the noise floor."
+    )

@@ -1,0 +1,216 @@
+"""``tcbviz identify``: the rule, the ends and the dials of a tool's curve, or "not TCB".
+
+Oracles: curves made by VTK's vtkKochanekSpline (span, one τ, γ, β per spline, end
+constraint 2), by the ``splines`` package (barry-goldman, dials per vertex) and by tcbviz's
+own four rules; scipy's CubicSpline and Akima1DInterpolator as curves that are not TCB. The
+dials that made each curve are known, so the recovered ones are checked against them.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from tcbviz import TCBSpline
+from tcbviz.cli import main
+from tcbviz.conformance.identify import HermiteKeys, IdentifyError, identify, keys_from_samples
+
+RULE_NAMES = ("eberly", "kochanek-bartels", "span", "barry-goldman")
+POINTS = np.array([[0, 0], [1, 2], [3, 1], [4, 4], [6, 0.0], [7, 2]])
+TIMES = np.array([0, 1, 3.5, 4, 7, 8.0])
+DIALS = (0.2, 0.3, -0.4)
+SAMPLES = np.union1d(np.linspace(0, 8, 321), TIMES)
+
+
+def _named(result):
+    return [(c.rule, c.match_speed) for c in result.fitting]
+
+
+def _float32(x):
+    return np.asarray(x, dtype=np.float32).astype(np.float64)
+
+
+@pytest.mark.parametrize("rule", RULE_NAMES)
+@pytest.mark.parametrize("match", [False, True])
+def test_each_of_our_rules_is_named_with_its_dials(rule, match):
+    """Hand-made curves under every rule and speed rule: one hypothesis, dials to 1e-9 (1e-5 f32)."""
+    spline = TCBSpline(
+        POINTS, TIMES, tension=DIALS[0], continuity=DIALS[1], bias=DIALS[2], rule=rule, match_speed=match
+    )
+    inputs = {
+        "key table": (HermiteKeys.of(TIMES, POINTS, spline.incoming, spline.outgoing), 1e-9),
+        "samples": (keys_from_samples(SAMPLES, spline(SAMPLES), TIMES), 1e-9),
+        "float32 samples": (keys_from_samples(SAMPLES, _float32(spline(SAMPLES)), TIMES), 1e-5),
+    }
+    for what, (keys, accuracy) in inputs.items():
+        result = identify(keys, assume=["global"])
+        assert _named(result) == [(rule, match)], (what, result.verdict)
+        assert np.abs(result.fitting[0].dials - DIALS).max() < accuracy, what
+        assert result.verdict.startswith(f"TCB with the {rule} rule")
+
+
+def _vtk(points, times, t, constraint=2):
+    import vtk
+
+    columns = []
+    for k in range(points.shape[1]):
+        curve = vtk.vtkKochanekSpline()
+        curve.SetDefaultTension(DIALS[0])
+        curve.SetDefaultContinuity(DIALS[1])
+        curve.SetDefaultBias(DIALS[2])
+        curve.SetLeftConstraint(constraint)
+        curve.SetRightConstraint(constraint)
+        for time, value in zip(times, points[:, k]):
+            curve.AddPoint(float(time), float(value))
+        curve.Compute()
+        columns.append([curve.Evaluate(float(x)) for x in t])
+    return np.array(columns).T
+
+
+def test_vtk_is_span_with_its_global_dials_and_natural_ends():
+    """Oracle VTK vtkKochanekSpline, sampled densely: span, τγβ = VTK's own to 1e-9 (1e-5 f32)."""
+    values = _vtk(POINTS, TIMES, SAMPLES)
+    for data, accuracy in ((values, 1e-9), (_float32(values), 1e-5)):
+        result = identify(keys_from_samples(SAMPLES, data, TIMES), assume=["global"])
+        assert _named(result) == [("span", False)], result.verdict
+        assert np.abs(result.fitting[0].dials - DIALS).max() < accuracy
+        natural = {name: r for name, r, _ in result.ends}["natural"]
+        assert natural < 1e-6  # VTK's end constraint 2 with value 0 is the natural end
+
+
+def test_vtk_without_an_assumption_is_not_forced_to_one_rule():
+    """With dials per key, eberly reaches VTK's curve too (other dials): the verdict refuses to choose."""
+    result = identify(keys_from_samples(SAMPLES, _vtk(POINTS, TIMES, SAMPLES), TIMES))
+    assert ("span", False) in _named(result) and len(result.fitting) > 1
+    assert "cannot tell them apart" in result.verdict and "--assume global" in result.verdict
+    span = next(c for c in result.fitting if c.rule == "span")
+    assert np.abs(span.dials - DIALS).max() < 1e-9
+
+
+def test_splines_is_barry_goldman_with_its_per_vertex_dials():
+    """Oracle splines.KochanekBartels with γ, β per vertex (τ = 0): barry-goldman, dials to 1e-9."""
+    import splines
+
+    rng = np.random.default_rng(2)
+    dials = rng.uniform(-0.7, 0.7, (4, 3))
+    dials[:, 0] = 0.0
+    curve = splines.KochanekBartels(POINTS, list(TIMES), tcb=dials, endconditions="natural")
+    keys = keys_from_samples(SAMPLES, curve.evaluate(SAMPLES), TIMES)
+    result = identify(keys, assume=["tension=0"])
+    assert _named(result) == [("barry-goldman", False)], result.verdict
+    assert np.abs(result.fitting[0].dials - dials).max() < 1e-9
+    free = identify(keys)  # all three dials free: barry-goldman fits, but is not alone
+    assert ("barry-goldman", False) in _named(free) and "none is chosen" in free.verdict
+
+
+@pytest.mark.parametrize("kind", ["CubicSpline", "Akima1DInterpolator"])
+def test_scipy_interpolants_are_not_tcb(kind):
+    """Oracle scipy: a natural cubic spline and an Akima spline are no TCB curve with one τγβ."""
+    from scipy import interpolate
+
+    y = np.array([0, 2, 1, 3, 2.5, 4.0])
+    curve = getattr(interpolate, kind)(TIMES, y)
+    result = identify(keys_from_samples(SAMPLES, curve(SAMPLES), TIMES), assume=["global"])
+    assert result.fitting == []
+    assert result.verdict.startswith("Not a TCB curve under any of the four rules")
+
+
+def test_one_d_keys_need_an_assumption():
+    spline = TCBSpline(POINTS[:, :1], TIMES, rule="span")
+    keys = HermiteKeys.of(TIMES, POINTS[:, 0], spline.incoming, spline.outgoing)
+    with pytest.raises(IdentifyError, match=r"one-parameter family.*--assume"):
+        identify(keys)
+    result = identify(keys, assume=["global"])
+    assert ("span", False) in _named(result)
+
+
+def test_wrong_key_times_are_said_to_be_wrong():
+    spline = TCBSpline(POINTS, TIMES, rule="span")
+    keys = keys_from_samples(SAMPLES, spline(SAMPLES), [0.0, 1.0, 2.0, 8.0])
+    result = identify(keys)
+    assert result.fitting == []
+    assert result.verdict.startswith("Not a TCB curve with these key times: the samples of segment 2")
+
+
+def test_noise_never_gives_a_confident_wrong_rule():
+    """Noisy samples: the verdict names the true rule, refuses to choose, or says the data are too noisy."""
+    spline = TCBSpline(POINTS, TIMES, tension=DIALS[0], continuity=DIALS[1], bias=DIALS[2], rule="eberly")
+    rng = np.random.default_rng(0)
+    for noise in (1e-9, 1e-6, 1e-3, 1e-2):
+        noisy = spline(SAMPLES) + rng.normal(scale=noise, size=(len(SAMPLES), 2))
+        result = identify(keys_from_samples(SAMPLES, noisy, TIMES), assume=["global"])
+        named = _named(result)
+        assert named in ([], [("eberly", False)]) or len(named) > 1, (noise, result.verdict)
+        if len(named) == 1:
+            assert np.abs(result.fitting[0].dials - DIALS).max() < 1e3 * noise
+
+
+@pytest.mark.parametrize(
+    ("samples", "key_times", "message"),
+    [
+        (np.linspace(0, 8, 9), TIMES, "key time 2 .3.5. is not one of the sample times"),
+        (np.array([0, 0.5, 1, 2, 3.5, 4, 7, 8.0]), TIMES, "segment 0 .* has 3 samples"),
+        (SAMPLES, [0.0, 1.0, 2.0], "beyond the key times"),
+    ],
+)
+def test_bad_samples_say_what_is_missing(samples, key_times, message):
+    spline = TCBSpline(POINTS, TIMES)
+    with pytest.raises(IdentifyError, match=message):
+        keys_from_samples(samples, spline(samples), key_times)
+
+
+def test_cli_on_a_key_table_and_on_samples(tmp_path, capsys):
+    spline = TCBSpline(POINTS, TIMES, tension=DIALS[0], continuity=DIALS[1], bias=DIALS[2], rule="span")
+    table = tmp_path / "keys.csv"
+    rows = ["t,x,y,in_x,in_y,out_x,out_y"]
+    for t, p, tin, tout in zip(TIMES, POINTS, spline.incoming, spline.outgoing):
+        rows.append(",".join(repr(float(v)) for v in (t, *p, *tin, *tout)))
+    table.write_text("\ufeff" + "\r\n".join(rows) + "\r\n")  # as a spreadsheet saves it
+    assert main(["identify", str(table), "--assume", "global"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("TCB with the span rule (assuming global)")
+    assert "0.200000000  0.300000000 -0.400000000" in out
+    samples = tmp_path / "samples.csv"
+    lines = ["t,x,y,key"] + [
+        f"{t!r},{x!r},{y!r},{int(t in TIMES)}"
+        for t, (x, y) in zip(SAMPLES.tolist(), spline(SAMPLES).tolist())
+    ]
+    samples.write_text("\n".join(lines) + "\n")
+    assert main(["identify", str(samples), "--assume", "global", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    fits = [c for c in report["candidates"] if c["fits"]]
+    assert [(c["rule"], c["match_speed"]) for c in fits] == [("span", False)]
+    assert np.allclose(fits[0]["dials"]["bias"], -0.4, atol=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("content", "args", "message"),
+    [
+        ("t,x,y\n0,0,0\n1,1,1\n", [], "samples need their key times"),
+        ("t,x,w\n0,0,0\n", [], "unknown column 'w'"),
+        ("t,x,y,in_x,in_y\n0,0,0,0,0\n", [], "needs in_ and out_ columns"),
+        ("t,x,y,key\n0,0,0,1\n1,1,1,1\n2,0,2,1\n", [], "has 2 samples"),
+        ("t,x\n0,0\n1,nan\n", ["--key-times", "0,1"], "'nan', not a number"),
+    ],
+)
+def test_cli_bad_input_is_one_error_line(tmp_path, capsys, content, args, message):
+    path = tmp_path / "in.csv"
+    path.write_text(content)
+    assert main(["identify", str(path), *args]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("tcbviz: error:") and message in err and err.count("\n") == 1
+
+
+def test_cli_refuses_a_fifo_and_a_device(tmp_path, capsys):
+    import os
+
+    fifo = tmp_path / "pipe.csv"
+    os.mkfifo(fifo)
+    assert main(["identify", str(fifo)]) == 1
+    assert "is a FIFO" in capsys.readouterr().err
+    assert main(["identify", "/dev/zero"]) == 1
+    assert "is a device" in capsys.readouterr().err
+    assert main(["identify", str(tmp_path / "x.csv"), "--assume", "gloabl"]) == 1
+    capsys.readouterr()
