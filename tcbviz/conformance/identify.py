@@ -352,8 +352,10 @@ class Identification:
         """The verdict, a line per candidate, the dials of the fitting rules, the ends."""
         lines = [self.verdict, "", f"{'rule':<17} {'match_speed':<12} {'residual':>10}  fits"]
         for c in sorted(self.candidates, key=lambda c: c.worst):
+            # a residual within the noise floor is noise: its digits would differ by machine
+            shown = f"< {float(np.max(c.floor)):.0e}" if c.fits else f"{float(np.max(c.residual)):.3g}"
             lines.append(
-                f"{c.rule:<17} {c.match_speed!s:<12} {float(np.max(c.residual)):>10.3g}  "
+                f"{c.rule:<17} {c.match_speed!s:<12} {shown:>10}  "
                 f"{'yes' if c.fits else 'no'}{'  ' + c.note if c.note else ''}"
             )
         for c in self.fitting:
@@ -361,12 +363,16 @@ class Identification:
             lines.append(f"{'key':>5} {'t':>12} {'tension':>12} {'continuity':>12} {'bias':>12}")
             for index, row in zip(self.indices, c.dials):
                 t = self.keys.times[int(index)]
-                lines.append(f"{int(index):>5} {t:>12.6g} " + " ".join(f"{v:>12.9f}" for v in row))
+                lines.append(
+                    f"{int(index):>5} {t:>12.6g} "
+                    + " ".join(f"{round(float(v), 9) + 0.0:>12.9f}" for v in row)
+                )
         if self.ends:
             lines += ["", "ends:"]
-            lines += [
-                f"  {name}: residual {r:.3g}{'  ' + note if note else ''}" for name, r, note in self.ends
-            ]
+            floor = float(np.max(self.candidates[0].floor))
+            for name, r, note in self.ends:
+                shown = "within the noise floor" if r <= floor else f"residual {r:.3g}"
+                lines.append(f"  {name}: {shown}{'  (' + note + ')' if note else ''}")
         return "\n".join(lines)
 
 
@@ -471,12 +477,12 @@ def _end_conditions(
             "duplicate or reflect",
             parallel,
             "end tangents along the end chords, as both phantom-key conditions give for some "
-            "dials at the end keys (one tangent cannot fix three dials)"
+            "dials at the end keys; one tangent cannot fix three dials"
             if parallel <= floor
             else "",
         )
     )
-    found.append(("tangents", 0.0, "given end tangents reproduce any ends (the values are the tangents)"))
+    found.append(("tangents", 0.0, "given end tangents reproduce any ends: the values are the tangents"))
     return found
 
 
@@ -583,8 +589,8 @@ def _verdict(result: Identification) -> str:
         c = fitting[0]
         return (
             f"TCB with the {c.rule} rule{', match_speed' if c.match_speed else ''}{assumed}: "
-            f"the dials below reproduce every key's tangents to {float(np.max(c.residual)):.2g} "
-            f"of their size (noise floor {float(np.min(c.floor)):.2g})."
+            "the dials below reproduce every key's tangents within the noise floor "
+            f"({float(np.max(c.floor)):.0e} of their size)."
         )
     if fitting:
         names = ", ".join(f"{c.rule}{' + match_speed' if c.match_speed else ''}" for c in fitting)
