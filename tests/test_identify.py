@@ -214,3 +214,15 @@ def test_cli_refuses_a_fifo_and_a_device(tmp_path, capsys):
     assert "is a device" in capsys.readouterr().err
     assert main(["identify", str(tmp_path / "x.csv"), "--assume", "gloabl"]) == 1
     capsys.readouterr()
+
+
+@pytest.mark.parametrize("ends", ["natural", "duplicate", "reflect"])
+def test_the_end_condition_is_named_when_the_dials_are_known(ends):
+    """With one τγβ for every key, the first and last tangents tell the end conditions apart."""
+    spline = TCBSpline(
+        POINTS, TIMES, tension=DIALS[0], continuity=DIALS[1], bias=DIALS[2], rule="span", ends=ends
+    )
+    result = identify(keys_from_samples(SAMPLES, spline(SAMPLES), TIMES), assume=["global"])
+    floor = float(np.max(result.fitting[0].floor))
+    within = {name for name, residual, _ in result.ends if residual <= floor and name != "tangents"}
+    assert within == {ends}

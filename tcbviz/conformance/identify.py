@@ -486,6 +486,28 @@ def _end_conditions(
     return found
 
 
+def _phantom_ends(
+    keys: HermiteKeys, fit: Candidate, floor: float, end_scale: list[float]
+) -> list[tuple[str, float, str]]:
+    """With the dials known (one set for every key), duplicate and reflect predict the end tangents."""
+    from tcbviz.spline import TCBSpline
+
+    tension, continuity, bias = (float(v) for v in fit.dials[0])
+    found = []
+    for ends in ("duplicate", "reflect"):
+        spline = TCBSpline(
+            keys.values, keys.times, tension=tension, continuity=continuity, bias=bias,
+            rule=fit.rule, match_speed=fit.match_speed, ends=ends,
+        )  # fmt: skip
+        residual = max(
+            float(np.abs(spline.outgoing[0] - keys.outgoing[0]).max()) / end_scale[0],
+            float(np.abs(spline.incoming[-1] - keys.incoming[-1]).max()) / end_scale[1],
+        )
+        note = "the phantom end keys, with the dials of every other key" if residual <= floor else ""
+        found.append((ends, residual, note))
+    return found
+
+
 def identify(
     keys: HermiteKeys,
     *,
@@ -551,6 +573,8 @@ def identify(
             max(float(np.abs((P[-1] - P[-2]) / (keys.times[-1] - keys.times[-2])).max()), 1e-300),
         ]
         result.ends = _end_conditions(keys, float(np.max(floor)), *end_scale)
+        if assumptions.get("global") and len(result.fitting) == 1:
+            result.ends[1:2] = _phantom_ends(keys, result.fitting[0], float(np.max(floor)), end_scale)
     result.verdict = _verdict(result)
     return result
 
