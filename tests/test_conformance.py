@@ -45,8 +45,16 @@ def test_the_schema_refuses_a_malformed_file():
 
 
 def test_regenerating_gives_the_shipped_bytes():
-    """Exact arithmetic rounded once: the same file on any machine (and the shipped file is current)."""
-    assert vectors.dumps(vectors.generate()) == VECTORS.read_bytes()
+    """Exact arithmetic rounded once: the same file on any machine (and the shipped file is current),
+    whatever mpmath's global precision another test or a user has set (here 20 bits)."""
+    import mpmath
+
+    saved = mpmath.mp.prec
+    try:
+        mpmath.mp.prec = 20
+        assert vectors.dumps(vectors.generate()) == VECTORS.read_bytes()
+    finally:
+        mpmath.mp.prec = saved
 
 
 def _floats(node):

@@ -29,8 +29,12 @@ Vector = list  # of mpmath.mpf, one per coordinate
 
 
 def nearest_float(x: mpmath.mpf) -> float:
-    """The float64 nearest to ``x`` (ties to even), not mpmath's default truncation."""
-    return to_float(mpmath.mpf(x)._mpf_, rnd="n")
+    """The float64 nearest to ``x`` (ties to even), not mpmath's default truncation.
+
+    Rounded once, from ``x``'s own bits: never through an mpf of the current precision.
+    """
+    value = x._mpf_ if isinstance(x, mpmath.mpf) else mpmath.mpf(x)._mpf_  # ints: exact
+    return to_float(value, rnd="n")
 
 
 def _add(u: Vector, v: Vector) -> Vector:
@@ -194,6 +198,10 @@ class ExactSpline:
         ``max(|P_i|, |P_{i+1}|, Δ|T^O_i|, Δ|T^I_{i+1}|)`` (largest component): every term of
         eq (1) on the segment is at most a few times this.
         """
+        with mpmath.workprec(PRECISION):
+            return self._segment_scale(segment)
+
+    def _segment_scale(self, segment: int) -> mpmath.mpf:
         n = len(self._P)
         delta = self._t[segment + 1] - self._t[segment]
         parts = [

@@ -85,6 +85,15 @@ def _difference(case: Case, reference: Any, other: Any) -> float:
     """The largest difference between two exact splines' outputs, over the case's scales."""
     import mpmath
 
+    from tcbviz.conformance.exact import PRECISION
+
+    with mpmath.workprec(PRECISION):
+        return _largest_difference(case, reference, other)
+
+
+def _largest_difference(case: Case, reference: Any, other: Any) -> float:
+    import mpmath
+
     keys_a, samples_a = _outputs(reference, case)
     keys_b, samples_b = _outputs(other, case)
     worst = mpmath.mpf(0)
