@@ -1,9 +1,10 @@
 """tcbviz: reference evaluator, figures and image-regression tests for Kochanek–Bartels splines."""
 
 from tcbviz.ends import END_CONDITIONS
+from tcbviz.hermite_spline import HermiteSpline
 from tcbviz.spline import TCBSpline
 from tcbviz.tangents import RULES
 
 __version__ = "0.1.0"
 
-__all__ = ["END_CONDITIONS", "RULES", "TCBSpline", "__version__"]
+__all__ = ["END_CONDITIONS", "RULES", "HermiteSpline", "TCBSpline", "__version__"]

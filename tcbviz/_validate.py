@@ -179,6 +179,15 @@ def as_points(points: ArrayLike) -> FloatArray:
     return array
 
 
+def as_tangents(value: ArrayLike, name: str, shape: tuple[int, int]) -> FloatArray:
+    """Validate given tangents: a finite real array of the points' shape ``(n, d)``."""
+    array = _real_array(value, name)
+    if array.shape != shape:
+        raise ValueError(f"{name} must have the shape of points, {shape}; got shape {array.shape}")
+    _check_finite(array, name)
+    return array
+
+
 def as_times(times: ArrayLike | None, length: int, *, hint: str = "") -> FloatArray:
     """Validate key times: finite, strictly increasing, of shape ``(length,)``.
 

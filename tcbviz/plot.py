@@ -7,8 +7,8 @@ from typing import Any
 import numpy as np
 
 from tcbviz.figures.style import CURVE, INCOMING, INK, OUTGOING, SAMPLES_PER_SEGMENT, sample_times
+from tcbviz.hermite_spline import HermiteSpline
 from tcbviz.render import new_figure
-from tcbviz.spline import TCBSpline
 
 __all__ = ["HANDLE_LIMIT", "SAMPLE_BUDGET", "bead_times", "handle_segments", "plot_spline"]
 
@@ -21,7 +21,7 @@ HANDLE_LIMIT = 2_000
 BEAD = "#2ca02c"
 
 
-def handle_segments(spline: TCBSpline) -> tuple[np.ndarray, np.ndarray]:
+def handle_segments(spline: HermiteSpline) -> tuple[np.ndarray, np.ndarray]:
     """The Bézier handles of every key: ``P - Δ_in/3 · T^I`` to ``P`` and ``P`` to ``P + Δ_out/3 · T^O``.
 
     ``Δ_in`` is the step of the segment arriving at the key and ``Δ_out`` of the one leaving
@@ -46,7 +46,7 @@ def handle_segments(spline: TCBSpline) -> tuple[np.ndarray, np.ndarray]:
     return incoming, outgoing
 
 
-def bead_times(spline: TCBSpline, beads: int, by: str = "length") -> np.ndarray:
+def bead_times(spline: HermiteSpline, beads: int, by: str = "length") -> np.ndarray:
     """The times of ``beads`` points on the curve, first and last key included, at equal
     steps of arc length (``by="length"``: a constant-speed motion) or of time."""
     if by == "time":
@@ -59,7 +59,7 @@ def bead_times(spline: TCBSpline, beads: int, by: str = "length") -> np.ndarray:
 
 
 def plot_spline(
-    spline: TCBSpline, *, title: str = "", tangents: bool = True, beads: int = 0, by: str = "length"
+    spline: HermiteSpline, *, title: str = "", tangents: bool = True, beads: int = 0, by: str = "length"
 ) -> Any:
     """A figure of ``spline``: 1-D keys against time, 2-D in the plane, 3-D in perspective.
 
@@ -69,7 +69,8 @@ def plot_spline(
 
     Parameters
     ----------
-    spline : TCBSpline
+    spline : HermiteSpline
+        A TCBSpline, or any HermiteSpline (a key table read back, say).
     title : str
         Title above the plot; ``$...$`` is mathtext.
     tangents : bool
@@ -138,7 +139,12 @@ def plot_spline(
             ax.plot(where[:, 0], where[:, 1], **bead_style)
         else:
             ax.plot(where[:, 0], where[:, 1], where[:, 2], **bead_style)
-    default = f"{len(spline.points)} keys, rule {spline.rule}, ends {spline.ends}"
+    if spline.rule is None:  # a HermiteSpline: tangents as given (a key table, glTF)
+        default = (
+            f"{len(spline.points)} keys, tangents as given{', closed' if spline.ends == 'closed' else ''}"
+        )
+    else:
+        default = f"{len(spline.points)} keys, rule {spline.rule}, ends {spline.ends}"
     if beads:
         default += f", {beads} beads by {by}"
     ax.set_title(title or default, fontsize=10)
