@@ -23,6 +23,9 @@ from tcbviz.render import FORMATS as _RENDER_FORMATS
 __all__ = ["build_parser", "main"]
 
 FORMATS = tuple(_RENDER_FORMATS)
+#: What ``tcbviz export --to`` takes (tcbviz.export.FORMATS, without importing the writers).
+EXPORT_FORMATS = ("gltf", "glb", "svg", "keys-csv", "keys-json", "bezier-csv", "bezier-json", "blender-py")
+_EXPORT_SUFFIXES = {".gltf": "gltf", ".glb": "glb", ".svg": "svg", ".py": "blender-py"}
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -174,6 +177,51 @@ def build_parser() -> argparse.ArgumentParser:
         "copying the shipped file; the bytes are the same on every machine",
     )
 
+    export = commands.add_parser(
+        "export",
+        help="write a curve for another tool: glTF, SVG, key tables, Blender",
+        description="Write the curve of a key file exactly, one key per TCB key, for the tools "
+        "that read it: glTF 2.0 (.gltf, .glb: a CUBICSPLINE translation), SVG (one path of cubic "
+        "Béziers), key tables (time, value, in/out velocity per key, as glTF, Unity and Unreal "
+        "keep them; or Bézier handles, as Blender and After Effects do), or a Blender script "
+        "that builds the F-curves. A key table or glTF file is read back as its own curve.",
+    )
+    export.add_argument("keys", type=Path, metavar="KEYS", help="a key file, a key table or a glTF file")
+    export.add_argument("--out", type=Path, required=True, metavar="PATH", help="the file to write")
+    export.add_argument(
+        "--to",
+        choices=EXPORT_FORMATS,
+        help="the format (default: from the suffix of --out: .gltf, .glb, .svg, .py)",
+    )
+    for name in ("tension", "continuity", "bias"):
+        export.add_argument(f"--{name}", type=float, metavar="VALUE", help=f"{name} at every key, in [-1, 1]")
+    export.add_argument("--rule", choices=tuple(RULES), help="how uneven key times enter the tangents")
+    export.add_argument("--ends", choices=END_CONDITIONS, help="end condition (default: natural)")
+    export.add_argument(
+        "--match-speed", action="store_true", default=None, help="equalise tangent lengths at every key"
+    )
+    export.add_argument(
+        "--period", type=float, metavar="DURATION", help="with --ends closed: how long the loop takes"
+    )
+    export.add_argument(
+        "--y",
+        choices=("up", "down"),
+        default="up",
+        help="SVG only: up (default, as tcbviz's figures: the file holds -y) or down (y as it is)",
+    )
+    export.add_argument(
+        "--linear-samples",
+        type=_non_negative,
+        default=0,
+        metavar="N",
+        help="glTF only: also a LINEAR animation with N samples per segment, for readers without CUBICSPLINE",
+    )
+    export.add_argument(
+        "--bin",
+        action="store_true",
+        help=".gltf only: write the buffer beside the file (PATH with .bin) instead of embedding it",
+    )
+
     identify = commands.add_parser(
         "identify",
         help="say which TCB rule, ends and dials reproduce a tool's output",
@@ -205,6 +253,16 @@ def build_parser() -> argparse.ArgumentParser:
     )
     identify.add_argument("--json", action="store_true", help="print the verdict and every candidate as JSON")
     return parser
+
+
+def _non_negative(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected 0 or more, got {value}")
+    return value
 
 
 def _times_list(text: str) -> list[float]:
@@ -267,6 +325,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             "plot": _plot,
             "vectors": _vectors,
             "identify": _identify,
+            "export": _export,
         }
         return commands[args.command](args)
     except ModuleNotFoundError as exc:  # an optional dependency of a base install
@@ -447,12 +506,73 @@ def _stack_refusal(root: Path, specs: list[Any]) -> str:
     )
 
 
+class _UserError(Exception):
+    """One ``tcbviz: error:`` line for the user (exit code 1)."""
+
+
+def _curve(args: argparse.Namespace, what: str) -> Any:
+    """The curve of ``args.keys``: a TCBSpline from key frames, or a HermiteSpline from a key
+    table or a glTF file (the rule options then do not apply).
+
+    Raises
+    ------
+    _UserError
+        With the message to print.
+    """
+    from tcbviz.conformance.identify import IdentifyError
+    from tcbviz.conformance.tables import is_key_table, read_key_table
+    from tcbviz.hermite_spline import HermiteSpline
+    from tcbviz.keyfile import KeyFileError, close_loop, read_keys
+    from tcbviz.spline import TCBSpline
+
+    if is_key_table(args.keys):
+        given = [f"--{n.replace('_', '-')}" for n in ("tension", "continuity", "bias", "rule", "match_speed")
+                 if getattr(args, n) is not None]  # fmt: skip
+        if given or args.period is not None or args.ends not in (None, "closed"):
+            options = (
+                given
+                + (["--period"] if args.period is not None else [])
+                + ([f"--ends {args.ends}"] if args.ends not in (None, "closed") else [])
+            )
+            raise _UserError(
+                f"{args.keys}: a key table (or glTF file) holds its tangents; {', '.join(options)} "
+                "would change them and do not apply (only --ends closed, for a CSV table)"
+            )
+        try:
+            raw = read_key_table(args.keys, True if args.ends == "closed" else None)
+            return HermiteSpline(
+                raw.values, raw.times, incoming=raw.incoming, outgoing=raw.outgoing, closed=raw.closed
+            )
+        except (IdentifyError, ValueError, TypeError) as exc:
+            message = str(exc)
+            raise _UserError(
+                message if message.startswith(str(args.keys)) else f"{args.keys}: {message}"
+            ) from None
+    try:
+        keys = read_keys(args.keys)
+    except KeyFileError as exc:
+        raise _UserError(str(exc)) from None
+    for name in ("tension", "continuity", "bias", "rule", "ends", "match_speed"):
+        value = getattr(args, name)
+        if value is not None:
+            keys[name] = value
+    try:
+        if keys.get("ends") == "closed":
+            keys = close_loop(keys, args.period, str(args.keys))
+        elif args.period is not None:
+            raise KeyFileError("--period applies to closed curves only (--ends closed)")
+        return TCBSpline(keys.pop("points"), keys.pop("times", None), **keys)
+    except KeyFileError as exc:
+        raise _UserError(str(exc)) from None
+    except (ValueError, TypeError) as exc:
+        with_period = f" (with --period {args.period!r})" if args.period is not None else ""
+        raise _UserError(f"{args.keys}: {exc}{with_period}") from None
+
+
 def _plot(args: argparse.Namespace) -> int:
     from tcbviz import render
     from tcbviz.atomic import write_bytes_atomic
-    from tcbviz.keyfile import KeyFileError, close_loop, read_keys
     from tcbviz.plot import plot_spline
-    from tcbviz.spline import TCBSpline
 
     fmt = args.out.suffix.lower().lstrip(".")
     if fmt not in FORMATS:
@@ -463,30 +583,17 @@ def _plot(args: argparse.Namespace) -> int:
         )
         return 2
     try:
-        keys = read_keys(args.keys)
-    except KeyFileError as exc:
-        _error(str(exc), sys.stderr)
-        return 1
-    for name in ("tension", "continuity", "bias", "rule", "ends", "match_speed"):
-        value = getattr(args, name)
-        if value is not None:
-            keys[name] = value
-    try:
-        if keys.get("ends") == "closed":
-            keys = close_loop(keys, args.period, str(args.keys))
-        elif args.period is not None:
-            raise KeyFileError("--period applies to closed curves only (--ends closed)")
-        spline = TCBSpline(keys.pop("points"), keys.pop("times", None), **keys)
+        spline = _curve(args, "plot")
         if spline.dim > 3:
-            raise ValueError(f"plot draws keys of 1, 2 or 3 coordinates; these have {spline.dim}")
+            raise _UserError(
+                f"{args.keys}: plot draws keys of 1, 2 or 3 coordinates; these have {spline.dim}"
+            )
         if args.beads and args.by == "length" and spline.length == 0.0:
-            raise ValueError("--beads by length: the curve has length 0 (every key at one point)")
-    except KeyFileError as exc:
+            raise _UserError(
+                f"{args.keys}: --beads by length: the curve has length 0 (every key at one point)"
+            )
+    except _UserError as exc:
         _error(str(exc), sys.stderr)
-        return 1
-    except (ValueError, TypeError) as exc:
-        with_period = f" (with --period {args.period!r})" if args.period is not None else ""
-        _error(f"{args.keys}: {exc}{with_period}", sys.stderr)
         return 1
     try:
         with render.style():
@@ -560,4 +667,57 @@ def _identify(args: argparse.Namespace) -> int:
         print(json.dumps(result.to_json(), indent=1))
     else:
         print(result.report())
+    return 0
+
+
+def _export(args: argparse.Namespace) -> int:
+    from tcbviz.atomic import write_bytes_atomic
+    from tcbviz.export import ExportError, export
+    from tcbviz.export.gltf import to_gltf_and_bin
+
+    to = args.to or _EXPORT_SUFFIXES.get(args.out.suffix.lower())
+    if to is None:
+        _error(
+            f"--out {args.out}: say which format with --to ({', '.join(EXPORT_FORMATS)}); only "
+            f"{', '.join(_EXPORT_SUFFIXES)} tell it by their suffix",
+            sys.stderr,
+        )
+        return 2
+    if args.bin and to != "gltf":
+        _error("--bin applies to .gltf only (a .glb holds its buffer)", sys.stderr)
+        return 2
+    try:
+        spline = _curve(args, "export")
+        options: dict[str, Any] = {}
+        if to == "svg":
+            options["y"] = args.y
+        if to in ("gltf", "glb"):
+            options["linear_samples"] = args.linear_samples
+        files = []
+        if args.bin:
+            bin_path = args.out.with_suffix(".bin")
+            text, blob = to_gltf_and_bin(spline, bin_path.name, **options)
+            files = [(bin_path, blob), (args.out, text)]
+        else:
+            files = [(args.out, export(spline, to, **options))]
+    except _UserError as exc:
+        _error(str(exc), sys.stderr)
+        return 1
+    except ExportError as exc:
+        _error(f"{args.keys}: {exc}", sys.stderr)
+        return 1
+    written = []
+    for path, blob in files:
+        existed = path.exists()
+        try:
+            write_bytes_atomic(path, blob)
+        except OSError as exc:
+            for earlier, was_there in written:  # a .bin without its .gltf is no use: take it back
+                if not was_there:
+                    earlier.unlink(missing_ok=True)
+            _error(_os_error(exc, path), sys.stderr)
+            return 1
+        written.append((path, existed))
+    names = " and ".join(str(path) for path, _ in files)
+    print(f"tcbviz: {len(spline.points)} keys exported as {to} into {names}")
     return 0

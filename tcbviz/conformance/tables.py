@@ -20,13 +20,14 @@ from __future__ import annotations
 import json
 from collections.abc import Sequence
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
 from tcbviz import keyfile
 from tcbviz.conformance.identify import HermiteKeys, IdentifyError, keys_from_samples
 
-__all__ = ["read_input"]
+__all__ = ["RawKeys", "is_key_table", "read_input", "read_key_table"]
 
 _COORDS = ("x", "y", "z")
 _COLUMNS = ("t", "time", *_COORDS, *(f"{s}_{c}" for s in ("in", "out") for c in _COORDS), "key")
@@ -72,55 +73,159 @@ def _coordinates(path: Path, columns: dict[str, np.ndarray], prefix: str = "") -
     return np.stack([columns[prefix + c] for c in present], axis=1)
 
 
-def read_input(
-    path: str | Path, key_times: Sequence[float] | None = None, closed: bool = False
-) -> HermiteKeys:
-    """The keys of a key table, or the keys fitted to samples, from ``path`` (.csv or .json)."""
+class RawKeys(NamedTuple):
+    """A key table as read: ``times`` has one more entry than the keys when ``closed``."""
+
+    times: np.ndarray
+    values: np.ndarray
+    incoming: np.ndarray
+    outgoing: np.ndarray
+    closed: bool
+
+
+def _close(times: np.ndarray, values, incoming, outgoing, path: Path) -> RawKeys:
+    """A table whose last row is the return to the first key, as n keys and n + 1 times."""
+    if len(values) < 3:
+        raise IdentifyError(f"{path}: a closed key table needs at least 3 rows (2 keys and the closing row)")
+    if not np.array_equal(values[0], values[-1]):
+        raise IdentifyError(
+            f"{path}: closed, but the last row's value {values[-1].tolist()} is not the first key's "
+            f"{values[0].tolist()}: the last row of a closed key table returns to the first key"
+        )
+    # key 0's incoming velocity is the closing row's (the first row's slot is unused, 0)
+    incoming = np.vstack([incoming[-1:], incoming[1:-1]])
+    return RawKeys(times, values[:-1], incoming, outgoing[:-1], True)
+
+
+def is_key_table(path: str | Path) -> bool:
+    """Whether ``path`` holds Hermite keys (a key table or glTF), not TCB key frames."""
     path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix in (".gltf", ".glb"):
+        return True
+    try:
+        text = keyfile._decode(path, keyfile._read_bytes(path))
+    except keyfile.KeyFileError:
+        return False  # the key-file reader will say what is wrong
+    if suffix == ".json":
+        try:
+            data = json.loads(text)
+        except (ValueError, RecursionError):  # the key-file reader will say what is wrong
+            return False
+        return isinstance(data, dict) and "incoming" in data
+    try:
+        rows = keyfile._csv_rows(path, text)
+    except keyfile.KeyFileError:  # the key-file reader will say what is wrong
+        return False
+    return bool(rows) and any(c.strip().lower().startswith(("in_", "out_")) for c in rows[0][1])
+
+
+def read_key_table(path: str | Path, closed: bool | None = None) -> RawKeys:
+    """Hermite keys from a key table (.csv, .json) or a glTF file's CUBICSPLINE translation.
+
+    ``closed`` says whether a CSV table's last row is the return to its first key (JSON and
+    glTF files say so themselves; ``None`` takes their word, or open for CSV).
+    """
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix in (".gltf", ".glb"):
+        from tcbviz.export.gltf import GLTFError, read_gltf
+
+        try:
+            times, values, incoming, outgoing, is_closed = read_gltf(path)
+        except OSError as exc:
+            raise IdentifyError(f"{path}: cannot read it: {exc.strerror or exc}") from None
+        except (GLTFError, KeyError, IndexError, TypeError, ValueError) as exc:
+            raise IdentifyError(f"{path}: not a glTF curve tcbviz can read: {exc}") from None
+        return RawKeys(times, values, incoming, outgoing, is_closed)
     try:
         text = keyfile._decode(path, keyfile._read_bytes(path))
     except keyfile.KeyFileError as exc:
         raise IdentifyError(str(exc)) from None
-    if path.suffix.lower() == ".json":
+    if suffix == ".json":
         try:
             data = json.loads(text)
         except json.JSONDecodeError as exc:
             raise IdentifyError(f"{path}: not valid JSON: {exc}") from None
-        missing = [
-            k
-            for k in ("times", "values", "incoming", "outgoing")
-            if not isinstance(data, dict) or k not in data
-        ]
+        if not isinstance(data, dict):
+            raise IdentifyError(
+                f"{path}: a key table is a JSON object with times, values, incoming, outgoing"
+            )
+        missing = [k for k in ("times", "values", "incoming", "outgoing") if k not in data]
         if missing:
             raise IdentifyError(f"{path}: a key table needs {', '.join(missing)}")
         try:
-            return HermiteKeys.of(
-                data["times"], data["values"], data["incoming"], data["outgoing"],
-                closed=bool(data.get("closed", closed)), source=f"key table {path.name}",
-            )  # fmt: skip
+            arrays = [
+                np.asarray(data[k], dtype=np.float64) for k in ("times", "values", "incoming", "outgoing")
+            ]
         except (TypeError, ValueError) as exc:
-            raise IdentifyError(f"{path}: {exc}") from None
+            raise IdentifyError(
+                f"{path}: the key table holds something that is not a number: {exc}"
+            ) from None
+        times, values, incoming, outgoing = (
+            a if a.ndim != 1 or k == 0 else a[:, None] for k, a in enumerate(arrays)
+        )
+        if not (
+            values.shape == incoming.shape == outgoing.shape
+            and values.ndim == 2
+            and len(times) == len(values)
+        ):
+            raise IdentifyError(
+                f"{path}: times, values, incoming and outgoing must have one row per key; got "
+                f"{len(times)} times and values {values.shape}, incoming {incoming.shape}, "
+                f"outgoing {outgoing.shape}"
+            )
+        if bool(data.get("closed", False) if closed is None else closed):
+            return _close(times, values, incoming, outgoing, path)
+        return RawKeys(times, values, incoming, outgoing, False)
+    if suffix != ".csv":
+        raise IdentifyError(f"{path}: unknown kind of file {path.suffix!r}; use .csv, .json, .gltf or .glb")
+    columns = _table(path, text)
+    values = _coordinates(path, columns)
+    incoming, outgoing = _coordinates(path, columns, "in_"), _coordinates(path, columns, "out_")
+    if values is None:
+        raise IdentifyError(f"{path}: no coordinate columns (x, y, z)")
+    if incoming is None or outgoing is None or not incoming.shape == outgoing.shape == values.shape:
+        raise IdentifyError(f"{path}: a key table needs in_ and out_ columns for each of x, y, z it has")
+    if closed:
+        return _close(columns["t"], values, incoming, outgoing, path)
+    return RawKeys(columns["t"], values, incoming, outgoing, False)
+
+
+def read_input(
+    path: str | Path, key_times: Sequence[float] | None = None, closed: bool = False
+) -> HermiteKeys:
+    """The keys of a key table or glTF file, or the keys fitted to samples, from ``path``."""
+    path = Path(path)
+    if path.suffix.lower() not in (".gltf", ".glb"):
+        try:  # a FIFO, a device, a folder or bad text is refused before anything else
+            keyfile._decode(path, keyfile._read_bytes(path))
+        except keyfile.KeyFileError as exc:
+            raise IdentifyError(str(exc)) from None
+    if is_key_table(path):
+        if key_times is not None:
+            raise IdentifyError("--key-times is for samples; a key table's rows are the keys")
+        raw = read_key_table(path, closed or None)
+        return HermiteKeys.of(
+            raw.times,
+            raw.values,
+            raw.incoming,
+            raw.outgoing,
+            closed=raw.closed,
+            source=f"key table {path.name}",
+        )
     if path.suffix.lower() != ".csv":
-        raise IdentifyError(f"{path}: unknown kind of file {path.suffix!r}; use .csv or .json")
+        raise IdentifyError(f"{path}: unknown kind of file {path.suffix!r}; samples are read from .csv")
+    try:
+        text = keyfile._decode(path, keyfile._read_bytes(path))
+    except keyfile.KeyFileError as exc:
+        raise IdentifyError(str(exc)) from None
     columns = _table(path, text)
     values = _coordinates(path, columns)
     if values is None:
         raise IdentifyError(f"{path}: no coordinate columns (x, y, z)")
-    incoming, outgoing = _coordinates(path, columns, "in_"), _coordinates(path, columns, "out_")
-    if incoming is not None or outgoing is not None:
-        if (
-            incoming is None
-            or outgoing is None
-            or incoming.shape != values.shape
-            or outgoing.shape != values.shape
-        ):
-            raise IdentifyError(f"{path}: a key table needs in_ and out_ columns for each of x, y, z it has")
-        if key_times is not None:
-            raise IdentifyError("--key-times is for samples; a key table's rows are the keys")
-        times = columns["t"]
-        if closed:
-            raise IdentifyError(f"{path}: a closed key table is read from JSON (it needs n + 1 times)")
-        return HermiteKeys.of(times, values, incoming, outgoing, source=f"key table {path.name}")
+    if any(k.startswith(("in_", "out_")) for k in columns):
+        raise IdentifyError(f"{path}: a key table needs in_ and out_ columns for each of x, y, z it has")
     if key_times is None:
         if "key" not in columns:
             raise IdentifyError(
