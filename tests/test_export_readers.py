@@ -86,7 +86,7 @@ def test_the_khronos_validator_finds_nothing_in_any_export(tmp_path):
     reports = _validate(paths)
     assert len(reports) == len(paths)
     for report in reports:
-        assert (report["errors"], report["warnings"]) == (0, 0), report
+        assert (report["errors"], report["warnings"], report["infos"]) == (0, 0, 0), report
     assert reports[0]["validator"].startswith("2.0.0")
 
 
@@ -242,6 +242,7 @@ def test_blenders_gltf_importer_drops_the_tangents(tmp_path):
     keys_error = np.abs(back[::20][:1] - points[:1]).max()
     assert keys_error < 1e-6  # the keys themselves arrive
     assert error > 0.05 * size, error  # but not the curve between them
+    assert abs(error - 2.19) < 0.01  # the number the docs quote (docs/usage/export.rst)
     print(f"Blender's glTF importer: off by {error:.3g} on a curve of size {size:.3g}")
 
 

@@ -93,7 +93,9 @@ def _document(spline: HermiteSpline, linear_samples: int) -> tuple[dict[str, Any
         keep = np.concatenate([[True], np.diff(sample_t) > 0])  # float32 may merge close samples
         sample_t = sample_t[keep]
         with np.errstate(over="ignore"):
-            positions = _padded(spline(np.clip(sample_t.astype(np.float64), *spline.domain))).astype(np.float32)
+            positions = _padded(spline(np.clip(sample_t.astype(np.float64), *spline.domain))).astype(
+                np.float32
+            )
         blobs += [sample_t.tobytes(), positions.tobytes()]
         accessors += [
             {"bufferView": 2, "componentType": _FLOAT, "count": len(sample_t), "type": "SCALAR",
