@@ -227,6 +227,7 @@ def _explorer_page(app: Any, pagename: str, templatename: str, context: dict, do
     """Link the explorer's script and style into the pages that show an explorer, only."""
     if pagename in getattr(app.env, "tcbviz_explorer_pages", ()):
         app.add_js_file("tcb.js")
+        app.add_js_file("export.js")
         app.add_js_file("explorer.js")
         app.add_css_file("explorer.css")
 
@@ -267,4 +268,4 @@ def setup(app: Any) -> dict[str, Any]:
     app.connect("env-purge-doc", _purge)
     app.connect("env-merge-info", _merge)
     app.connect("build-finished", _remove_superseded)
-    return {"version": __version__, "parallel_read_safe": True, "parallel_write_safe": True, "env_version": 2}
+    return {"version": __version__, "parallel_read_safe": True, "parallel_write_safe": True, "env_version": 3}

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import CHROMIUM, CHROMIUM_FLAGS, RULE_NAMES
+from conftest import RULE_NAMES
 from helpers import ROOT
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -268,23 +268,19 @@ def test_svgpathtools_reads_each_segment_as_the_curve(tmp_path, case):
             np.testing.assert_allclose(got.imag, sign * want[:, 1], rtol=0, atol=1e-12 * size)
 
 
-def test_chromium_draws_the_svg_with_the_curves_length(tmp_path):
+def test_chromium_draws_the_svg_with_the_curves_length(browser, tmp_path):
     """Debian's Chromium renders the file; SVGPathElement.getTotalLength() is the curve's arc
     length (tcbviz's, to float64 rounding) within 1e-3. The screenshot is kept for a look."""
-    from playwright.sync_api import sync_playwright
-
     spline = TCBSpline([[0, 0], [1, 2], [3, 1], [4, 4], [6, 0], [7, 2.5]], [0, 1, 3.5, 4, 7, 8], bias=0.4)
     path = tmp_path / "curve.svg"
     path.write_bytes(export(spline, "svg"))
-    with sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_FLAGS)
-        page = browser.new_page(viewport={"width": 640, "height": 480})
-        page.goto(path.as_uri())
-        length = page.evaluate("document.getElementById('curve').getTotalLength()")
-        box = "document.getElementById('curve').getBoundingClientRect()"
-        painted = page.evaluate(f"(() => {{ const b = {box}; return [b.width, b.height]; }})()")
-        page.screenshot(path=str(tmp_path / "curve.png"))
-        browser.close()
+    page = browser.new_page(viewport={"width": 640, "height": 480})
+    page.goto(path.as_uri())
+    length = page.evaluate("document.getElementById('curve').getTotalLength()")
+    box = "document.getElementById('curve').getBoundingClientRect()"
+    painted = page.evaluate(f"(() => {{ const b = {box}; return [b.width, b.height]; }})()")
+    page.screenshot(path=str(tmp_path / "curve.png"))
+    page.close()
     assert abs(length - spline.length) <= 1e-3 * spline.length, (length, spline.length)
     assert painted[0] > 500 and painted[1] > 200  # drawn at the size of the viewBox
     shot = tmp_path / "curve.png"

@@ -226,3 +226,20 @@ def test_the_end_condition_is_named_when_the_dials_are_known(ends):
     floor = float(np.max(result.fitting[0].floor))
     within = {name for name, residual, _ in result.ends if residual <= floor and name != "tangents"}
     assert within == {ends}
+
+
+def test_identify_reads_a_gltf_file(tmp_path, capsys):
+    """A .glb that tcbviz exported (float32 keys and tangents) is identified with its dials to 1e-5."""
+    from tcbviz.export import export
+
+    spline = TCBSpline(
+        POINTS, TIMES, tension=DIALS[0], continuity=DIALS[1], bias=DIALS[2], rule="barry-goldman"
+    )
+    path = tmp_path / "curve.glb"
+    path.write_bytes(export(spline, "glb"))
+    assert main(["identify", str(path), "--assume", "global", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    fits = [c for c in report["candidates"] if c["fits"]]
+    assert [(c["rule"], c["match_speed"]) for c in fits] == [("barry-goldman", False)]
+    for name, value in zip(("tension", "continuity", "bias"), DIALS):
+        assert np.allclose(fits[0]["dials"][name], value, atol=1e-5)

@@ -416,9 +416,18 @@
     this.lengthLabel = el("p", { "class": "tx-length", "aria-live": "polite" }, panel);
     this.message = el("p", { "class": "tx-error", role: "alert" }, panel);
     var files = el("details", { "class": "tx-files" }, panel);
-    el("summary", { text: "key file, Python, import" }, files);
+    el("summary", { text: "key file, Python, import, export" }, files);
     this.keyText = el("textarea", { readonly: "", rows: "6", "aria-label": "key file for tcbviz plot" }, files);
     this.pyText = el("textarea", { readonly: "", rows: "6", "aria-label": "Python that rebuilds this curve" }, files);
+    // the same bytes as `tcbviz export` on the key file above (export.js, tested)
+    var exports = el("div", { "class": "tx-row tx-export" }, files);
+    var glbButton = el("button", { type: "button", text: "download .glb", "aria-label": "download the curve as glTF (.glb)" }, exports);
+    glbButton.addEventListener("click", function () { self.download("glb"); });
+    var svgButton = el("button", { type: "button", text: "download .svg", "aria-label": "download the curve as SVG" }, exports);
+    svgButton.addEventListener("click", function () { self.download("svg"); });
+    var tableButton = el("button", { type: "button", text: "copy key table", "aria-label": "copy the Hermite key table (CSV)" }, exports);
+    tableButton.addEventListener("click", function () { self.copyTable(); });
+    this.tableText = el("textarea", { readonly: "", rows: "4", "aria-label": "Hermite key table (CSV)", hidden: "" }, files);
     var picker = el("input", { type: "file", accept: ".json,.csv", "aria-label": "import a key file" }, files);
     picker.addEventListener("change", function () { if (picker.files[0]) self.importFile(picker.files[0]); });
     root.addEventListener("dragover", function (e) { e.preventDefault(); });
@@ -929,6 +938,40 @@
     this.history.push(this.state);
     this.state = this.future.pop();
     this.update(true);
+  };
+
+  /* The bytes `tcbviz export` writes for this curve (export.js ports the writers). */
+  Explorer.prototype.exportBytes = function (kind) {
+    var EX = window.TCBExport;
+    if (kind === "glb") return EX.glb(this.spline);
+    if (kind === "svg") return new TextEncoder().encode(EX.svg(this.spline, this.state.yDown ? "down" : "up"));
+    return new TextEncoder().encode(EX.keysCsv(this.spline));
+  };
+
+  Explorer.prototype.download = function (kind) {
+    var bytes;
+    try { bytes = this.exportBytes(kind); } catch (e) { this.message.textContent = (e.name || "Error") + ": " + e.message; return; }
+    var type = kind === "glb" ? "model/gltf-binary" : "image/svg+xml";
+    var url = URL.createObjectURL(new Blob([bytes], { type: type }));
+    var link = el("a", { href: url, download: "tcb-curve." + kind }, this.root);
+    link.click();
+    this.root.removeChild(link);
+    setTimeout(function () { URL.revokeObjectURL(url); }, 0);
+  };
+
+  /* Copy the key table; the text also shows, selected, for a browser that refuses the copy. */
+  Explorer.prototype.copyTable = function () {
+    var text = new TextDecoder().decode(this.exportBytes("keys-csv"));
+    var box = this.tableText, self = this;
+    box.hidden = false;
+    box.value = text;
+    box.select();
+    var done = function () { self.lengthLabel.setAttribute("data-copied", "key table"); };
+    if (navigator.clipboard && navigator.clipboard.writeText) {
+      navigator.clipboard.writeText(text).then(done, function () { done(); });
+    } else {
+      done();
+    }
   };
 
   Explorer.prototype.importFile = function (file) {

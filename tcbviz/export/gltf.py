@@ -52,6 +52,11 @@ def _padded(values: np.ndarray) -> np.ndarray:
     return out
 
 
+def _extreme(values: np.ndarray, reduce: Any) -> list[float]:
+    """Per column, the least or greatest float32 value, as floats (a zero without sign)."""
+    return np.atleast_1d(reduce(values, axis=0).astype(np.float64) + 0.0).tolist()
+
+
 def _document(spline: HermiteSpline, linear_samples: int) -> tuple[dict[str, Any], bytes]:
     """The glTF JSON (without the buffer's uri) and the binary buffer."""
     if spline.dim > 3:
@@ -59,7 +64,9 @@ def _document(spline: HermiteSpline, linear_samples: int) -> tuple[dict[str, Any
     if not isinstance(linear_samples, int) or isinstance(linear_samples, bool) or linear_samples < 0:
         raise ExportError(f"linear_samples must be a whole number >= 0; got {linear_samples!r}")
     keys = spline.hermite_keys()
-    times = keys.times.astype(np.float32)
+    # + 0.0 turns -0.0 into 0.0 everywhere: no reader needs the sign of a zero, and the
+    # explorer's writer (export.js) then gives the same bytes without tracking it
+    times = (keys.times + 0.0).astype(np.float32)
     if np.any(np.diff(times) <= 0):
         i = int(np.argmax(np.diff(times) <= 0))
         raise ExportError(
@@ -68,15 +75,15 @@ def _document(spline: HermiteSpline, linear_samples: int) -> tuple[dict[str, Any
         )
     triples = np.stack([_padded(keys.incoming), _padded(keys.values), _padded(keys.outgoing)], axis=1)
     with np.errstate(over="ignore"):  # beyond float32 becomes inf, refused just below
-        output = triples.reshape(-1, 3).astype(np.float32)
+        output = (triples.reshape(-1, 3) + 0.0).astype(np.float32)
     if not (np.all(np.isfinite(output)) and np.all(np.isfinite(times))):
         raise ExportError("the curve's values or tangents exceed float32 (about 3.4e38); rescale the points")
     blobs = [times.tobytes(), output.tobytes()]
     accessors: list[dict[str, Any]] = [
         {"bufferView": 0, "componentType": _FLOAT, "count": len(times), "type": "SCALAR",
-         "min": [float(times.min())], "max": [float(times.max())]},
+         "min": _extreme(times, np.min), "max": _extreme(times, np.max)},
         {"bufferView": 1, "componentType": _FLOAT, "count": len(output), "type": "VEC3",
-         "min": output.min(axis=0).astype(float).tolist(), "max": output.max(axis=0).astype(float).tolist()},
+         "min": _extreme(output, np.min), "max": _extreme(output, np.max)},
     ]  # fmt: skip
     animations = [
         {
@@ -93,16 +100,14 @@ def _document(spline: HermiteSpline, linear_samples: int) -> tuple[dict[str, Any
         keep = np.concatenate([[True], np.diff(sample_t) > 0])  # float32 may merge close samples
         sample_t = sample_t[keep]
         with np.errstate(over="ignore"):
-            positions = _padded(spline(np.clip(sample_t.astype(np.float64), *spline.domain))).astype(
-                np.float32
-            )
+            where = spline(np.clip(sample_t.astype(np.float64), *spline.domain))
+            positions = (_padded(where) + 0.0).astype(np.float32)
         blobs += [sample_t.tobytes(), positions.tobytes()]
         accessors += [
             {"bufferView": 2, "componentType": _FLOAT, "count": len(sample_t), "type": "SCALAR",
-             "min": [float(sample_t.min())], "max": [float(sample_t.max())]},
+             "min": _extreme(sample_t, np.min), "max": _extreme(sample_t, np.max)},
             {"bufferView": 3, "componentType": _FLOAT, "count": len(positions), "type": "VEC3",
-             "min": positions.min(axis=0).astype(float).tolist(),
-             "max": positions.max(axis=0).astype(float).tolist()},
+             "min": _extreme(positions, np.min), "max": _extreme(positions, np.max)},
         ]  # fmt: skip
         animations.append(
             {
@@ -137,7 +142,7 @@ def _document(spline: HermiteSpline, linear_samples: int) -> tuple[dict[str, Any
         "nodes": [
             {
                 "name": "TCB curve",
-                "translation": _padded(keys.values[:1]).astype(np.float32).astype(float)[0].tolist(),
+                "translation": (output[1].astype(np.float64) + 0.0).tolist(),  # the first key's value
                 "extras": extras,
             }
         ],

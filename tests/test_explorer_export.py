@@ -1,0 +1,138 @@
+"""The explorer's export buttons: the same bytes as ``tcbviz export`` for the same state.
+
+Oracle: tcbviz's own writers (tcbviz.export) and the command line run on the explorer's
+key file. export.js is a port; here it is held to the Python bytes on 60 random curves
+under node, and its buttons, clicked in headless Chromium, to the CLI.
+"""
+
+from __future__ import annotations
+
+import base64
+import json
+import subprocess
+import sys
+import urllib.parse
+from importlib.resources import files
+from pathlib import Path
+
+import numpy as np
+import pytest
+from test_explorer import _build_site, _open
+
+import tcbviz
+from tcbviz import TCBSpline
+from tcbviz.export import export
+
+EXPLORER = files("tcbviz") / "explorer"
+HARNESS = r"""
+const TCB = require(process.argv[1] + "/tcb.js");
+const EX = require(process.argv[1] + "/export.js");
+const cases = JSON.parse(require("fs").readFileSync(0, "utf8"));
+const out = cases.map((c) => {
+  const s = TCB.build(c);
+  const r = { version: EX.VERSION, csv: EX.keysCsv(s) };
+  try { r.glb = Buffer.from(EX.glb(s)).toString("base64"); } catch (e) { r.glb = "error: " + e.message; }
+  try { r.svg = EX.svg(s, c.y); } catch (e) { r.svg = "error: " + e.message; }
+  return r;
+});
+process.stdout.write(JSON.stringify(out));
+"""
+RULES = ("eberly", "kochanek-bartels", "span", "barry-goldman")
+
+
+def _cases():
+    rng = np.random.default_rng(3)
+    cases = []
+    for k in range(60):
+        dim, n = 1 + k % 3, 2 + k % 6
+        ends = ("natural", "duplicate", "reflect", "closed")[k % 4]
+        cases.append(
+            {
+                "points": (rng.normal(size=(n, dim)) * 10 ** rng.uniform(-3, 3)).tolist(),
+                "times": np.cumsum(rng.uniform(0.1, 3, n + (ends == "closed"))).tolist(),
+                "rule": RULES[(k // 4) % 4],
+                "ends": ends,
+                "tension": rng.uniform(-1, 1, n).tolist(),
+                "continuity": rng.uniform(-1, 1, n).tolist(),
+                "bias": rng.uniform(-1, 1, n).tolist(),
+                "matchSpeed": k % 5 == 0,
+                "y": ("up", "down")[k % 2],
+            }
+        )
+    return cases
+
+
+def test_export_js_writes_pythons_bytes():
+    cases = _cases()
+    done = subprocess.run(
+        ["node", "-e", HARNESS, str(EXPLORER)],
+        input=json.dumps(cases),
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert done.returncode == 0, done.stderr
+    compared = 0
+    for case, js in zip(cases, json.loads(done.stdout)):
+        assert js["version"] == tcbviz.__version__
+        dials = {name: case[name] for name in ("tension", "continuity", "bias")}
+        spline = TCBSpline(
+            case["points"],
+            case["times"],
+            rule=case["rule"],
+            ends=case["ends"],
+            match_speed=case["matchSpeed"],
+            **dials,
+        )
+        assert base64.b64decode(js["glb"]) == export(spline, "glb")
+        assert js["csv"].encode() == export(spline, "keys-csv")
+        if spline.dim == 2:
+            assert js["svg"].encode() == export(spline, "svg", y=case["y"])
+            compared += 1
+        else:
+            assert js["svg"].startswith("error: SVG draws 2-D curves")
+    assert compared >= 15
+
+
+@pytest.fixture(scope="module")
+def site(tmp_path_factory):
+    pages = {"index.rst": "Explore\n=======\n\n.. tcbviz-explorer::\n"}
+    return _build_site(tmp_path_factory.mktemp("explorer-export"), pages)
+
+
+@pytest.mark.parametrize(
+    "state",
+    [
+        {"times": [0, 1, 3.5, 4, 7, 8], "rule": "span", "tension": [0.2] * 6, "bias": [-0.4] * 6},
+        {"ends": "closed", "times": [0, 1, 2, 4, 5, 6, 7], "matchSpeed": True, "yDown": True},
+    ],
+    ids=["open-span", "closed-y-down"],
+)
+def test_the_buttons_download_what_the_cli_writes(browser, site, tmp_path, state):
+    url = (site / "index.html").as_uri() + "#" + urllib.parse.quote(json.dumps(state))
+    ctx, page, problems = _open(browser, url)
+    page.click("summary:has-text('key file, Python, import, export')")
+    got = {}
+    for kind in ("glb", "svg"):
+        with page.expect_download() as info:
+            page.click(f"button:has-text('download .{kind}')")
+        download = info.value
+        assert download.suggested_filename == f"tcb-curve.{kind}"
+        got[kind] = Path(download.path()).read_bytes()
+    page.click("button:has-text('copy key table')")
+    got["csv"] = page.input_value("textarea[aria-label='Hermite key table (CSV)']").encode()
+    keys = tmp_path / "keys.json"
+    keys.write_text(page.input_value("textarea[aria-label='key file for tcbviz plot']"))
+    y = "down" if state.get("yDown") else "up"
+    for kind, extra in (("glb", []), ("svg", ["--y", y]), ("csv", ["--to", "keys-csv"])):
+        out = tmp_path / f"cli.{kind}"
+        done = subprocess.run(
+            [sys.executable, "-m", "tcbviz", "export", str(keys), "--out", str(out), *extra],
+            capture_output=True,
+            text=True,
+        )
+        assert done.returncode == 0, done.stderr
+        assert got[kind] == out.read_bytes(), kind
+    # blob: URLs are the downloads themselves, not a request off the page
+    assert [p for p in problems if not p.startswith("blob:")] == []
+    ctx.close()
