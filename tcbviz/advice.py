@@ -57,6 +57,18 @@ def approve_command(names: Iterable[str], baselines: Path | str | None = None) -
     return f"{tcbviz_command()} figures --accept{out}{(' ' + named) if named else ''}"
 
 
+def pytest_accept_command(
+    nodeids: Iterable[str], baselines: Path | str | None = None, *, stack: bool = False
+) -> str:
+    """The pytest command that approves a project's own figures (their tests re-draw them)."""
+    out = ""
+    if baselines is not None and Path(baselines).absolute() != DEFAULT_BASELINES.absolute():
+        out = f" --tcbviz-baselines {_shown(Path(baselines).absolute())}"
+    option = "--tcbviz-accept-stack" if stack else "--tcbviz-accept"
+    named = " ".join(shlex.quote(n) for n in nodeids)
+    return f"{_shown(Path(sys.executable))} -m pytest {option}{out}{(' ' + named) if named else ''}"
+
+
 def accept_stack_command(baselines: Path | str | None = None) -> str:
     """The command that re-renders every baseline on this stack and records it."""
     out = ""

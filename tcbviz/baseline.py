@@ -78,9 +78,11 @@ def paths(root: Path | str, name: str) -> BaselinePaths:
 
 
 def orphans(root: Path | str) -> list[Path]:
-    """Baseline files under ``root`` that no registry figure owns."""
+    """Baseline files under ``root`` that no figure owns: neither a registry figure nor a
+    figure of the manifest (a project's own, checked by its tests)."""
     root = Path(root)
-    owned = {p for name in REGISTRY for p in paths(root, name).all()}
+    names = set(REGISTRY) | set(read_manifest(root)["figures"])
+    owned = {p for name in names for p in paths(root, name).all()}
     found = [*root.glob("*.png"), *root.glob("graphics/*.png"), *root.glob("data/*.json")]
     return sorted(p for p in found if p not in owned)
 
@@ -155,8 +157,10 @@ def _update_manifest(root: Path, name: str, entry: dict[str, Any] | None) -> Non
             figures.pop(name, None)
         else:
             figures[name] = entry
+        # the registry's figures in its order, then a project's own in name order
         order = list(REGISTRY)
         kept = sorted((n for n in figures if n in REGISTRY), key=order.index)
+        kept += sorted(n for n in figures if n not in REGISTRY)
         blob = (json.dumps({"figures": {n: figures[n] for n in kept}}, indent=1) + "\n").encode()
         write_bytes_atomic(root / MANIFEST, blob)
 

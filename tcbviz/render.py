@@ -123,6 +123,30 @@ def _patch(patch: Any) -> dict[str, Any]:
     }
 
 
+def _image(image: Any) -> dict[str, Any]:
+    """An image's placement, colour mapping and values, block-averaged to at most 16 × 16."""
+    array = np.ma.filled(np.ma.asarray(image.get_array(), dtype=np.float64), np.nan)
+    rows, cols = array.shape[:2]
+    step_r, step_c = max(1, -(-rows // 16)), max(1, -(-cols // 16))
+    blocks = [
+        [np.nanmean(array[r : r + step_r, c : c + step_c], axis=(0, 1)) for c in range(0, cols, step_c)]
+        for r in range(0, rows, step_r)
+    ]
+    return {
+        "extent": _numbers(image.get_extent()),
+        "shape": list(array.shape),
+        "clim": _no_nan(_numbers([np.nan if v is None else v for v in image.get_clim()])),
+        "cmap": image.get_cmap().name,
+        "values": _no_nan(_numbers(blocks)),  # a fully masked block is None, not NaN (JSON)
+    }
+
+
+def _no_nan(values: Any) -> Any:
+    if isinstance(values, list):
+        return [_no_nan(v) for v in values]
+    return None if isinstance(values, float) and values != values else values
+
+
 def _text(text: Any) -> dict[str, Any]:
     entry: dict[str, Any] = {
         "text": text.get_text(),
@@ -162,6 +186,8 @@ def figure_data(fig: Any) -> dict[str, Any]:
         }
         if hasattr(ax, "get_zlim"):
             entry["zlim"] = _numbers(ax.get_zlim())
+        if ax.images:  # only where there are images: other figures' data stay as they were
+            entry["images"] = [_image(image) for image in ax.images]
         axes.append(entry)
     texts = [_text(t) for t in fig.findobj(Text) if t.get_visible() and t.get_text().strip()]
     return {

@@ -33,6 +33,7 @@ def record(outcome: Any) -> dict[str, Any]:
     status = "failed" if not outcome.passed else ("drift" if outcome.drift else "passed")
     return {
         "name": outcome.name,
+        "kind": getattr(outcome, "kind", None),
         "status": status,
         "reasons": list(outcome.reasons),
         "drift": list(outcome.drift),

@@ -1,0 +1,155 @@
+"""Anyone's figure as a :class:`~tcbviz.figures.Rendered`: the three layers of a matplotlib
+Figure, a pyvista Plotter or a pyvista mesh, drawn as the user drew it.
+
+No style is forced on the figure: it is saved as it is, with only the metadata that would
+make two saves differ (timestamps, the software string) left out. A ``style`` (a matplotlib
+style name, file or dict) may be given per check; it applies to the saving, as
+``matplotlib.style.context`` does.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Mapping
+from contextlib import nullcontext
+from typing import Any
+
+__all__ = ["FigureNameError", "check_name", "kind_of", "rendered", "user_spec"]
+
+_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9._-]*")
+
+
+class FigureNameError(ValueError):
+    """A figure name that cannot name baseline files (the message says why)."""
+
+
+def check_name(name: object) -> str:
+    """A figure name: letters, digits, ``.``, ``_`` and ``-``, not starting with ``.``; it
+    names the files ``NAME.png``, ``graphics/NAME.png`` and ``data/NAME.json``."""
+    if not isinstance(name, str):
+        raise TypeError(f"name must be a string; got {type(name).__name__} {name!r}")
+    if "/" in name or "\\" in name:
+        raise FigureNameError(
+            f"name must not hold a path separator; got {name!r} (it names files in one folder)"
+        )
+    if not _NAME.fullmatch(name):
+        raise FigureNameError(
+            f"name must be letters, digits, '.', '_' and '-', starting with a letter or digit; got {name!r}"
+        )
+    return name
+
+
+def kind_of(figure: object) -> str:
+    """``"2d"`` for a matplotlib Figure, ``"3d"`` for a pyvista Plotter or mesh.
+
+    Raises
+    ------
+    TypeError
+        For anything else, naming what was given.
+    """
+    module = type(figure).__module__.split(".")[0]
+    if module == "matplotlib":
+        from matplotlib.figure import Figure
+
+        if isinstance(figure, Figure):
+            return "2d"
+    if module == "pyvista" or module == "vtkmodules":
+        import pyvista as pv
+
+        if isinstance(figure, (pv.Plotter, pv.DataSet)):
+            return "3d"
+    raise TypeError(
+        "a figure check takes a matplotlib Figure, a pyvista Plotter or a pyvista mesh; got "
+        f"{type(figure).__module__}.{type(figure).__qualname__}"
+        + (
+            " (matplotlib Axes: pass ax.figure)"
+            if hasattr(figure, "get_figure") and module == "matplotlib"
+            else ""
+        )
+    )
+
+
+def _not_rebuilt(**_: Any) -> Any:
+    raise RuntimeError("a user's figure is drawn by its test, not by tcbviz's registry")
+
+
+def user_spec(
+    name: str, kind: str, tolerance: Mapping[str, float] | None = None, source: str = "user figure"
+) -> Any:
+    """The :class:`~tcbviz.figures.FigureSpec` that stands for a user's figure in the engine."""
+    from tcbviz.compare import Tolerance
+    from tcbviz.figures import FigureSpec
+
+    tolerance = dict(tolerance or {})
+    known = set(Tolerance.__dataclass_fields__)
+    unknown = sorted(set(tolerance) - known)
+    if unknown:
+        raise ValueError(f"tolerance has no field {unknown[0]!r}; the fields are {', '.join(sorted(known))}")
+    return FigureSpec(check_name(name), "", source, kind, _not_rebuilt, {}, tolerance)  # type: ignore[arg-type]
+
+
+def _style(style: Any) -> Any:
+    if style is None:
+        return nullcontext()
+    import matplotlib.style
+
+    return matplotlib.style.context(style)
+
+
+def rendered(
+    figure: Any,
+    name: str,
+    *,
+    tolerance: Mapping[str, float] | None = None,
+    style: Any = None,
+    source: str = "user figure",
+) -> Any:
+    """The PNG, the data layer and (deferred) the text-free layer of a user's figure.
+
+    Parameters
+    ----------
+    figure : matplotlib.figure.Figure, pyvista.Plotter or pyvista.DataSet
+        A mesh is shown in tcbviz's off-screen plotter (fixed size, background, lighting).
+    name : str
+        The baseline's name (see :func:`check_name`).
+    tolerance : mapping, optional
+        Fields of :class:`tcbviz.compare.Tolerance` to change for this figure.
+    style : str, dict or path, optional
+        A matplotlib style for the saving; none by default (the figure as drawn).
+
+    Returns
+    -------
+    tcbviz.figures.Rendered
+    """
+    from tcbviz.figures import Rendered
+
+    kind = kind_of(figure)
+    spec = user_spec(name, kind, tolerance, source)
+    if kind == "2d":
+        from tcbviz import render as r2d
+
+        with _style(style):
+            png = r2d.save(figure, "png")
+            data = r2d.figure_data(figure)
+
+        def draw_graphics() -> bytes:
+            with _style(style):
+                return r2d.graphics_png(figure)
+
+        return Rendered(spec, {"png": png}, None, data, draw_graphics)
+    import pyvista as pv
+
+    from tcbviz import render3d
+
+    plotter = figure
+    if isinstance(figure, pv.DataSet):
+        plotter = render3d.new_plotter()
+        plotter.add_mesh(figure)
+    else:
+        render3d.ensure_headless()
+    png = render3d.screenshot_png(plotter)
+    data = render3d.mesh_data(plotter)
+    layer = render3d.graphics_png(plotter)
+    if plotter is not figure:
+        plotter.close()
+    return Rendered(spec, {"png": png}, layer, data)
