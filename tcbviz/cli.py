@@ -305,6 +305,21 @@ def _os_error(exc: OSError, path: object) -> str:
     return f"cannot write {target}: {reason}" + (f" (writing {path})" if str(target) != str(path) else "")
 
 
+def _start_method() -> str:
+    """How to start the render workers: fork where it is safe and fast, else forkserver.
+
+    A fork copies one thread only; in a process that runs others (a test runner's HTTP
+    server, a browser driver, an import under way in another thread) the copy can hold
+    half-imported modules and locks nobody will release (seen: pyvista "partially
+    initialized" in the workers). Forking is then replaced by a clean server process.
+    """
+    import threading
+
+    if sys.platform != "linux":
+        return "spawn"
+    return "fork" if threading.active_count() == 1 else "forkserver"
+
+
 def _terminate(signum: int, frame: Any) -> None:
     """Turn SIGTERM into an exception so that atomic writes clean up their temporary files."""
     raise SystemExit(128 + signum)
@@ -445,7 +460,7 @@ def _figures_into(args: argparse.Namespace) -> int:
             except Exception as exc:  # report and go on with the other figures
                 failures.append((spec.name, exc))
     else:
-        context = multiprocessing.get_context("fork" if sys.platform == "linux" else "spawn")
+        context = multiprocessing.get_context(_start_method())
         with ProcessPoolExecutor(jobs, mp_context=context) as pool:
             futures = {pool.submit(_render_job, s.name, formats): s.name for s in order}
             try:

@@ -17,6 +17,14 @@ Usage in ``conf.py``: ``extensions = ["tcbviz.sphinxext"]``; in a page::
        :width: 90%
 
        An optional caption that replaces the registry's.
+
+A project's own figures work the same way, named ``module:function``: the function takes no
+arguments and returns a matplotlib Figure or a pyvista Plotter or mesh, drawn as it draws it
+(no tcbviz style), captioned by its docstring's first paragraph unless the directive has
+content. Its cache key covers the source of the module and of every module of the same
+top-level package that is loaded after importing it, and the rendering stack::
+
+    .. tcbviz-figure:: mypkg.figures:damped
 """
 
 from __future__ import annotations
@@ -40,11 +48,62 @@ __all__ = ["TCBExplorer", "TCBFigure", "figure_key", "setup"]
 FOLDER = "tcbviz-figures"
 
 
+def _user_function(name: str) -> Any:
+    """The function of a ``module:function`` figure name (raises ValueError if there is none)."""
+    import importlib
+
+    module_name, _, attribute = name.partition(":")
+    try:
+        module = importlib.import_module(module_name)
+    except ImportError as exc:
+        raise ValueError(f"figure {name!r}: cannot import {module_name!r}: {exc}") from None
+    function = getattr(module, attribute, None)
+    if not callable(function):
+        raise ValueError(f"figure {name!r}: {module_name} has no function {attribute!r}")
+    return function
+
+
+def _project_sources(module_name: str) -> dict[str, str]:
+    """SHA-256 of the source of every loaded module of ``module_name``'s top-level package."""
+    import sys
+
+    top = module_name.split(".")[0]
+    digests = {}
+    for name, module in sorted(sys.modules.items()):
+        if name != top and not name.startswith(top + "."):
+            continue
+        path = getattr(module, "__file__", None)
+        if path and os.path.exists(path):
+            with open(path, "rb") as handle:
+                digests[name] = hashlib.sha256(handle.read()).hexdigest()
+    return digests
+
+
+def _user_key(name: str) -> str:
+    from tcbviz.stacks import code_digest, stack
+
+    function = _user_function(name)
+    parts = {
+        "code": code_digest(),
+        "name": name,
+        "sources": _project_sources(function.__module__),
+        "stack": stack(with_3d=True),
+    }
+    return hashlib.sha256(json.dumps(parts, sort_keys=True).encode()).hexdigest()[:20]
+
+
+def _file_stem(name: str) -> str:
+    """A file name for a figure name (``mypkg.figures:damped`` becomes ``mypkg.figures-damped``)."""
+    return re.sub(r"[^A-Za-z0-9._-]", "-", name)
+
+
 def figure_key(name: str) -> str:
-    """The cache key of a registry figure: code, parameters and rendering stack."""
+    """The cache key of a figure: code, parameters (or a project's sources) and rendering stack."""
     from tcbviz.figures import get
     from tcbviz.stacks import code_digest, stack
 
+    if ":" in name:
+        return _user_key(name)
     spec = get(name)
     parts = {
         "code": code_digest(),
@@ -62,12 +121,22 @@ def _ensure_image(cache_dir: Path, name: str, key: str) -> Path:
     from tcbviz.atomic import write_bytes_atomic
     from tcbviz.figures import get, render
 
-    target = cache_dir / f"{name}-{key}.png"
+    stem = _file_stem(name)
+    target = cache_dir / f"{stem}-{key}.png"
     if not target.exists():
-        png = render(get(name), graphics=False).files["png"]
+        if ":" in name:
+            from tcbviz.regression.user import rendered
+
+            figure = _user_function(name)()
+            png = rendered(figure, stem, source=f"figure {name}").files["png"]
+            close = getattr(figure, "close", None)
+            if callable(close) and type(figure).__module__.startswith("pyvista"):
+                close()
+        else:
+            png = render(get(name), graphics=False).files["png"]
         write_bytes_atomic(target, png)
-        for old in cache_dir.glob(f"{name}-*.png"):  # earlier keys of this figure
-            if old != target and old.stem.rsplit("-", 1)[0] == name:
+        for old in cache_dir.glob(f"{stem}-*.png"):  # earlier keys of this figure
+            if old != target and old.stem.rsplit("-", 1)[0] == stem:
                 old.unlink(missing_ok=True)  # another parallel reader may have removed it
     return target
 
@@ -87,12 +156,18 @@ class TCBFigure(SphinxDirective):
         from tcbviz.figures import UnknownFigureError, get
 
         name = self.arguments[0]
+        if ":" in name:
+            spec = self._user_spec(name)
+        else:
+            try:
+                spec = get(name)
+            except UnknownFigureError as exc:
+                raise self.error(str(exc)) from None
         try:
-            spec = get(name)
-        except UnknownFigureError as exc:
+            key = figure_key(name)
+            path = _ensure_image(Path(self.env.doctreedir) / FOLDER, name, key)
+        except (TypeError, ValueError) as exc:
             raise self.error(str(exc)) from None
-        key = figure_key(name)
-        path = _ensure_image(Path(self.env.doctreedir) / FOLDER, name, key)
         keys = self.env.tcbviz_figures.setdefault(self.env.docname, {})  # type: ignore[attr-defined]
         keys[name] = key
         # relative to the page's folder, which Sphinx resolves wherever the cache is
@@ -105,22 +180,34 @@ class TCBFigure(SphinxDirective):
         # one page may show a figure twice: ids must stay unique on the page
         used = self.env.temp_data.setdefault("tcbviz_figure_ids", {})
         used[name] = used.get(name, 0) + 1
-        figure["ids"] = [f"figure-{name}" + (f"-{used[name]}" if used[name] > 1 else "")]
+        figure["ids"] = [f"figure-{_file_stem(name)}" + (f"-{used[name]}" if used[name] > 1 else "")]
         caption = nodes.caption()
         if self.content:
             caption += self.parse_content_to_nodes()
         else:
             text = nodes.paragraph(text=spec.caption + " ")
-            text += nodes.emphasis(text=f"({spec.source}; figure {name})")
+            where = f"figure {name}" if ":" in name else f"{spec.source}; figure {name}"
+            text += nodes.emphasis(text=f"({where})")
             caption += text
         figure += caption
-        if spec.explore is not None and "explore" in self.env.found_docs:
+        if getattr(spec, "explore", None) is not None and "explore" in self.env.found_docs:
             # a link that opens the explorer on this figure's curve (html builders)
             up = "../" * self.env.docname.count("/")
             state = urllib.parse.quote(json.dumps(dict(spec.explore), separators=(",", ":")))
             link = nodes.reference("", "Open in the explorer", refuri=f"{up}explore.html#{state}")
             figure += nodes.paragraph("", "", link, classes=["tcbviz-explore-link"])
         return [figure]
+
+    def _user_spec(self, name: str) -> Any:
+        """What the directive needs of a project's figure: its caption (the docstring) and source."""
+        from types import SimpleNamespace
+
+        try:
+            function = _user_function(name)
+        except ValueError as exc:
+            raise self.error(str(exc)) from None
+        doc = (function.__doc__ or "").strip().split("\n\n")[0]
+        return SimpleNamespace(name=name, caption=" ".join(doc.split()) or name, source=name, explore=None)
 
 
 def _init_env(app: Any) -> None:
@@ -242,11 +329,16 @@ def _remove_superseded(app: Any, exception: Exception | None) -> None:
     from tcbviz.figures import REGISTRY
 
     current = {
-        f"{name}-{key}.png"
+        f"{_file_stem(name)}-{key}.png"
         for figures in getattr(app.env, "tcbviz_figures", {}).values()
         for name, key in figures.items()
     }
-    pattern = re.compile(rf"^({'|'.join(map(re.escape, REGISTRY))})-[0-9a-f]{{20}}\d*\.png$")
+    # the registry's figures and the project figures the pages show (module:function)
+    shown = {
+        _file_stem(name) for figures in getattr(app.env, "tcbviz_figures", {}).values() for name in figures
+    }
+    stems = sorted(set(REGISTRY) | shown)
+    pattern = re.compile(rf"^({'|'.join(map(re.escape, stems))})-[0-9a-f]{{20}}\d*\.png$")
     for folder in (Path(app.doctreedir) / FOLDER, Path(app.outdir) / "_images"):
         if not folder.is_dir():
             continue

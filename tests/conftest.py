@@ -85,3 +85,23 @@ def browser():
         chromium = pw.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_FLAGS)
         yield chromium
         chromium.close()
+
+
+@pytest.fixture
+def pytester(pytester):
+    """pytester, but keeping the modules a test imports in this process.
+
+    pytester restores ``sys.modules`` to its state before the test, which removes every
+    module first imported during it: matplotlib, VTK or a tcbviz module imported there for
+    the first time is imported again by a later test, as a second copy. Objects of the two
+    copies then fail each other's isinstance checks ("Invalid arguments to set_clip_path"),
+    half-removed packages fail to import ("partially initialized module 'pyvista'"), and a
+    mock.patch lands on a copy nobody calls. Under -n 2 that depends on which worker runs
+    which test first. Every run here is a subprocess (runpytest_subprocess), so nothing
+    needs the restore; the snapshot is replaced by one that keeps every module.
+    """
+    from _pytest.pytester import SysModulesSnapshot
+
+    assert hasattr(pytester, "_sys_modules_snapshot"), "pytest changed pytester's internals"
+    pytester._sys_modules_snapshot = SysModulesSnapshot(preserve=lambda name: True)
+    return pytester

@@ -51,6 +51,10 @@ class FigureSpec:
         ``times``, per-key ``tension``/``continuity``/``bias``, ``rule``, ``ends``,
         ``matchSpeed``), behind its "Open in the explorer" link; None for figures the
         2-D explorer cannot show.
+    style : "tcbviz", None, or a matplotlib style
+        What a 2-D figure is drawn and saved in: tcbviz's own style (its figures), none (a
+        project's figure as its builder draws it), or any style ``matplotlib.style.context``
+        takes.
     """
 
     name: str
@@ -61,6 +65,7 @@ class FigureSpec:
     params: Mapping[str, Any] = field(default_factory=dict)
     tolerance: Mapping[str, float] = field(default_factory=dict)
     explore: Mapping[str, Any] | None = None
+    style: Any = "tcbviz"
 
 
 def explorer_state(
@@ -123,6 +128,32 @@ class UnknownFigureError(ValueError):
     """A figure name that is not in the registry; the message suggests the closest names."""
 
 
+#: The entry-point group through which a project adds its figures to the registry: each
+#: entry point names a list of :class:`FigureSpec` (``mypkg.figures:FIGURES``), so that
+#: ``tcbviz list`` and ``tcbviz figures --accept --out DIR`` work on them.
+ENTRY_POINTS = "tcbviz.figures"
+
+
+def _project_figures() -> list[tuple[str, FigureSpec]]:
+    from importlib.metadata import entry_points
+
+    found = []
+    for point in sorted(entry_points(group=ENTRY_POINTS), key=lambda p: p.name):
+        try:
+            specs = point.load()
+        except Exception as exc:  # a broken plugin must say which it is, not break tcbviz silently
+            raise RuntimeError(
+                f"the {ENTRY_POINTS} entry point {point.name!r} ({point.value}) failed: {exc}"
+            ) from exc
+        if not isinstance(specs, (list, tuple)) or not all(isinstance(s, FigureSpec) for s in specs):
+            raise RuntimeError(
+                f"the {ENTRY_POINTS} entry point {point.name!r} ({point.value}) must name a list of "
+                f"tcbviz.figures.FigureSpec; got {type(specs).__name__}"
+            )
+        found += [(point.name, spec) for spec in specs]
+    return found
+
+
 def _collect() -> dict[str, FigureSpec]:
     from tcbviz.figures import gallery, motion, nonuniform, note, space
 
@@ -132,6 +163,12 @@ def _collect() -> dict[str, FigureSpec]:
             if spec.name in registry:
                 raise RuntimeError(f"two figures are named {spec.name!r}")
             registry[spec.name] = spec
+    for plugin, spec in _project_figures():
+        if spec.name in registry:
+            raise RuntimeError(
+                f"the {ENTRY_POINTS} entry point {plugin!r} names a figure {spec.name!r} that exists"
+            )
+        registry[spec.name] = spec
     return registry
 
 
@@ -167,6 +204,21 @@ def select(names: list[str] | None) -> list[FigureSpec]:
     return [spec for spec in REGISTRY.values() if spec.name in wanted]
 
 
+def _style_of(spec: FigureSpec) -> Any:
+    """The style context a 2-D figure is drawn in (see :attr:`FigureSpec.style`)."""
+    from contextlib import nullcontext
+
+    from tcbviz import render as r2d
+
+    if spec.style == "tcbviz":
+        return r2d.style()
+    if spec.style is None:
+        return nullcontext()
+    import matplotlib.style
+
+    return matplotlib.style.context(spec.style)
+
+
 def render(spec: FigureSpec, formats: tuple[str, ...] = ("png",), *, graphics: bool = True) -> Rendered:
     """Draw a figure and encode it in ``formats``, with its data and graphics layer.
 
@@ -182,7 +234,7 @@ def render(spec: FigureSpec, formats: tuple[str, ...] = ("png",), *, graphics: b
 
     wanted = ("png", *(f for f in formats if f != "png"))
     if spec.kind == "2d":
-        with r2d.style():
+        with _style_of(spec):
             fig = spec.builder(**spec.params)
             files = {"png": r2d.save(fig, "png")}
             data = r2d.figure_data(fig)  # read as the PNG was drawn, before any other draw
@@ -191,7 +243,7 @@ def render(spec: FigureSpec, formats: tuple[str, ...] = ("png",), *, graphics: b
                 return Rendered(spec, files, r2d.graphics_png(fig), data)
 
         def draw_graphics() -> bytes:
-            with r2d.style():
+            with _style_of(spec):
                 return r2d.graphics_png(fig)
 
         return Rendered(spec, files, None, data, draw_graphics)
