@@ -67,7 +67,7 @@ def _run(python: Path, folder: Path, suite: str, *args: str, mutation: str = "")
     env = {**__import__("os").environ, "MUTATION": mutation, "PYVISTA_OFF_SCREEN": "true"}
     start = time.perf_counter()
     subprocess.run(
-        [str(python), "-m", "pytest", "-q", "-p", "no:cacheprovider", suite, f"--junitxml={report}", *args],
+        [str(python), "-m", "pytest", "-q", suite, f"--junitxml={report}", *args],
         cwd=folder,
         env=env,
         capture_output=True,
@@ -96,8 +96,8 @@ SUITES = {
     ),
     "tcbviz": (
         "test_with_tcbviz.py",
-        ["-p", "no:pytest_pyvista"],
-        ["--tcbviz-accept", "-p", "no:pytest_pyvista"],
+        ["-p", "no:pyvista"],
+        ["--tcbviz-accept", "-p", "no:pyvista"],
     ),
 }
 

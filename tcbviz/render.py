@@ -98,17 +98,29 @@ def _line(line: Any) -> dict[str, Any]:
     }
 
 
+#: Collection classes by the name the data layer records: the first of these in a
+#: collection's class hierarchy, so that a subclass a newer matplotlib introduces (3.10's
+#: FillBetweenPolyCollection is a PolyCollection) is the same data on every version.
+_STABLE_COLLECTIONS = (
+    "PathCollection", "PolyCollection", "LineCollection", "QuadMesh", "PolyQuadMesh",
+    "ContourSet", "TriMesh", "EventCollection", "PatchCollection",
+)  # fmt: skip
+
+
 def _collection(collection: Any) -> dict[str, Any]:
     paths = [_numbers(p.vertices) for p in collection.get_paths()]
-    return {
-        "type": type(collection).__name__,
+    names = [cls.__name__ for cls in type(collection).__mro__]
+    entry = {
+        "type": next((n for n in _STABLE_COLLECTIONS if n in names), names[0]),
         "offsets": _numbers(collection.get_offsets()),
         "paths": paths if len(paths) < 200 else paths[:: len(paths) // 100],
         "facecolor": _color(collection.get_facecolor()) if len(collection.get_facecolor()) else [],
         "edgecolor": _color(collection.get_edgecolor()) if len(collection.get_edgecolor()) else [],
-        "sizes": _numbers(collection.get_sizes()),
-        "zorder": float(collection.get_zorder()),
     }
+    if "PathCollection" in names:  # marker sizes; other collections have none (or, by version, no get_sizes)
+        entry["sizes"] = _numbers(collection.get_sizes())
+    entry["zorder"] = float(collection.get_zorder())
+    return entry
 
 
 def _patch(patch: Any) -> dict[str, Any]:

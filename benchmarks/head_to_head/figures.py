@@ -35,9 +35,9 @@ def _on(name: str) -> bool:
     return name == MUTATION
 
 
-def _fig(position=(0.12, 0.12, 0.82, 0.78)):
+def _fig(position=(0.12, 0.12, 0.82, 0.78), movable=False):
     fig = Figure(figsize=(4, 3), dpi=80)
-    if _on("axes moved 1 px"):
+    if movable and _on("axes moved 1 px"):
         position = (position[0] + 1 / 320, *position[1:])
     return fig, fig.add_axes(position)
 
@@ -101,14 +101,14 @@ def histogram():
 
 
 def contour():
-    fig, ax = _fig()
+    fig, ax = _fig(movable=True)
     x, y = np.meshgrid(np.linspace(-2, 2, 60), np.linspace(-2, 2, 60))
     ax.contour(x, y, np.exp(-(x**2 + y**2)), levels=6)
     return fig
 
 
 def fill():
-    fig, ax = _fig()
+    fig, ax = _fig(movable=True)
     t = np.linspace(0, 6, 100)
     ax.fill_between(t, np.sin(t) - 0.3, np.sin(t) + 0.3, alpha=0.4)
     return fig
