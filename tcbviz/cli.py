@@ -406,9 +406,9 @@ def _figures(args: argparse.Namespace) -> int:
 
 
 def _figures_into(args: argparse.Namespace) -> int:
-    from tcbviz import baseline
-    from tcbviz.compare import check_figure
     from tcbviz.figures import UnknownFigureError, select
+    from tcbviz.regression import baseline
+    from tcbviz.regression.compare import check_figure
 
     try:
         specs = select(args.names)
@@ -503,7 +503,8 @@ def _stack_refusal(root: Path, specs: list[Any]) -> str:
     Only a difference that can change the bytes of the files it would rewrite refuses
     (:data:`tcbviz.stacks.FILE_WRITERS`): another numpy or scipy changes no baseline file.
     """
-    from tcbviz import advice, baseline, stacks
+    from tcbviz import advice
+    from tcbviz.regression import baseline, stacks
 
     found: dict[str, tuple[Any, Any]] = {}
     for spec in specs:
@@ -586,8 +587,8 @@ def _curve(args: argparse.Namespace, what: str) -> Any:
 
 def _plot(args: argparse.Namespace) -> int:
     from tcbviz import render
-    from tcbviz.atomic import write_bytes_atomic
     from tcbviz.plot import plot_spline
+    from tcbviz.regression.atomic import write_bytes_atomic
 
     fmt = args.out.suffix.lower().lstrip(".")
     if fmt not in FORMATS:
@@ -628,8 +629,8 @@ def _plot(args: argparse.Namespace) -> int:
 def _vectors(args: argparse.Namespace) -> int:
     from importlib import resources
 
-    from tcbviz.atomic import write_bytes_atomic
     from tcbviz.conformance import vectors
+    from tcbviz.regression.atomic import write_bytes_atomic
 
     if args.run is not None:
         from tcbviz.conformance import harness, peers
@@ -686,9 +687,9 @@ def _identify(args: argparse.Namespace) -> int:
 
 
 def _export(args: argparse.Namespace) -> int:
-    from tcbviz.atomic import write_bytes_atomic
     from tcbviz.export import ExportError, export
     from tcbviz.export.gltf import to_gltf_and_bin
+    from tcbviz.regression.atomic import write_bytes_atomic
 
     to = args.to or _EXPORT_SUFFIXES.get(args.out.suffix.lower())
     if to is None:

@@ -80,7 +80,7 @@ def _project_sources(module_name: str) -> dict[str, str]:
 
 
 def _user_key(name: str) -> str:
-    from tcbviz.stacks import code_digest, stack
+    from tcbviz.regression.stacks import code_digest, stack
 
     function = _user_function(name)
     parts = {
@@ -100,7 +100,7 @@ def _file_stem(name: str) -> str:
 def figure_key(name: str) -> str:
     """The cache key of a figure: code, parameters (or a project's sources) and rendering stack."""
     from tcbviz.figures import get
-    from tcbviz.stacks import code_digest, stack
+    from tcbviz.regression.stacks import code_digest, stack
 
     if ":" in name:
         return _user_key(name)
@@ -118,8 +118,8 @@ def figure_key(name: str) -> str:
 
 def _ensure_image(cache_dir: Path, name: str, key: str) -> Path:
     """Render figure ``name`` into ``cache_dir`` unless its keyed file exists; drop older keys."""
-    from tcbviz.atomic import write_bytes_atomic
     from tcbviz.figures import get, render
+    from tcbviz.regression.atomic import write_bytes_atomic
 
     stem = _file_stem(name)
     target = cache_dir / f"{stem}-{key}.png"

@@ -15,8 +15,8 @@ In pytest the ``figure_regression`` fixture and the ``tcbviz_figure`` marker do 
 pytest-mpl or pytest-pyvista".
 """
 
-from tcbviz.baseline import write as write_baseline
-from tcbviz.compare import (
+from tcbviz.regression.baseline import write as write_baseline
+from tcbviz.regression.compare import (
     DEFAULT_TOLERANCE,
     FigureCheck,
     FigureMismatch,
@@ -25,7 +25,7 @@ from tcbviz.compare import (
     check_figure,
     compare_images,
 )
-from tcbviz.datadiff import compare_data
+from tcbviz.regression.datadiff import compare_data
 from tcbviz.regression.equal import EqualityCheck, check_figures_equal
 from tcbviz.regression.user import FigureNameError, rendered
 

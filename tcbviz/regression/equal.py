@@ -38,7 +38,12 @@ def check_figures_equal(
     -------
     EqualityCheck
     """
-    from tcbviz.compare import DEFAULT_TOLERANCE, ImageComparisonError, compare_data, compare_images
+    from tcbviz.regression.compare import (
+        DEFAULT_TOLERANCE,
+        ImageComparisonError,
+        compare_data,
+        compare_images,
+    )
     from tcbviz.regression.user import kind_of, rendered
 
     if kind_of(test) != kind_of(reference):

@@ -77,8 +77,8 @@ def user_spec(
     name: str, kind: str, tolerance: Mapping[str, float] | None = None, source: str = "user figure"
 ) -> Any:
     """The :class:`~tcbviz.figures.FigureSpec` that stands for a user's figure in the engine."""
-    from tcbviz.compare import Tolerance
     from tcbviz.figures import FigureSpec
+    from tcbviz.regression.compare import Tolerance
 
     tolerance = dict(tolerance or {})
     known = set(Tolerance.__dataclass_fields__)

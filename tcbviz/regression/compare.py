@@ -1,0 +1,483 @@
+"""Pure comparison of figures: images, the data behind them, and the verdict for one figure.
+
+A figure passes its regression check when three layers agree with the baseline:
+
+1. **data**: the numbers and strings it draws (:func:`compare_data`), to a tight float
+   tolerance. It catches changes far too small to see (a tension change of 0.01) and
+   changes of content that font rendering cannot fake (a label's text).
+2. **graphics**: the figure with all text hidden, compared strictly. Font drift cannot
+   touch it; a moved, recoloured or thickened curve or a shifted axes box fails here.
+3. **image**: the whole figure, with an anti-aliasing-aware measure
+   (:attr:`ImageDiff.unexplained`) that forgives pixels a neighbour explains. It absorbs
+   text re-rasterisation (hinting, anti-aliasing) and catches gross damage.
+
+When the PNG bytes equal the baseline's, layers 2 and 3 are equal by construction and the
+graphics layer is not rendered at all; that fast path is what a clean run takes.
+"""
+
+from __future__ import annotations
+
+import io
+from collections.abc import MutableMapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from tcbviz.regression.datadiff import ATOL, RTOL, DataDiff, compare_data
+
+__all__ = [
+    "DEFAULT_TOLERANCE",
+    "DataDiff",
+    "FigureCheck",
+    "FigureMismatch",
+    "ImageComparisonError",
+    "ImageDiff",
+    "Tolerance",
+    "check_figure",
+    "compare_data",
+    "compare_images",
+    "diff_image",
+    "load_image",
+]
+
+
+class ImageComparisonError(ValueError):
+    """An image that is missing, unreadable, or of another size than its counterpart."""
+
+
+class FigureMismatch(AssertionError):
+    """A figure that differs from its baseline (an AssertionError, so pytest reports a failure)."""
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    """How far a figure may drift from its baseline and still pass.
+
+    Attributes
+    ----------
+    data_rtol, data_atol : float
+        Per-number tolerance of the data layer: ``|a - b| <= atol + rtol * |b|``. Data
+        coordinates are in the figure's own units (a 300-unit canvas, seconds).
+    graphics_pixels : int
+        Pixels of the text-free layer allowed to differ by more than ``channel`` levels.
+    image_unexplained : float
+        Fraction of the full image's pixels allowed to be unexplained (see
+        :attr:`ImageDiff.unexplained`).
+    channel : int
+        Channel difference (0–255) below which a pixel counts as equal.
+    """
+
+    data_rtol: float = RTOL
+    data_atol: float = ATOL
+    graphics_pixels: int = 0
+    image_unexplained: float = 0.002
+    channel: int = 2
+
+
+DEFAULT_TOLERANCE = Tolerance()
+
+
+@dataclass(frozen=True)
+class ImageDiff:
+    """How two images of the same size differ.
+
+    Attributes
+    ----------
+    size : (int, int)
+        Width and height.
+    rms : float
+        Root-mean-square difference over all channels, on the 0–255 scale.
+    max_difference : int
+        Largest difference of any channel of any pixel.
+    differing : int
+        Pixels whose largest channel difference exceeds the tolerance's ``channel``.
+    unexplained : int
+        Differing pixels that are not anti-aliasing: a pixel is explained when each of
+        its channels lies within the range of the other image's 3×3 neighbourhood around
+        it, in both directions (an edge moved by less than a pixel, a glyph re-hinted).
+    """
+
+    size: tuple[int, int]
+    rms: float
+    max_difference: int
+    differing: int
+    unexplained: int
+
+    @property
+    def pixels(self) -> int:
+        return self.size[0] * self.size[1]
+
+    @property
+    def identical(self) -> bool:
+        return self.max_difference == 0
+
+
+def load_image(source: bytes | str | Path, what: str = "image") -> np.ndarray:
+    """Decode a PNG (bytes or a path) into an ``(height, width, 3)`` uint8 RGB array.
+
+    Raises
+    ------
+    ImageComparisonError
+        If the file is missing or is not a readable image.
+    """
+    from PIL import Image, UnidentifiedImageError
+
+    try:
+        stream = io.BytesIO(source) if isinstance(source, bytes) else open(source, "rb")  # noqa: SIM115
+    except FileNotFoundError:
+        raise ImageComparisonError(f"{what} {source} does not exist") from None
+    try:
+        with stream, Image.open(stream) as image:
+            return np.asarray(image.convert("RGB"))
+    except (UnidentifiedImageError, OSError, SyntaxError) as exc:
+        label = "bytes" if isinstance(source, bytes) else str(source)
+        raise ImageComparisonError(f"{what} {label} is not a readable image: {exc}") from None
+
+
+def _neighbourhood_range(
+    image: np.ndarray, rows: np.ndarray, cols: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Per-channel minimum and maximum over the 3×3 neighbourhood of the pixels ``(rows, cols)``.
+
+    Only the pixels asked for are visited (those that differ), so the cost follows the size
+    of the difference, not of the image. Edges repeat the border pixel.
+    """
+    height, width = image.shape[:2]
+    low = high = None
+    for dy in (-1, 0, 1):
+        r = np.clip(rows + dy, 0, height - 1)
+        for dx in (-1, 0, 1):
+            values = image[r, np.clip(cols + dx, 0, width - 1)]
+            low = values if low is None else np.minimum(low, values)
+            high = values if high is None else np.maximum(high, values)
+    return low, high  # type: ignore[return-value]
+
+
+def compare_images(
+    expected: bytes | str | Path | np.ndarray,
+    actual: bytes | str | Path | np.ndarray,
+    channel: int = DEFAULT_TOLERANCE.channel,
+) -> ImageDiff:
+    """Compare two images pixel by pixel.
+
+    Parameters
+    ----------
+    expected, actual : bytes, path or ndarray
+        PNG bytes, a path to an image file, or decoded ``(h, w, 3)`` uint8 arrays.
+    channel : int
+        Channel difference at or below which a pixel counts as equal.
+
+    Returns
+    -------
+    ImageDiff
+
+    Raises
+    ------
+    ImageComparisonError
+        If an image is missing or unreadable, or the sizes differ.
+    """
+    a = expected if isinstance(expected, np.ndarray) else load_image(expected, "expected image")
+    b = actual if isinstance(actual, np.ndarray) else load_image(actual, "actual image")
+    if a.shape != b.shape:
+        raise ImageComparisonError(
+            f"images differ in size: expected {a.shape[1]}×{a.shape[0]}, got {b.shape[1]}×{b.shape[0]}"
+        )
+    # int16 before any arithmetic: uint8 would wrap (0 - 2 = 254)
+    a16, b16 = a.astype(np.int16), b.astype(np.int16)
+    difference = np.abs(a16 - b16)
+    differing = difference.max(axis=2) > channel
+    unexplained = 0
+    if differing.any():
+        rows, cols = np.nonzero(differing)
+        low_a, high_a = _neighbourhood_range(a16, rows, cols)
+        low_b, high_b = _neighbourhood_range(b16, rows, cols)
+        a_px, b_px = a16[rows, cols], b16[rows, cols]
+        b_in_a = ((b_px >= low_a - channel) & (b_px <= high_a + channel)).all(axis=1)
+        a_in_b = ((a_px >= low_b - channel) & (a_px <= high_b + channel)).all(axis=1)
+        unexplained = int((~(b_in_a & a_in_b)).sum())
+    return ImageDiff(
+        size=(a.shape[1], a.shape[0]),
+        rms=float(np.sqrt(np.mean(difference.astype(np.float64) ** 2))),
+        max_difference=int(difference.max()),
+        differing=int(differing.sum()),
+        unexplained=unexplained,
+    )
+
+
+def diff_image(expected: bytes | np.ndarray, actual: bytes | np.ndarray) -> bytes:
+    """A PNG showing where two images differ: the baseline faded, differences in magenta."""
+    from PIL import Image
+
+    a = expected if isinstance(expected, np.ndarray) else load_image(expected)
+    b = actual if isinstance(actual, np.ndarray) else load_image(actual)
+    if a.shape != b.shape:
+        raise ImageComparisonError("images differ in size; no diff image")
+    difference = np.abs(a.astype(np.int16) - b.astype(np.int16)).max(axis=2)
+    faded = (255 - (255 - a.mean(axis=2)) * 0.25).astype(np.uint8)
+    out = np.stack([faded] * 3, axis=2)
+    strength = np.clip(difference * 4, 0, 255).astype(np.float64) / 255.0
+    magenta = np.array([255, 0, 200], dtype=np.float64)
+    out = (out * (1 - strength[..., None]) + magenta * strength[..., None]).astype(np.uint8)
+    buffer = io.BytesIO()
+    Image.fromarray(out).save(buffer, format="png")
+    return buffer.getvalue()
+
+
+@dataclass(frozen=True)
+class FigureCheck:
+    """The verdict on one figure against its baseline.
+
+    Attributes
+    ----------
+    name : str
+    passed : bool
+        No hard failure: data and text-free graphics agree, and the full image does too, or
+        differs only where the rasterising stack differs from the baseline's (see ``drift``).
+    reasons : list of str
+        Why it failed (empty when it passed).
+    missing : list of Path
+        Baseline files that do not exist.
+    data, image, graphics : DataDiff, ImageDiff or None
+        The comparisons that ran; ``image`` and ``graphics`` are None when the PNG bytes
+        equal the baseline's (the images are then identical).
+    results : dict
+        What this run rendered, by layer (``"png"``, ``"graphics"``, ``"data"``), for the
+        review page and for accepting.
+    drift : list of str
+        Full-image differences beyond tolerance that were reported rather than failed,
+        because the figure's rasteriser (matplotlib, FreeType, VTK, pyvista, OpenGL) differs
+        from the one that rendered the baseline. Empty in strict mode.
+    stack : dict
+        ``{entry: (baseline's, this run's)}`` for every stack entry that differs.
+    """
+
+    name: str
+    passed: bool
+    reasons: list[str]
+    missing: list[Path]
+    data: DataDiff | None
+    image: ImageDiff | None
+    graphics: ImageDiff | None
+    results: dict[str, Any]
+    drift: list[str] = field(default_factory=list)
+    stack: dict[str, tuple[Any, Any]] = field(default_factory=dict)
+
+
+def _recorded_digest(entry: Any, layer: str) -> str | None:
+    """The SHA-256 a figure's manifest ``entry`` records for one layer, if any."""
+    recorded = entry.get("sha256", {}) if isinstance(entry, dict) else {}
+    value = recorded.get(layer) if isinstance(recorded, dict) else None
+    return value if isinstance(value, str) else None
+
+
+def _graphics_baseline_intact(entry: Any, path: Path, png: bytes) -> bool:
+    """On the fast path (identical PNG), whether the graphics baseline can still be trusted.
+
+    It must be the file the manifest recorded, or, without a record, a readable image of the
+    figure's size: a junk or truncated graphics baseline must not pass unseen.
+    """
+    recorded = _recorded_digest(entry, "graphics")
+    blob = path.read_bytes()
+    if recorded is not None:
+        return _digest(blob) == recorded
+    try:
+        return load_image(blob).shape == load_image(png).shape
+    except ImageComparisonError:
+        return False
+
+
+def check_figure(
+    root: Path | str,
+    rendered: Any,
+    tolerance: Tolerance | None = None,
+    *,
+    strict: bool = False,
+    cache: MutableMapping[str, Any] | None = None,
+) -> FigureCheck:
+    """Compare a rendered figure with its baseline under ``root``.
+
+    Parameters
+    ----------
+    root : path
+        The baseline folder (``figures/``).
+    rendered : tcbviz.figures.Rendered
+    tolerance : Tolerance, optional
+        Default: the figure's own (its registry entry's ``tolerance``) over
+        :data:`DEFAULT_TOLERANCE`.
+    strict : bool
+        Fail on the full-image layer even where the rasterising stack differs from the
+        baseline's (by default such differences are reported in ``drift``).
+    cache : mutable mapping, optional
+        Where to remember passing verdicts of the text-free layer. On a stack other than
+        the baselines' every PNG differs, and the text-free layer costs one more
+        rasterisation; its verdict is a function of the PNG just rendered, the graphics
+        baseline, the tcbviz code and the stack, which together are the key. The pytest
+        plugin passes pytest's cache.
+
+    Returns
+    -------
+    FigureCheck
+        ``passed`` is False when a baseline file is missing or unreadable: a comparison
+        that did not run is not a pass.
+    """
+    from dataclasses import replace
+
+    from tcbviz.regression import baseline, stacks
+
+    spec = rendered.spec
+    tol = tolerance or replace(DEFAULT_TOLERANCE, **dict(spec.tolerance))
+    where = baseline.paths(root, spec.name)
+    results = {"png": rendered.files["png"], "graphics": rendered.graphics, "data": rendered.data}
+    entry = baseline.read_manifest(root)["figures"].get(spec.name)  # read once per check
+    recorded = baseline.entry_stack(entry) or {}
+    stack = stacks.differences(recorded, stacks.for_kind(spec.kind)) if recorded else {}
+    raster_drift = any(key in stack for key in stacks.RASTERISERS[spec.kind]) and not strict
+    # On the stack that wrote the baselines the same figure is the same bytes, so there any
+    # image difference is a real change (a hand edit, a change of the code): no tolerance.
+    same_stack = bool(recorded) and not any(key in stack for key in stacks.FILE_WRITERS[spec.kind])
+
+    def verdict(reasons: list[str], missing: list[Path] = [], **layers: Any) -> FigureCheck:  # noqa: B006
+        return FigureCheck(
+            spec.name, not reasons, reasons, missing, layers.get("data"), layers.get("image"),
+            layers.get("graphics"), results, layers.get("drift", []), stack,
+        )  # fmt: skip
+
+    missing = [p for p in where.all() if not p.exists()]
+    if missing:
+        return verdict([f"no baseline {p}" for p in missing], missing)
+    reasons: list[str] = []
+    data = None
+    try:
+        data = compare_data(baseline.load_data(where.data), rendered.data, tol.data_rtol, tol.data_atol)
+    except baseline.BaselineError as exc:
+        reasons.append(f"data: {exc}")
+    if data is not None and not data.equal:
+        reasons.append(
+            f"data: {data.mismatches} of {data.compared} values differ "
+            f"(largest by {data.max_abs:.3g}); first: {data.details[0]}"
+        )
+    expected_png = where.png.read_bytes()
+    if expected_png == rendered.files["png"]:  # the fast path of every clean run
+        if _graphics_baseline_intact(entry, where.graphics, expected_png):
+            return verdict(reasons, data=data)
+        graphics = _compare_graphics(where.graphics, rendered, results, tol, reasons)
+        return verdict(reasons, data=data, graphics=graphics)
+    recorded_png = _recorded_digest(entry, "png")
+    if recorded_png is not None and recorded_png != _digest(expected_png):
+        reasons.append(
+            f"image: baseline {where.png} is not the PNG the manifest records (SHA-256 "
+            f"{_digest(expected_png)[:12]}… against {recorded_png[:12]}…): it was changed after "
+            "it was written; --accept re-renders it"
+        )
+    try:
+        image = _remembered(
+            cache,
+            ["image", _digest(expected_png), _digest(rendered.files["png"]), str(tol.channel)],
+            lambda: compare_images(expected_png, rendered.files["png"], tol.channel),
+        )
+    except ImageComparisonError as exc:
+        reasons.append(f"image: {exc}")
+        return verdict(reasons, data=data)
+    graphics, drift = None, []
+    if not image.identical:
+        # rasterised from the figure already drawn (Rendered.graphics_layer): no second build
+        graphics = _cached_graphics(cache, where.graphics, rendered, results, tol, reasons)
+        allowed = int(tol.image_unexplained * image.pixels)
+        if same_stack:
+            reasons.append(
+                f"image: {image.differing} pixels differ (largest channel difference "
+                f"{image.max_difference}, RMS {image.rms:.2f}) from a baseline rendered on this "
+                "same stack, where the same figure is the same bytes"
+            )
+        elif image.unexplained > allowed:
+            finding = (
+                f"image: {image.unexplained} pixels differ beyond anti-aliasing, "
+                f"{allowed} allowed; RMS {image.rms:.2f}"
+            )
+            if raster_drift:
+                drift.append(f"{finding} (reported, not failed: {stacks.describe(stack)})")
+            else:
+                reasons.append(finding)
+    return verdict(reasons, data=data, image=image, graphics=graphics, drift=drift)
+
+
+def _remembered(
+    cache: MutableMapping[str, Any] | None, parts: list[str], compute: Any, keep: Any = lambda diff: True
+) -> ImageDiff | None:
+    """``compute()``, or the :class:`ImageDiff` it gave before for the same ``parts``.
+
+    ``keep(diff)`` says whether a result may be remembered.
+    """
+    if cache is None:
+        return compute()
+    import hashlib
+
+    key = "tcbviz/imagediff/" + hashlib.sha256("\n".join(parts).encode()).hexdigest()
+    known = cache.get(key)
+    if isinstance(known, dict):
+        return ImageDiff(**{**known, "size": tuple(known["size"])})
+    diff = compute()
+    if diff is not None and keep(diff):
+        cache[key] = {**diff.__dict__, "size": list(diff.size)}
+    return diff
+
+
+def _digest(blob: bytes) -> str:
+    import hashlib
+
+    return hashlib.sha256(blob).hexdigest()
+
+
+def _cached_graphics(
+    cache: MutableMapping[str, Any] | None,
+    path: Path,
+    rendered: Any,
+    results: dict[str, Any],
+    tol: Tolerance,
+    reasons: list[str],
+) -> ImageDiff | None:
+    """:func:`_compare_graphics`, or its remembered passing verdict for the same inputs.
+
+    The text-free layer is not an input here (rendering it is what the cache saves): the key
+    is the full PNG just rendered with the tcbviz code and the stack that rendered it, which
+    together determine that layer, and the graphics baseline.
+    """
+    import json
+
+    from tcbviz.regression import stacks
+
+    parts = [
+        "graphics",
+        _digest(rendered.files["png"]),
+        _digest(path.read_bytes()),
+        stacks.code_digest(),
+        json.dumps(stacks.for_kind(rendered.spec.kind), sort_keys=True),
+        repr(tol),
+    ]
+    before = len(reasons)
+    return _remembered(
+        cache,
+        parts,
+        lambda: _compare_graphics(path, rendered, results, tol, reasons),
+        keep=lambda diff: len(reasons) == before,  # only a pass is remembered
+    )
+
+
+def _compare_graphics(
+    path: Path, rendered: Any, results: dict[str, Any], tol: Tolerance, reasons: list[str]
+) -> ImageDiff | None:
+    """Compare the text-free layer strictly; an unreadable baseline is a reason, not a crash."""
+    results["graphics"] = rendered.graphics_layer()
+    try:
+        graphics = compare_images(path.read_bytes(), results["graphics"], tol.channel)
+    except ImageComparisonError as exc:
+        reasons.append(f"graphics (text hidden): baseline {path}: {exc}")
+        return None
+    if graphics.differing > tol.graphics_pixels:
+        reasons.append(
+            f"graphics (text hidden): {graphics.differing} pixels differ, "
+            f"{tol.graphics_pixels} allowed; RMS {graphics.rms:.2f}"
+        )
+    return graphics

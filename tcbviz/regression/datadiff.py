@@ -1,0 +1,146 @@
+"""Comparing the data behind two renderings of a figure: numbers to a tolerance, the rest exactly.
+
+The data are JSON-like trees (dicts, lists, numbers, strings) as :func:`tcbviz.render.figure_data`
+and :func:`tcbviz.render3d.mesh_data` produce them. Lists of numbers are compared as arrays.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+__all__ = ["DIGITS", "ZERO", "DataDiff", "canonical", "compare_data"]
+
+#: Per-number tolerance of the data layer: ``|a - b| <= ATOL + RTOL * |b|``.
+RTOL = 1e-9
+ATOL = 1e-9
+#: What the data layer records: every number rounded to this many significant digits, and
+#: numbers below ``ZERO`` in magnitude recorded as 0. The last bits of a float differ between
+#: CPUs (an SVD through OpenBLAS, a SIMD sum) and must not reach a committed file; 12 digits
+#: keep a thousand times more precision than the comparison tolerance looks at.
+DIGITS = 12
+ZERO = 1e-12
+
+
+def _rounded(value: float) -> float:
+    if abs(value) < ZERO:
+        return 0.0
+    return float(f"{value:.{DIGITS}g}")
+
+
+def canonical(tree: Any) -> Any:
+    """A JSON-like tree with every float rounded as the data layer records it (see :data:`DIGITS`).
+
+    Integers, strings, booleans and None are kept; tuples become lists.
+    """
+    if isinstance(tree, dict):
+        return {key: canonical(value) for key, value in tree.items()}
+    if isinstance(tree, (list, tuple)):
+        return [canonical(value) for value in tree]
+    if isinstance(tree, float):
+        return _rounded(tree)
+    return tree
+
+
+@dataclass(frozen=True)
+class DataDiff:
+    """How the data behind two renderings differ.
+
+    Attributes
+    ----------
+    compared : int
+        Numbers and strings compared.
+    mismatches : int
+        How many of them differ beyond the tolerance (structure changes count once each).
+    max_abs : float
+        Largest absolute difference among the numbers.
+    details : list of str
+        The first differences, each as ``path: baseline -> result``.
+    """
+
+    compared: int
+    mismatches: int
+    max_abs: float
+    details: list[str] = field(default_factory=list)
+
+    @property
+    def equal(self) -> bool:
+        return self.mismatches == 0
+
+
+def _walk(expected: Any, actual: Any, path: str) -> Iterator[tuple[str, Any, Any]]:
+    """Pairs of leaves (or mismatched structure) of two JSON-like trees."""
+    if isinstance(expected, dict) and isinstance(actual, dict):
+        for key in sorted(set(expected) | set(actual)):
+            sub = f"{path}.{key}" if path else key
+            if key not in expected or key not in actual:
+                yield sub, expected.get(key, "<absent>"), actual.get(key, "<absent>")
+            else:
+                yield from _walk(expected[key], actual[key], sub)
+    elif isinstance(expected, list) and isinstance(actual, list):
+        numeric = _as_numeric(expected), _as_numeric(actual)
+        if numeric[0] is not None and numeric[1] is not None:
+            yield path, numeric[0], numeric[1]
+        elif len(expected) != len(actual):
+            yield path, f"<{len(expected)} items>", f"<{len(actual)} items>"
+        else:
+            for i, (e, a) in enumerate(zip(expected, actual)):
+                yield from _walk(e, a, f"{path}[{i}]")
+    else:
+        yield path, expected, actual
+
+
+def _as_numeric(values: list[Any]) -> np.ndarray | None:
+    """A list of numbers (or of equal-length lists of numbers) as an array, else None."""
+    if not values:
+        return np.zeros(0)
+    try:
+        array = np.asarray(values, dtype=np.float64)
+    except (TypeError, ValueError):
+        return None
+    return array if array.dtype == np.float64 else None
+
+
+def compare_data(
+    expected: dict[str, Any],
+    actual: dict[str, Any],
+    rtol: float = RTOL,
+    atol: float = ATOL,
+    limit: int = 20,
+) -> DataDiff:
+    """Compare two figures' data: numbers to ``atol + rtol * |expected|``, the rest exactly."""
+    compared = mismatches = 0
+    max_abs = 0.0
+    details: list[str] = []
+    for path, e, a in _walk(expected, actual, ""):
+        if isinstance(e, np.ndarray) and isinstance(a, np.ndarray):
+            if e.shape != a.shape:
+                mismatches += 1
+                compared += 1
+                details.append(f"{path}: shape {e.shape} -> {a.shape}")
+                continue
+            compared += e.size
+            if not e.size:
+                continue
+            delta = np.abs(e - a)
+            bad = delta > atol + rtol * np.abs(e)
+            max_abs = max(max_abs, float(delta.max()))
+            if bad.any():
+                mismatches += int(bad.sum())
+                for index in np.argwhere(bad)[: max(0, limit - len(details))]:
+                    where = "".join(f"[{i}]" for i in index)
+                    details.append(f"{path}{where}: {float(e[tuple(index)])!r} -> {float(a[tuple(index)])!r}")
+            continue
+        compared += 1
+        same = e == a
+        if isinstance(e, float) and isinstance(a, (int, float)):
+            same = math.isclose(e, a, rel_tol=rtol, abs_tol=atol)
+        if not same:
+            mismatches += 1
+            if len(details) < limit:
+                details.append(f"{path}: {e!r} -> {a!r}")
+    return DataDiff(compared, mismatches, max_abs, details)
