@@ -1,9 +1,9 @@
 """tcbviz: reference evaluator, figures and image-regression tests for Kochanek–Bartels splines."""
 
-from tcbviz.ends import END_CONDITIONS
-from tcbviz.hermite_spline import HermiteSpline
-from tcbviz.spline import TCBSpline
-from tcbviz.tangents import RULES
+from tcbviz.core.ends import END_CONDITIONS
+from tcbviz.core.hermite_spline import HermiteSpline
+from tcbviz.core.spline import TCBSpline
+from tcbviz.core.tangents import RULES
 
 __version__ = "0.1.0"
 

@@ -537,9 +537,9 @@ def _curve(args: argparse.Namespace, what: str) -> Any:
     """
     from tcbviz.conformance.identify import IdentifyError
     from tcbviz.conformance.tables import is_key_table, read_key_table
-    from tcbviz.hermite_spline import HermiteSpline
+    from tcbviz.core.hermite_spline import HermiteSpline
+    from tcbviz.core.spline import TCBSpline
     from tcbviz.keyfile import KeyFileError, close_loop, read_keys
-    from tcbviz.spline import TCBSpline
 
     if is_key_table(args.keys):
         given = [f"--{n.replace('_', '-')}" for n in ("tension", "continuity", "bias", "rule", "match_speed")

@@ -6,8 +6,8 @@ from typing import Any
 
 import numpy as np
 
+from tcbviz.core.hermite_spline import HermiteSpline
 from tcbviz.figures.style import CURVE, INCOMING, INK, OUTGOING, SAMPLES_PER_SEGMENT, sample_times
-from tcbviz.hermite_spline import HermiteSpline
 from tcbviz.render import new_figure
 
 __all__ = ["HANDLE_LIMIT", "SAMPLE_BUDGET", "bead_times", "handle_segments", "plot_spline"]

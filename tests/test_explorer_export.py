@@ -23,7 +23,7 @@ import tcbviz
 from tcbviz import TCBSpline
 from tcbviz.export import export
 
-EXPLORER = files("tcbviz") / "explorer"
+EXPLORER = files("tcbviz") / "site" / "explorer"
 HARNESS = r"""
 const TCB = require(process.argv[1] + "/tcb.js");
 const EX = require(process.argv[1] + "/export.js");

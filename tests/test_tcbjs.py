@@ -18,7 +18,7 @@ import pytest
 from tcbviz import TCBSpline
 
 NODE = shutil.which("node")
-TCB_JS = str(files("tcbviz") / "explorer" / "tcb.js")
+TCB_JS = str(files("tcbviz") / "site" / "explorer" / "tcb.js")
 
 HARNESS = r"""
 const TCB = require(process.argv[1]);

@@ -10,8 +10,8 @@ from __future__ import annotations
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 
-from tcbviz.ends import END_CONDITIONS
-from tcbviz.tangents import RULES
+from tcbviz.core.ends import END_CONDITIONS
+from tcbviz.core.tangents import RULES
 
 __all__ = ["KEY_SETS", "Case", "catalogue"]
 

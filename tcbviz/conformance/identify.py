@@ -38,9 +38,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from tcbviz.ends import natural_end, natural_start
-from tcbviz.tangents import RULES, lengths, tcb_weights
-from tcbviz.tangents import match_speed as _match_speed
+from tcbviz.core.ends import natural_end, natural_start
+from tcbviz.core.tangents import RULES, lengths, tcb_weights
+from tcbviz.core.tangents import match_speed as _match_speed
 
 __all__ = [
     "ASSUMPTIONS",
@@ -276,7 +276,7 @@ def _basis(rule: str, around: tuple[FloatArray, ...]) -> tuple[FloatArray, ...]:
     chord_prev, chord_next, delta_prev, delta_next = around[:4]
     m = len(delta_prev)
     one, zero = np.ones((m, 1)), np.zeros((m, 1))
-    from tcbviz.tangents import TCBWeights
+    from tcbviz.core.tangents import TCBWeights
 
     def part(w: TCBWeights) -> tuple[FloatArray, FloatArray]:
         return RULES[rule](chord_prev, chord_next, delta_prev, delta_next, w)
@@ -490,7 +490,7 @@ def _phantom_ends(
     keys: HermiteKeys, fit: Candidate, floor: float, end_scale: list[float]
 ) -> list[tuple[str, float, str]]:
     """With the dials known (one set for every key), duplicate and reflect predict the end tangents."""
-    from tcbviz.spline import TCBSpline
+    from tcbviz.core.spline import TCBSpline
 
     tension, continuity, bias = (float(v) for v in fit.dials[0])
     found = []

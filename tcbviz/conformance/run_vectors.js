@@ -3,7 +3,7 @@
 "use strict";
 const fs = require("fs");
 const path = require("path");
-const TCB = require(process.argv[3] || path.join(__dirname, "..", "explorer", "tcb.js"));
+const TCB = require(process.argv[3] || path.join(__dirname, "..", "site", "explorer", "tcb.js"));
 const doc = JSON.parse(fs.readFileSync(process.argv[2], "utf8"));
 const num = (pair) => Number(pair[0]); // the shortest decimal reads back exactly in JavaScript
 const vec = (v) => v.map(num);

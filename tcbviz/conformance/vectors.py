@@ -18,7 +18,7 @@ from typing import Any
 
 from tcbviz import __version__
 from tcbviz.conformance.cases import DIALS, KEY_SETS, Case, catalogue
-from tcbviz.tangents import RULES
+from tcbviz.core.tangents import RULES
 
 __all__ = ["FORMAT", "TOLERANCE", "encode", "generate", "load", "shipped_bytes"]
 

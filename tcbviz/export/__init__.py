@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from tcbviz.hermite_spline import HermiteSpline
+from tcbviz.core.hermite_spline import HermiteSpline
 
 __all__ = ["FORMATS", "ExportError", "export"]
 

@@ -19,10 +19,10 @@ location of an Empty named after the curve, one key per TCB key, at the scene's 
 from __future__ import annotations
 
 from tcbviz import __version__
+from tcbviz.core.hermite_spline import HermiteSpline
 from tcbviz.export import ExportError
 from tcbviz.export._numbers import shortest
 from tcbviz.export.tables import bezier_keys
-from tcbviz.hermite_spline import HermiteSpline
 
 __all__ = ["BUILD", "to_script"]
 

@@ -29,8 +29,8 @@ from typing import Any
 import numpy as np
 
 from tcbviz import __version__
+from tcbviz.core.hermite_spline import HermiteSpline
 from tcbviz.export import ExportError
-from tcbviz.hermite_spline import HermiteSpline
 
 __all__ = ["GLTFError", "read_gltf", "to_glb", "to_gltf"]
 

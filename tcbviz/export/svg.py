@@ -15,9 +15,9 @@ from __future__ import annotations
 import math
 
 from tcbviz import __version__
+from tcbviz.core.hermite_spline import HermiteSpline
 from tcbviz.export import ExportError
 from tcbviz.export._numbers import shortest
-from tcbviz.hermite_spline import HermiteSpline
 
 __all__ = ["bounding_box", "to_svg"]
 

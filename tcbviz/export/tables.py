@@ -25,8 +25,8 @@ import json
 import numpy as np
 
 from tcbviz import __version__
+from tcbviz.core.hermite_spline import HermiteSpline
 from tcbviz.export._numbers import shortest
-from tcbviz.hermite_spline import HermiteSpline
 
 __all__ = ["bezier_csv", "bezier_json", "bezier_keys", "keys_csv", "keys_json"]
 

@@ -6,6 +6,7 @@ from typing import Any
 
 import numpy as np
 
+from tcbviz.core.spline import TCBSpline
 from tcbviz.figures.style import (  # noqa: F401  (the figure families import them from here)
     CURVE,
     FAINT,
@@ -17,7 +18,6 @@ from tcbviz.figures.style import (  # noqa: F401  (the figure families import th
     sample_times,
 )
 from tcbviz.render import new_figure
-from tcbviz.spline import TCBSpline
 
 #: The six keys of the note's Figures 3–6 (those of Geometric Tools' unit test of its TCB
 #: curve), on a 300×300 canvas drawn with y pointing up, as that test draws its images.

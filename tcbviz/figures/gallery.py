@@ -6,6 +6,7 @@ from typing import Any
 
 import numpy as np
 
+from tcbviz.core.spline import TCBSpline
 from tcbviz.figures import FigureSpec, explorer_state
 from tcbviz.figures._draw import (
     INCOMING,
@@ -23,7 +24,6 @@ from tcbviz.figures._draw import (
     signed,
     symbol,
 )
-from tcbviz.spline import TCBSpline
 
 PARAMETERS = ("tension", "continuity", "bias")
 

@@ -6,10 +6,10 @@ from typing import Any
 
 import numpy as np
 
+from tcbviz.core.spline import TCBSpline
 from tcbviz.figures import FigureSpec, explorer_state
 from tcbviz.figures._draw import INK, draw_keys, fixed_legend
 from tcbviz.render import new_figure
-from tcbviz.spline import TCBSpline
 
 #: Five keys whose time steps differ: 1, 3, 1, 2, so every interior key sees Δᵢ₋₁ ≠ Δᵢ. The
 #: path doubles back (x falls from key 1 to key 2), so it cannot be read as a graph y(t).

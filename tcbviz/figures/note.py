@@ -10,6 +10,7 @@ from typing import Any
 
 import numpy as np
 
+from tcbviz.core.spline import TCBSpline
 from tcbviz.figures import FigureSpec, explorer_state
 from tcbviz.figures._draw import (
     INCOMING,
@@ -29,7 +30,6 @@ from tcbviz.figures._draw import (
     signed,
     symbol,
 )
-from tcbviz.spline import TCBSpline
 
 
 def key_with_tangents(points: tuple, key: int, continuity: float, bias: float) -> Any:

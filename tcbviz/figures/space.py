@@ -6,10 +6,10 @@ from typing import Any
 
 import numpy as np
 
+from tcbviz.core.spline import TCBSpline
 from tcbviz.figures import FigureSpec
 from tcbviz.figures._draw import sample
 from tcbviz.render3d import new_plotter
-from tcbviz.spline import TCBSpline
 
 #: Seven keys of a space curve, and the key the figures vary.
 KEYS = (

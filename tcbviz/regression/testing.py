@@ -27,7 +27,7 @@ __all__ = [
 def perturbed_parameter(name: str = "tension", index: int = 3, delta: float = 0.01) -> Iterator[None]:
     """Add ``delta`` to one key's tension, continuity or bias in every spline built; where that
     would leave [-1, 1] (a key already at 1), subtract it instead: a change all the same."""
-    from tcbviz import _validate
+    from tcbviz.core import _validate
 
     original = _validate.as_parameter
 
@@ -46,7 +46,7 @@ def perturbed_parameter(name: str = "tension", index: int = 3, delta: float = 0.
 @contextlib.contextmanager
 def swapped_tangents() -> Iterator[None]:
     """Every tangent rule returns its incoming and outgoing tangents the wrong way round."""
-    from tcbviz.tangents import RULES
+    from tcbviz.core.tangents import RULES
 
     def swap(rule: Any) -> Any:
         def swapped(*args: Any) -> Any:
@@ -62,8 +62,8 @@ def swapped_tangents() -> Iterator[None]:
 @contextlib.contextmanager
 def weight_sign_error() -> Iterator[None]:
     """A sign error in one weight of eq (7): ``b = (1-τ)(1+γ)(1-β)`` instead of ``(1-γ)``."""
-    from tcbviz import spline
-    from tcbviz.tangents import TCBWeights, tcb_weights
+    from tcbviz.core import spline
+    from tcbviz.core.tangents import TCBWeights, tcb_weights
 
     def wrong(tension: Any, continuity: Any, bias: Any) -> TCBWeights:
         right = tcb_weights(tension, continuity, bias)

@@ -1,0 +1,363 @@
+"""Sphinx extension: ``.. tcbviz-figure:: NAME`` puts a registry figure into the docs.
+
+The figure is rendered at build time from the registry and cached under a key that covers
+the tcbviz source code, the figure's parameters and the rendering stack (matplotlib,
+FreeType, VTK, OpenGL renderer...). The image file is named after the key, and before every
+build Sphinx is told to re-read each page whose figures' keys changed, so an incremental
+build after a change to the evaluator shows the new figure, never a stale one.
+
+The cache lives in the doctree folder (the source tree may be read-only), superseded images
+are removed from it and from the built site's ``_images``, and every step is safe under
+``sphinx-build -j N``: parallel readers render into the cache atomically and tolerate each
+other's clean-up.
+
+Usage in ``conf.py``: ``extensions = ["tcbviz.sphinxext"]``; in a page::
+
+    .. tcbviz-figure:: note-4-tension
+       :width: 90%
+
+       An optional caption that replaces the registry's.
+
+A project's own figures work the same way, named ``module:function``: the function takes no
+arguments and returns a matplotlib Figure or a pyvista Plotter or mesh, drawn as it draws it
+(no tcbviz style), captioned by its docstring's first paragraph unless the directive has
+content. Its cache key covers the source of the module and of every module of the same
+top-level package that is loaded after importing it, and the rendering stack::
+
+    .. tcbviz-figure:: mypkg.figures:damped
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import json
+import os
+import re
+import urllib.parse
+from importlib.resources import files
+from pathlib import Path
+from typing import Any
+
+from docutils import nodes
+from docutils.parsers.rst import directives
+from sphinx.util.docutils import SphinxDirective
+
+__all__ = ["TCBExplorer", "TCBFigure", "figure_key", "setup"]
+
+FOLDER = "tcbviz-figures"
+
+
+def _user_function(name: str) -> Any:
+    """The function of a ``module:function`` figure name (raises ValueError if there is none)."""
+    import importlib
+
+    module_name, _, attribute = name.partition(":")
+    try:
+        module = importlib.import_module(module_name)
+    except ImportError as exc:
+        raise ValueError(f"figure {name!r}: cannot import {module_name!r}: {exc}") from None
+    function = getattr(module, attribute, None)
+    if not callable(function):
+        raise ValueError(f"figure {name!r}: {module_name} has no function {attribute!r}")
+    return function
+
+
+def _project_sources(module_name: str) -> dict[str, str]:
+    """SHA-256 of the source of every loaded module of ``module_name``'s top-level package."""
+    import sys
+
+    top = module_name.split(".")[0]
+    digests = {}
+    for name, module in sorted(sys.modules.items()):
+        if name != top and not name.startswith(top + "."):
+            continue
+        path = getattr(module, "__file__", None)
+        if path and os.path.exists(path):
+            with open(path, "rb") as handle:
+                digests[name] = hashlib.sha256(handle.read()).hexdigest()
+    return digests
+
+
+def _user_key(name: str) -> str:
+    from tcbviz.regression.stacks import code_digest, stack
+
+    function = _user_function(name)
+    parts = {
+        "code": code_digest(),
+        "name": name,
+        "sources": _project_sources(function.__module__),
+        "stack": stack(with_3d=True),
+    }
+    return hashlib.sha256(json.dumps(parts, sort_keys=True).encode()).hexdigest()[:20]
+
+
+def _file_stem(name: str) -> str:
+    """A file name for a figure name (``mypkg.figures:damped`` becomes ``mypkg.figures-damped``)."""
+    return re.sub(r"[^A-Za-z0-9._-]", "-", name)
+
+
+def figure_key(name: str) -> str:
+    """The cache key of a figure: code, parameters (or a project's sources) and rendering stack."""
+    from tcbviz.figures import get
+    from tcbviz.regression.stacks import code_digest, stack
+
+    if ":" in name:
+        return _user_key(name)
+    spec = get(name)
+    parts = {
+        "code": code_digest(),
+        "name": spec.name,
+        "kind": spec.kind,
+        "builder": f"{spec.builder.__module__}.{spec.builder.__qualname__}",
+        "params": repr(sorted(spec.params.items())),
+        "stack": stack(with_3d=spec.kind == "3d"),
+    }
+    return hashlib.sha256(json.dumps(parts, sort_keys=True).encode()).hexdigest()[:20]
+
+
+def _ensure_image(cache_dir: Path, name: str, key: str) -> Path:
+    """Render figure ``name`` into ``cache_dir`` unless its keyed file exists; drop older keys."""
+    from tcbviz.figures import get, render
+    from tcbviz.regression.atomic import write_bytes_atomic
+
+    stem = _file_stem(name)
+    target = cache_dir / f"{stem}-{key}.png"
+    if not target.exists():
+        if ":" in name:
+            from tcbviz.regression.user import rendered
+
+            figure = _user_function(name)()
+            png = rendered(figure, stem, source=f"figure {name}").files["png"]
+            close = getattr(figure, "close", None)
+            if callable(close) and type(figure).__module__.startswith("pyvista"):
+                close()
+        else:
+            png = render(get(name), graphics=False).files["png"]
+        write_bytes_atomic(target, png)
+        for old in cache_dir.glob(f"{stem}-*.png"):  # earlier keys of this figure
+            if old != target and old.stem.rsplit("-", 1)[0] == stem:
+                old.unlink(missing_ok=True)  # another parallel reader may have removed it
+    return target
+
+
+class TCBFigure(SphinxDirective):
+    """``.. tcbviz-figure:: NAME``: a registry figure with its caption and source."""
+
+    required_arguments = 1
+    has_content = True
+    option_spec = {  # noqa: RUF012  (docutils reads a plain class attribute)
+        "width": directives.length_or_percentage_or_unitless,
+        "alt": directives.unchanged,
+        "class": directives.class_option,
+    }
+
+    def run(self) -> list[nodes.Node]:
+        from tcbviz.figures import UnknownFigureError, get
+
+        name = self.arguments[0]
+        if ":" in name:
+            spec = self._user_spec(name)
+        else:
+            try:
+                spec = get(name)
+            except UnknownFigureError as exc:
+                raise self.error(str(exc)) from None
+        try:
+            key = figure_key(name)
+            path = _ensure_image(Path(self.env.doctreedir) / FOLDER, name, key)
+        except (TypeError, ValueError) as exc:
+            raise self.error(str(exc)) from None
+        keys = self.env.tcbviz_figures.setdefault(self.env.docname, {})  # type: ignore[attr-defined]
+        keys[name] = key
+        # relative to the page's folder, which Sphinx resolves wherever the cache is
+        here = Path(self.env.srcdir) / Path(self.env.docname).parent
+        uri = Path(os.path.relpath(path, here)).as_posix()
+        image = nodes.image(uri=uri, alt=self.options.get("alt", spec.caption))
+        if "width" in self.options:
+            image["width"] = self.options["width"]
+        figure = nodes.figure("", image, classes=["tcbviz-figure", *self.options.get("class", [])])
+        # one page may show a figure twice: ids must stay unique on the page
+        used = self.env.temp_data.setdefault("tcbviz_figure_ids", {})
+        used[name] = used.get(name, 0) + 1
+        figure["ids"] = [f"figure-{_file_stem(name)}" + (f"-{used[name]}" if used[name] > 1 else "")]
+        caption = nodes.caption()
+        if self.content:
+            caption += self.parse_content_to_nodes()
+        else:
+            text = nodes.paragraph(text=spec.caption + " ")
+            where = f"figure {name}" if ":" in name else f"{spec.source}; figure {name}"
+            text += nodes.emphasis(text=f"({where})")
+            caption += text
+        figure += caption
+        if getattr(spec, "explore", None) is not None and "explore" in self.env.found_docs:
+            # a link that opens the explorer on this figure's curve (html builders)
+            up = "../" * self.env.docname.count("/")
+            state = urllib.parse.quote(json.dumps(dict(spec.explore), separators=(",", ":")))
+            link = nodes.reference("", "Open in the explorer", refuri=f"{up}explore.html#{state}")
+            figure += nodes.paragraph("", "", link, classes=["tcbviz-explore-link"])
+        return [figure]
+
+    def _user_spec(self, name: str) -> Any:
+        """What the directive needs of a project's figure: its caption (the docstring) and source."""
+        from types import SimpleNamespace
+
+        try:
+            function = _user_function(name)
+        except ValueError as exc:
+            raise self.error(str(exc)) from None
+        doc = (function.__doc__ or "").strip().split("\n\n")[0]
+        return SimpleNamespace(name=name, caption=" ".join(doc.split()) or name, source=name, explore=None)
+
+
+def _init_env(app: Any) -> None:
+    if not hasattr(app.env, "tcbviz_figures"):
+        app.env.tcbviz_figures = {}
+    if not hasattr(app.env, "tcbviz_explorer_pages"):
+        app.env.tcbviz_explorer_pages = set()
+
+
+def _outdated(app: Any, env: Any, added: set, changed: set, removed: set) -> list[str]:
+    """Pages whose figures' keys no longer match: re-read them even if the page is unchanged."""
+    stale = []
+    for docname, figures in getattr(env, "tcbviz_figures", {}).items():
+        if docname in removed:
+            continue
+        try:
+            if any(figure_key(name) != key for name, key in figures.items()):
+                stale.append(docname)
+        except ValueError:  # a figure left the registry: re-read to report it
+            stale.append(docname)
+    return stale
+
+
+def _purge(app: Any, env: Any, docname: str) -> None:
+    getattr(env, "tcbviz_figures", {}).pop(docname, None)
+    getattr(env, "tcbviz_explorer_pages", set()).discard(docname)
+
+
+def _merge(app: Any, env: Any, docnames: set, other: Any) -> None:
+    env.tcbviz_figures.update(getattr(other, "tcbviz_figures", {}))
+    env.tcbviz_explorer_pages.update(getattr(other, "tcbviz_explorer_pages", set()) & set(docnames))
+
+
+class TCBExplorer(SphinxDirective):
+    """``.. tcbviz-explorer::``: the interactive explorer (tcbviz/explorer/), starting on the
+    note's six keys; ``:figure: NAME`` starts it on a 2-D registry figure's curve, and
+    ``:keys:`` on any other, given as a JSON key file (the fields ``tcbviz plot`` reads:
+    points, times, tension, continuity, bias, rule, ends, match_speed).
+
+    ``:keys:`` is checked at build time by the key-file reader and :class:`~tcbviz.TCBSpline`,
+    so a typo or an invalid value is a Sphinx error naming the page and line, never a page
+    that silently shows another curve. Dials left out default per key, as in key files.
+    """
+
+    has_content = False
+    option_spec = {"keys": directives.unchanged, "figure": directives.unchanged}  # noqa: RUF012
+
+    def run(self) -> list[nodes.Node]:
+        config: dict[str, Any] = {}
+        if "figure" in self.options:
+            from tcbviz.figures import UnknownFigureError, get
+
+            try:
+                spec = get(self.options["figure"])
+            except UnknownFigureError as exc:
+                raise self.error(str(exc)) from None
+            if spec.explore is None:
+                raise self.error(f"figure {spec.name!r} has no explorer configuration")
+            config.update(spec.explore)
+        if "keys" in self.options:
+            config.update(self._keys(self.options["keys"]))
+        self.env.tcbviz_explorer_pages.add(self.env.docname)  # type: ignore[attr-defined]
+        attribute = json.dumps(config).replace("&", "&amp;").replace("'", "&#39;")
+        html = (
+            f"<div class='tcbviz-explorer' data-config='{attribute}'>"
+            "<p>The explorer needs JavaScript.</p></div>"
+        )
+        return [nodes.raw("", html, format="html")]
+
+    def _keys(self, text: str) -> dict[str, Any]:
+        """The explorer state of a ``:keys:`` key file, validated as ``tcbviz plot`` would."""
+        from tcbviz.core.spline import TCBSpline
+        from tcbviz.figures import explorer_state
+        from tcbviz.keyfile import KeyFileError, parse_json_keys
+
+        try:
+            keys = parse_json_keys(text, ":keys:")
+        except KeyFileError as exc:
+            raise self.error(str(exc)) from None
+        try:
+            spline = TCBSpline(keys.pop("points"), keys.pop("times", None), **keys)
+        except (TypeError, ValueError) as exc:
+            raise self.error(f":keys: {exc}") from None
+        return explorer_state(
+            spline.points,
+            spline.times,
+            rule=spline.rule,
+            ends=spline.ends if spline.ends != "tangents" else keys["ends"],
+            match_speed=spline.match_speed,
+            tension=spline.tension,
+            continuity=spline.continuity,
+            bias=spline.bias,
+        )
+
+
+def _explorer_assets(app: Any) -> None:
+    """Ship the explorer's script and style with every HTML build (classic scripts: file://)."""
+    folder = str(files("tcbviz") / "site" / "explorer")
+    if folder not in app.config.html_static_path:
+        app.config.html_static_path.append(folder)
+
+
+def _explorer_page(app: Any, pagename: str, templatename: str, context: dict, doctree: Any) -> None:
+    """Link the explorer's script and style into the pages that show an explorer, only."""
+    if pagename in getattr(app.env, "tcbviz_explorer_pages", ()):
+        app.add_js_file("tcb.js")
+        app.add_js_file("export.js")
+        app.add_js_file("explorer.js")
+        app.add_css_file("explorer.css")
+
+
+def _remove_superseded(app: Any, exception: Exception | None) -> None:
+    """Delete images of earlier keys from the cache and the built site's ``_images``.
+
+    Runs once, in the main process, after a successful build.
+    """
+    if exception is not None:
+        return
+    from tcbviz.figures import REGISTRY
+
+    current = {
+        f"{_file_stem(name)}-{key}.png"
+        for figures in getattr(app.env, "tcbviz_figures", {}).values()
+        for name, key in figures.items()
+    }
+    # the registry's figures and the project figures the pages show (module:function)
+    shown = {
+        _file_stem(name) for figures in getattr(app.env, "tcbviz_figures", {}).values() for name in figures
+    }
+    stems = sorted(set(REGISTRY) | shown)
+    pattern = re.compile(rf"^({'|'.join(map(re.escape, stems))})-[0-9a-f]{{20}}\d*\.png$")
+    for folder in (Path(app.doctreedir) / FOLDER, Path(app.outdir) / "_images"):
+        if not folder.is_dir():
+            continue
+        for path in folder.iterdir():
+            if pattern.match(path.name) and path.name not in current:
+                with contextlib.suppress(FileNotFoundError):
+                    path.unlink()
+
+
+def setup(app: Any) -> dict[str, Any]:
+    from tcbviz import __version__
+
+    app.add_directive("tcbviz-figure", TCBFigure)
+    app.add_directive("tcbviz-explorer", TCBExplorer)
+    app.connect("builder-inited", _explorer_assets)
+    app.connect("html-page-context", _explorer_page)
+    app.connect("builder-inited", _init_env)
+    app.connect("env-get-outdated", _outdated)
+    app.connect("env-purge-doc", _purge)
+    app.connect("env-merge-info", _merge)
+    app.connect("build-finished", _remove_superseded)
+    return {"version": __version__, "parallel_read_safe": True, "parallel_write_safe": True, "env_version": 3}
