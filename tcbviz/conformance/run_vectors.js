@@ -1,9 +1,16 @@
 // Run the conformance vectors against tcb.js (or your own port: replace build() below).
 // Usage: node run_vectors.js VECTORS.json [path/to/tcb.js]   Exit status 0 when every case passes.
+// (Inside the tcbviz package tcb.js is found by itself; a copy elsewhere needs its path.)
 "use strict";
 const fs = require("fs");
 const path = require("path");
-const TCB = require(process.argv[3] || path.join(__dirname, "..", "site", "explorer", "tcb.js"));
+const TCB_PATH = process.argv[3] || path.join(__dirname, "..", "site", "explorer", "tcb.js");
+if (!process.argv[2] || !fs.existsSync(TCB_PATH)) {
+  console.error("usage: node run_vectors.js VECTORS.json [path/to/tcb.js or your port]" +
+    (process.argv[2] ? "; no tcb.js at " + TCB_PATH : ""));
+  process.exit(2);
+}
+const TCB = require(path.resolve(TCB_PATH));
 const doc = JSON.parse(fs.readFileSync(process.argv[2], "utf8"));
 const num = (pair) => Number(pair[0]); // the shortest decimal reads back exactly in JavaScript
 const vec = (v) => v.map(num);
