@@ -338,13 +338,13 @@ def check_figure(
     # image difference is a real change (a hand edit, a change of the code): no tolerance.
     same_stack = bool(recorded) and not any(key in stack for key in stacks.FILE_WRITERS[spec.kind])
 
-    def verdict(reasons: list[str], missing: list[Path] = [], **layers: Any) -> FigureCheck:  # noqa: B006
+    def verdict(reasons: list[str], missing: tuple[Path, ...] = (), **layers: Any) -> FigureCheck:
         return FigureCheck(
-            spec.name, not reasons, reasons, missing, layers.get("data"), layers.get("image"),
+            spec.name, not reasons, reasons, list(missing), layers.get("data"), layers.get("image"),
             layers.get("graphics"), results, layers.get("drift", []), stack,
         )  # fmt: skip
 
-    missing = [p for p in where.all() if not p.exists()]
+    missing = tuple(p for p in where.all() if not p.exists())
     if missing:
         return verdict([f"no baseline {p}" for p in missing], missing)
     reasons: list[str] = []
@@ -362,8 +362,9 @@ def check_figure(
     if expected_png == rendered.files["png"]:  # the fast path of every clean run
         if _graphics_baseline_intact(entry, where.graphics, expected_png):
             return verdict(reasons, data=data)
-        graphics = _compare_graphics(where.graphics, rendered, results, tol, reasons)
-        return verdict(reasons, data=data, graphics=graphics)
+        results["graphics"] = rendered.graphics_layer()
+        graphics, findings = _compare_graphics(where.graphics, results["graphics"], tol)
+        return verdict(reasons + findings, data=data, graphics=graphics)
     recorded_png = _recorded_digest(entry, "png")
     if recorded_png is not None and recorded_png != _digest(expected_png):
         reasons.append(
@@ -383,7 +384,8 @@ def check_figure(
     graphics, drift = None, []
     if not image.identical:
         # rasterised from the figure already drawn (Rendered.graphics_layer): no second build
-        graphics = _cached_graphics(cache, where.graphics, rendered, results, tol, reasons)
+        graphics, findings = _cached_graphics(cache, where.graphics, rendered, results, tol)
+        reasons += findings
         allowed = int(tol.image_unexplained * image.pixels)
         if same_stack:
             reasons.append(
@@ -436,13 +438,13 @@ def _cached_graphics(
     rendered: Any,
     results: dict[str, Any],
     tol: Tolerance,
-    reasons: list[str],
-) -> ImageDiff | None:
+) -> tuple[ImageDiff | None, list[str]]:
     """:func:`_compare_graphics`, or its remembered passing verdict for the same inputs.
 
     The text-free layer is not an input here (rendering it is what the cache saves): the key
     is the full PNG just rendered with the tcbviz code and the stack that rendered it, which
-    together determine that layer, and the graphics baseline.
+    together determine that layer, and the graphics baseline. Only a pass is remembered; the
+    layer is rasterised (into ``results``, for the review page) when it is compared.
     """
     import json
 
@@ -456,28 +458,35 @@ def _cached_graphics(
         json.dumps(stacks.for_kind(rendered.spec.kind), sort_keys=True),
         repr(tol),
     ]
-    before = len(reasons)
-    return _remembered(
-        cache,
-        parts,
-        lambda: _compare_graphics(path, rendered, results, tol, reasons),
-        keep=lambda diff: len(reasons) == before,  # only a pass is remembered
-    )
+    findings: list[str] = []
+
+    def compare() -> ImageDiff | None:
+        results["graphics"] = rendered.graphics_layer()
+        diff, found = _compare_graphics(path, results["graphics"], tol)
+        findings.extend(found)
+        return diff
+
+    diff = _remembered(cache, parts, compare, keep=lambda diff: not _graphics_findings(diff, tol))
+    return diff, findings
 
 
-def _compare_graphics(
-    path: Path, rendered: Any, results: dict[str, Any], tol: Tolerance, reasons: list[str]
-) -> ImageDiff | None:
-    """Compare the text-free layer strictly; an unreadable baseline is a reason, not a crash."""
-    results["graphics"] = rendered.graphics_layer()
+def _graphics_findings(diff: ImageDiff, tol: Tolerance) -> list[str]:
+    """Why a text-free layer's comparison fails (nothing when it passes)."""
+    if diff.differing > tol.graphics_pixels:
+        return [
+            f"graphics (text hidden): {diff.differing} pixels differ, "
+            f"{tol.graphics_pixels} allowed; RMS {diff.rms:.2f}"
+        ]
+    return []
+
+
+def _compare_graphics(path: Path, layer: bytes, tol: Tolerance) -> tuple[ImageDiff | None, list[str]]:
+    """Compare a text-free layer with its baseline strictly: the diff and what fails.
+
+    An unreadable baseline is a finding, not a crash.
+    """
     try:
-        graphics = compare_images(path.read_bytes(), results["graphics"], tol.channel)
+        graphics = compare_images(path.read_bytes(), layer, tol.channel)
     except ImageComparisonError as exc:
-        reasons.append(f"graphics (text hidden): baseline {path}: {exc}")
-        return None
-    if graphics.differing > tol.graphics_pixels:
-        reasons.append(
-            f"graphics (text hidden): {graphics.differing} pixels differ, "
-            f"{tol.graphics_pixels} allowed; RMS {graphics.rms:.2f}"
-        )
-    return graphics
+        return None, [f"graphics (text hidden): baseline {path}: {exc}"]
+    return graphics, _graphics_findings(graphics, tol)
