@@ -120,3 +120,14 @@ def test_a_hermite_spline_with_the_tcb_tangents_is_the_same_curve_to_the_bit(spl
 def test_hermite_spline_refuses_bad_tangents(kwargs, error, message):
     with pytest.raises(error, match=message):
         HermiteSpline([[0, 0], [1, 1]], **kwargs)
+
+
+def test_call_takes_scipys_nu():
+    """scipy's convention (PPoly.__call__(x, nu)): spline(t, nu=k) is spline.derivative(t, k)."""
+    spline = TCBSpline([[0, 0], [1, 2], [3, 1], [4, 4]], [0, 1, 3.5, 4], tension=0.3)
+    t = np.linspace(0, 4, 33)
+    for k in range(4):
+        assert np.array_equal(spline(t, nu=k), spline.derivative(t, k))
+        assert np.array_equal(spline(t, k), spline.derivative(t, k))
+    with pytest.raises(ValueError, match="order must be 0, 1, 2 or 3; got 4"):
+        spline(t, nu=4)

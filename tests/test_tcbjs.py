@@ -256,3 +256,20 @@ def test_the_arc_length_of_tcb_js_equals_pythons():
             back = spline.arc_length(np.clip(js["arc"]["times"], spline.times[0], spline.times[-1]))
             assert np.abs(back - np.array(s)).max() <= 1e-12 * total
     assert worst < 1e-12
+
+
+def test_subnormal_points_with_given_end_tangents_give_pythons_numbers():
+    """Hypothesis found it: points near 1e-313 with end tangents of 1 overflowed the points'
+    scale (2**1038) in both evaluators; now the tangents' reach chooses it, the same in both."""
+    options = {"points": [[0.0, 0.0], [2.2e-313, 1e-313], [4.4e-313, 0.0]], "times": [0, 1, 2],
+               "ends": [[1.0, -2.0], [0.5, 3.0]]}  # fmt: skip
+    spline = TCBSpline(options["points"], options["times"], ends=tuple(options["ends"]))
+    assert np.isfinite(spline.coefficients).all()
+    assert spline.outgoing[0].tolist() == [1.0, -2.0]
+    t = [0.0, 0.25, 1.0, 1.5, 2.0]
+    (js,) = run_node([{"options": json.dumps(options), "t": t}])
+    assert js["ok"], js
+    assert js["outgoing"] == spline.outgoing.tolist() and js["incoming"] == spline.incoming.tolist()
+    for k, time in enumerate(t):
+        for order in range(4):
+            assert js["values"][k][order] == spline.derivative(time, order).tolist(), (time, order)

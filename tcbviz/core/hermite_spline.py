@@ -147,17 +147,28 @@ class HermiteSpline(AlongTheCurve):
             _validate.as_tangents(value, name, (n, dim))
             for name, value in (("incoming", incoming), ("outgoing", outgoing))
         ]
-        unit = self._prepare(points_, times_)
+        unit = self._prepare(points_, times_, tangents)
         self._assemble(points_, times_, unit, *(np.ldexp(x, -self._exponent) for x in tangents))
 
-    def _prepare(self, points: FloatArray, times: FloatArray) -> FloatArray:
+    def _prepare(self, points: FloatArray, times: FloatArray, tangents: Any = None) -> FloatArray:
         """Choose the power-of-two scales; return the points divided by ``2**_exponent``.
 
         Points and time steps far beyond 2**±256 and 2**±64 are scaled by a power of two
         (exact), so that nothing overflows or underflows where the curve itself is
-        representable; the tangents and coefficients reported are scaled back.
+        representable; the tangents and coefficients reported are scaled back. Given
+        ``tangents`` (end tangents, or a Hermite curve's) that the points' scale would
+        overflow (points near 1e-313 with tangents of 1) choose the scale too, through their
+        reach over the longest step.
         """
         self._exponent = _binary_exponent(points, _POINT_LIMIT)
+        if tangents is not None:
+            with np.errstate(over="ignore", invalid="ignore"):
+                scaled_ok = all(np.isfinite(np.ldexp(np.asarray(v), -self._exponent)).all() for v in tangents)
+                reach = max(float(np.abs(np.asarray(v)).max()) for v in tangents) * float(
+                    np.diff(times).max()
+                )
+            if not scaled_ok and np.isfinite(reach):
+                self._exponent = _binary_exponent(np.append(np.abs(points).ravel(), reach), _POINT_LIMIT)
         self._time_exponent = _binary_exponent(np.diff(times), _STEP_LIMIT)
         return np.ldexp(points, -self._exponent)
 
@@ -223,13 +234,16 @@ class HermiteSpline(AlongTheCurve):
         """The number of coordinates ``d`` of each point."""
         return int(self.points.shape[1])
 
-    def __call__(self, t: ArrayLike) -> FloatArray:
-        """Position at times ``t``.
+    def __call__(self, t: ArrayLike, nu: int = 0) -> FloatArray:
+        """Position at times ``t``, or (scipy's convention) its derivative of order ``nu``.
 
         Parameters
         ----------
         t : array_like
             Times within :attr:`domain`, any shape.
+        nu : {0, 1, 2, 3}
+            0 for the position; 1, 2, 3 as :meth:`derivative` ``(t, order=nu)``, as
+            ``scipy.interpolate.PPoly.__call__(x, nu)`` takes it.
 
         Returns
         -------
@@ -238,11 +252,11 @@ class HermiteSpline(AlongTheCurve):
         Raises
         ------
         ValueError
-            If a time is not finite or lies outside :attr:`domain`.
+            If a time is not finite or lies outside :attr:`domain`, or ``nu`` is not 0-3.
         TypeError
-            If ``t`` is not real numbers.
+            If ``t`` is not real numbers or ``nu`` is not an integer.
         """
-        return self.derivative(t, order=0)
+        return self.derivative(t, order=nu)
 
     def derivative(self, t: ArrayLike, order: int = 1) -> FloatArray:
         """Derivative of the given order with respect to time, at times ``t``.

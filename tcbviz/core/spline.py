@@ -112,7 +112,7 @@ class TCBSpline(HermiteSpline):
 
         # Work on points scaled by 2**-exponent and times by 2**-time_exponent (both exact), so
         # that nothing overflows or underflows where the curve itself is representable.
-        unit = self._prepare(points_, times_)
+        unit = self._prepare(points_, times_, end_tangents)
         with np.errstate(over="ignore", invalid="ignore", divide="ignore", under="ignore"):
             incoming, outgoing = self._tangents(unit, times_, end_tangents, self._exponent)
         self._assemble(points_, times_, unit, incoming, outgoing)
