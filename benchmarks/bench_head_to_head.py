@@ -21,6 +21,7 @@ Run: ``.venv/bin/python benchmarks/bench_head_to_head.py``
 from __future__ import annotations
 
 import argparse
+import os
 import shutil
 import subprocess
 import sys
@@ -64,7 +65,7 @@ def _venv(path: Path, pins: dict[str, str]) -> Path:
 def _run(python: Path, folder: Path, suite: str, *args: str, mutation: str = "") -> tuple[set[str], float]:
     """Run one suite; return the figures whose tests failed, and the wall time."""
     report = folder / "report.xml"
-    env = {**__import__("os").environ, "MUTATION": mutation, "PYVISTA_OFF_SCREEN": "true"}
+    env = {**os.environ, "MUTATION": mutation, "PYVISTA_OFF_SCREEN": "true"}
     start = time.perf_counter()
     subprocess.run(
         [str(python), "-m", "pytest", "-q", suite, f"--junitxml={report}", *args],

@@ -18,14 +18,14 @@ from typing import Any, TextIO
 
 from tcbviz import END_CONDITIONS, RULES, __version__
 from tcbviz.advice import DEFAULT_BASELINES
+from tcbviz.export import FORMATS as _EXPORT_FORMATS
+from tcbviz.export import SUFFIXES as _EXPORT_SUFFIXES
 from tcbviz.render import FORMATS as _RENDER_FORMATS
 
 __all__ = ["build_parser", "main"]
 
 FORMATS = tuple(_RENDER_FORMATS)
-#: What ``tcbviz export --to`` takes (tcbviz.export.FORMATS, without importing the writers).
-EXPORT_FORMATS = ("gltf", "glb", "svg", "keys-csv", "keys-json", "bezier-csv", "bezier-json", "blender-py")
-_EXPORT_SUFFIXES = {".gltf": "gltf", ".glb": "glb", ".svg": "svg", ".py": "blender-py"}
+EXPORT_FORMATS = _EXPORT_FORMATS
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -308,10 +308,9 @@ def _os_error(exc: OSError, path: object) -> str:
 def _start_method() -> str:
     """How to start the render workers: fork where it is safe and fast, else forkserver.
 
-    A fork copies one thread only; in a process that runs others (a test runner's HTTP
-    server, a browser driver, an import under way in another thread) the copy can hold
-    half-imported modules and locks nobody will release (seen: pyvista "partially
-    initialized" in the workers). Forking is then replaced by a clean server process.
+    A fork copies the calling thread only; in a process that runs others (a test runner's
+    HTTP server, a browser driver) the copy may hold locks that no thread of it will ever
+    release, which Python's documentation warns of. There a clean server process is used.
     """
     import threading
 
@@ -526,7 +525,7 @@ class _UserError(Exception):
     """One ``tcbviz: error:`` line for the user (exit code 1)."""
 
 
-def _curve(args: argparse.Namespace, what: str) -> Any:
+def _curve(args: argparse.Namespace) -> Any:
     """The curve of ``args.keys``: a TCBSpline from key frames, or a HermiteSpline from a key
     table or a glTF file (the rule options then do not apply).
 
@@ -599,7 +598,7 @@ def _plot(args: argparse.Namespace) -> int:
         )
         return 2
     try:
-        spline = _curve(args, "plot")
+        spline = _curve(args)
         if spline.dim > 3:
             raise _UserError(
                 f"{args.keys}: plot draws keys of 1, 2 or 3 coordinates; these have {spline.dim}"
@@ -703,7 +702,7 @@ def _export(args: argparse.Namespace) -> int:
         _error("--bin applies to .gltf only (a .glb holds its buffer)", sys.stderr)
         return 2
     try:
-        spline = _curve(args, "export")
+        spline = _curve(args)
         options: dict[str, Any] = {}
         if to == "svg":
             options["y"] = args.y

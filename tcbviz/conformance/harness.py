@@ -201,11 +201,12 @@ def _compare(got: Any, expected: list[Any] | None, scale: float, rtol: float, wh
     if got.shape != want.shape:
         return np.inf, f"{what}: got {got.size} coordinates, expected {want.size}"
     limit = rtol * scale
-    with np.errstate(invalid="ignore", over="ignore"):
-        error = np.abs(got - want)
-    ratio = float(np.max(np.where(np.isfinite(error), error / limit if limit > 0 else np.inf, np.inf)))
-    if limit == 0.0:
+    if limit == 0.0:  # a zero scale: only the exact value passes
         ratio = 0.0 if np.array_equal(got, want) else np.inf
+    else:
+        with np.errstate(invalid="ignore", over="ignore"):
+            error = np.abs(got - want)
+        ratio = float(np.max(np.where(np.isfinite(error), error / limit, np.inf)))
     if ratio > 1.0:
         return ratio, f"{what}: got {got.tolist()}, expected {want.tolist()} (error {ratio:.3g} × tolerance)"
     return ratio, ""

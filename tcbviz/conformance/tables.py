@@ -17,6 +17,8 @@ files' (:mod:`tcbviz.keyfile`).
 
 from __future__ import annotations
 
+import csv
+import io
 import json
 from collections.abc import Sequence
 from pathlib import Path
@@ -97,34 +99,59 @@ def _close(times: np.ndarray, values, incoming, outgoing, path: Path) -> RawKeys
     return RawKeys(times, values[:-1], incoming, outgoing[:-1], True)
 
 
-def is_key_table(path: str | Path) -> bool:
-    """Whether ``path`` holds Hermite keys (a key table or glTF), not TCB key frames."""
+def _read_text(path: Path) -> str:
+    """The file's text, read once, with the key files' checks (regular file, size, UTF-8)."""
+    try:
+        return keyfile._decode(path, keyfile._read_bytes(path))
+    except keyfile.KeyFileError as exc:
+        raise IdentifyError(str(exc)) from None
+
+
+def _csv_header(text: str) -> list[str] | None:
+    """The first row that is neither blank nor a comment (the rows after it are not parsed)."""
+    reader = csv.reader(io.StringIO(text))
+    try:
+        for row in reader:
+            first = row[0].lstrip() if row else ""
+            if first[:1] != "#" and (first or "".join(row).strip()):
+                return row
+    except csv.Error:  # the reader that parses the file will say where
+        return None
+    return None
+
+
+def is_key_table(path: str | Path, text: str | None = None) -> bool:
+    """Whether ``path`` (whose ``text`` may be given) holds Hermite keys, not TCB key frames.
+
+    A glTF file does; a JSON object does when it has ``incoming``; a CSV file when its header
+    names an ``in_`` or ``out_`` column (only the header is parsed, so a million-key file
+    costs one read, not two parses).
+    """
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix in (".gltf", ".glb"):
         return True
-    try:
-        text = keyfile._decode(path, keyfile._read_bytes(path))
-    except keyfile.KeyFileError:
-        return False  # the key-file reader will say what is wrong
+    if text is None:
+        try:
+            text = _read_text(path)
+        except IdentifyError:
+            return False  # the key-file reader will say what is wrong
     if suffix == ".json":
         try:
             data = json.loads(text)
         except (ValueError, RecursionError):  # the key-file reader will say what is wrong
             return False
         return isinstance(data, dict) and "incoming" in data
-    try:
-        rows = keyfile._csv_rows(path, text)
-    except keyfile.KeyFileError:  # the key-file reader will say what is wrong
-        return False
-    return bool(rows) and any(c.strip().lower().startswith(("in_", "out_")) for c in rows[0][1])
+    header = _csv_header(text)
+    return bool(header) and any(c.strip().lower().startswith(("in_", "out_")) for c in header)
 
 
-def read_key_table(path: str | Path, closed: bool | None = None) -> RawKeys:
+def read_key_table(path: str | Path, closed: bool | None = None, text: str | None = None) -> RawKeys:
     """Hermite keys from a key table (.csv, .json) or a glTF file's CUBICSPLINE translation.
 
     ``closed`` says whether a CSV table's last row is the return to its first key (JSON and
-    glTF files say so themselves; ``None`` takes their word, or open for CSV).
+    glTF files say so themselves; ``None`` takes their word, or open for CSV). ``text`` is
+    the file's text when the caller has read it already.
     """
     path = Path(path)
     suffix = path.suffix.lower()
@@ -138,10 +165,8 @@ def read_key_table(path: str | Path, closed: bool | None = None) -> RawKeys:
         except (GLTFError, KeyError, IndexError, TypeError, ValueError) as exc:
             raise IdentifyError(f"{path}: not a glTF curve tcbviz can read: {exc}") from None
         return RawKeys(times, values, incoming, outgoing, is_closed)
-    try:
-        text = keyfile._decode(path, keyfile._read_bytes(path))
-    except keyfile.KeyFileError as exc:
-        raise IdentifyError(str(exc)) from None
+    if text is None:
+        text = _read_text(path)
     if suffix == ".json":
         try:
             data = json.loads(text)
@@ -197,15 +222,12 @@ def read_input(
 ) -> HermiteKeys:
     """The keys of a key table or glTF file, or the keys fitted to samples, from ``path``."""
     path = Path(path)
-    if path.suffix.lower() not in (".gltf", ".glb"):
-        try:  # a FIFO, a device, a folder or bad text is refused before anything else
-            keyfile._decode(path, keyfile._read_bytes(path))
-        except keyfile.KeyFileError as exc:
-            raise IdentifyError(str(exc)) from None
-    if is_key_table(path):
+    # read once: a FIFO, a device, a folder or bad text is refused before anything else
+    text = None if path.suffix.lower() in (".gltf", ".glb") else _read_text(path)
+    if is_key_table(path, text):
         if key_times is not None:
             raise IdentifyError("--key-times is for samples; a key table's rows are the keys")
-        raw = read_key_table(path, closed or None)
+        raw = read_key_table(path, closed or None, text)
         return HermiteKeys.of(
             raw.times,
             raw.values,
@@ -216,11 +238,7 @@ def read_input(
         )
     if path.suffix.lower() != ".csv":
         raise IdentifyError(f"{path}: unknown kind of file {path.suffix!r}; samples are read from .csv")
-    try:
-        text = keyfile._decode(path, keyfile._read_bytes(path))
-    except keyfile.KeyFileError as exc:
-        raise IdentifyError(str(exc)) from None
-    columns = _table(path, text)
+    columns = _table(path, text)  # type: ignore[arg-type]
     values = _coordinates(path, columns)
     if values is None:
         raise IdentifyError(f"{path}: no coordinate columns (x, y, z)")

@@ -19,30 +19,32 @@ from collections.abc import Callable
 
 from tcbviz.core.hermite_spline import HermiteSpline
 
-__all__ = ["FORMATS", "ExportError", "export"]
+__all__ = ["FORMATS", "SUFFIXES", "ExportError", "export"]
 
 
 class ExportError(ValueError):
     """The curve cannot be written in the asked format (the message says why)."""
 
 
-def _formats() -> dict[str, tuple[str, Callable[..., bytes]]]:
+def _writers() -> dict[str, Callable[..., bytes]]:
     from tcbviz.export import blender, gltf, svg, tables
 
     return {
-        "gltf": (".gltf", gltf.to_gltf),
-        "glb": (".glb", gltf.to_glb),
-        "svg": (".svg", svg.to_svg),
-        "keys-csv": (".csv", tables.keys_csv),
-        "keys-json": (".json", tables.keys_json),
-        "bezier-csv": (".csv", tables.bezier_csv),
-        "bezier-json": (".json", tables.bezier_json),
-        "blender-py": (".py", blender.to_script),
+        "gltf": gltf.to_gltf,
+        "glb": gltf.to_glb,
+        "svg": svg.to_svg,
+        "keys-csv": tables.keys_csv,
+        "keys-json": tables.keys_json,
+        "bezier-csv": tables.bezier_csv,
+        "bezier-json": tables.bezier_json,
+        "blender-py": blender.to_script,
     }
 
 
-#: The format names ``tcbviz export --to`` takes.
+#: The format names ``tcbviz export --to`` takes (the writers load only when one is used).
 FORMATS = ("gltf", "glb", "svg", "keys-csv", "keys-json", "bezier-csv", "bezier-json", "blender-py")
+#: The file suffixes that name their format, for ``tcbviz export --out`` without ``--to``.
+SUFFIXES = {".gltf": "gltf", ".glb": "glb", ".svg": "svg", ".py": "blender-py"}
 
 
 def export(spline: HermiteSpline, to: str, **options: object) -> bytes:
@@ -60,9 +62,4 @@ def export(spline: HermiteSpline, to: str, **options: object) -> bytes:
     """
     if to not in FORMATS:
         raise ValueError(f"to must be one of {', '.join(FORMATS)}; got {to!r}")
-    return _formats()[to][1](spline, **options)
-
-
-def suffix(to: str) -> str:
-    """The file suffix of format ``to``."""
-    return _formats()[to][0]
+    return _writers()[to](spline, **options)

@@ -158,15 +158,10 @@ def _dumps(document: dict[str, Any]) -> bytes:
     return json.dumps(document, separators=(",", ":"), ensure_ascii=False).encode()
 
 
-def to_gltf(spline: HermiteSpline, *, linear_samples: int = 0, bin_name: str | None = None) -> bytes:
-    """The ``.gltf`` JSON, with the buffer embedded as a data URI (or named ``bin_name``)."""
+def to_gltf(spline: HermiteSpline, *, linear_samples: int = 0) -> bytes:
+    """The ``.gltf`` JSON, the buffer embedded as a data URI (beside it: :func:`to_gltf_and_bin`)."""
     document, blob = _document(spline, linear_samples)
-    if bin_name is None:
-        document["buffers"][0]["uri"] = (
-            "data:application/octet-stream;base64," + base64.b64encode(blob).decode()
-        )
-    else:
-        document["buffers"][0]["uri"] = bin_name
+    document["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64.b64encode(blob).decode()
     return _dumps(document) + b"\n"
 
 

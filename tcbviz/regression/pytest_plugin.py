@@ -232,7 +232,7 @@ class FigureRegression:
         """
         __tracebackhide__ = True  # a failure shows the test's line, not the plugin's source
         from tcbviz.figures import get, render
-        from tcbviz.regression.compare import Tolerance, check_figure
+        from tcbviz.regression.compare import DEFAULT_TOLERANCE, check_figure
 
         if isinstance(figure, str):
             if name is not None or style is not None:
@@ -257,17 +257,11 @@ class FigureRegression:
                 f"figure {spec.name!r} is checked twice in this test: give each check its own name"
             )
         self._names.add(spec.name)
-        chosen = None
+        chosen = None  # check_figure applies the spec's tolerance (a user's is in user_spec's)
         if tolerance is not None and not own:
             from dataclasses import replace
 
-            from tcbviz.regression.compare import DEFAULT_TOLERANCE
-
             chosen = replace(DEFAULT_TOLERANCE, **{**dict(spec.tolerance), **dict(tolerance)})
-        elif own:
-            from dataclasses import replace
-
-            chosen = replace(Tolerance(), **dict(spec.tolerance))
         outcome = check_figure(
             self.baselines, rendered, chosen, strict=self._session.strict, cache=self._cache
         )
@@ -404,15 +398,10 @@ def pytest_pyfunc_call(pyfuncitem: pytest.Function) -> bool | None:
             figure, name, tolerance=marker.kwargs.get("tolerance"), style=marker.kwargs.get("style")
         )
     finally:
-        _close(figure)
+        from tcbviz.regression.user import close
+
+        close(figure)
     return True
-
-
-def _close(figure: Any) -> None:
-    """Free what a returned figure holds (a pyvista Plotter's render window)."""
-    close = getattr(figure, "close", None)
-    if callable(close) and type(figure).__module__.startswith("pyvista"):
-        close()
 
 
 def _cache_of(config: pytest.Config) -> Any:

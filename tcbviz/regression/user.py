@@ -14,7 +14,7 @@ from collections.abc import Mapping
 from contextlib import nullcontext
 from typing import Any
 
-__all__ = ["FigureNameError", "check_name", "kind_of", "rendered", "user_spec"]
+__all__ = ["FigureNameError", "check_name", "close", "kind_of", "rendered", "user_spec"]
 
 _NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9._-]*")
 
@@ -67,6 +67,16 @@ def kind_of(figure: object) -> str:
             else ""
         )
     )
+
+
+def close(figure: Any) -> None:
+    """Free what a user's figure holds once it is rendered: a pyvista Plotter's render window.
+
+    A matplotlib Figure made without pyplot holds nothing that needs closing.
+    """
+    method = getattr(figure, "close", None)
+    if callable(method) and type(figure).__module__.startswith("pyvista"):
+        method()
 
 
 def _not_rebuilt(**_: Any) -> Any:

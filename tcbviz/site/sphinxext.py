@@ -125,13 +125,11 @@ def _ensure_image(cache_dir: Path, name: str, key: str) -> Path:
     target = cache_dir / f"{stem}-{key}.png"
     if not target.exists():
         if ":" in name:
-            from tcbviz.regression.user import rendered
+            from tcbviz.regression.user import close, rendered
 
             figure = _user_function(name)()
             png = rendered(figure, stem, source=f"figure {name}").files["png"]
-            close = getattr(figure, "close", None)
-            if callable(close) and type(figure).__module__.startswith("pyvista"):
-                close()
+            close(figure)
         else:
             png = render(get(name), graphics=False).files["png"]
         write_bytes_atomic(target, png)
