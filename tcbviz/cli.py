@@ -319,6 +319,18 @@ def _start_method() -> str:
     return "fork" if threading.active_count() == 1 else "forkserver"
 
 
+def _written(path: Path, blob: bytes) -> bool:
+    """Write ``blob`` to ``path`` atomically; on failure say why in one line and return False."""
+    from tcbviz.regression.atomic import write_bytes_atomic
+
+    try:
+        write_bytes_atomic(path, blob)
+    except OSError as exc:
+        _error(_os_error(exc, path), sys.stderr)
+        return False
+    return True
+
+
 def _terminate(signum: int, frame: Any) -> None:
     """Turn SIGTERM into an exception so that atomic writes clean up their temporary files."""
     raise SystemExit(128 + signum)
@@ -587,7 +599,6 @@ def _curve(args: argparse.Namespace) -> Any:
 def _plot(args: argparse.Namespace) -> int:
     from tcbviz import render
     from tcbviz.plot import plot_spline
-    from tcbviz.regression.atomic import write_bytes_atomic
 
     fmt = args.out.suffix.lower().lstrip(".")
     if fmt not in FORMATS:
@@ -616,10 +627,7 @@ def _plot(args: argparse.Namespace) -> int:
     except ValueError as exc:  # the only user text drawn is the title: bad mathtext
         _error(f"--title {args.title!r}: {' '.join(str(exc).split())}", sys.stderr)
         return 1
-    try:
-        write_bytes_atomic(args.out, blob)
-    except OSError as exc:
-        _error(_os_error(exc, args.out), sys.stderr)
+    if not _written(args.out, blob):
         return 1
     print(f"tcbviz: {len(spline.points)} keys plotted into {args.out}")
     return 0
@@ -629,7 +637,6 @@ def _vectors(args: argparse.Namespace) -> int:
     from importlib import resources
 
     from tcbviz.conformance import vectors
-    from tcbviz.regression.atomic import write_bytes_atomic
 
     if args.run is not None:
         from tcbviz.conformance import harness, peers
@@ -656,10 +663,7 @@ def _vectors(args: argparse.Namespace) -> int:
         sys.stdout.buffer.write(blob)
         sys.stdout.flush()
         return 0
-    try:
-        write_bytes_atomic(args.out, blob)
-    except OSError as exc:
-        _error(_os_error(exc, args.out), sys.stderr)
+    if not _written(args.out, blob):
         return 1
     print(f"tcbviz: wrote {args.out} ({len(blob):,} bytes)")
     return 0
