@@ -1,12 +1,20 @@
 """Latency of the explorer in headless Chromium: from a pointer event to the finished redraw.
 
-Builds a one-page Sphinx site with the explorer, loads N keys (6, 50, 500) at 64 samples per
-segment, drags a key with real pointer events and times, inside the page, each event from
-its dispatch to the end of the redraw it triggers (everything the page computes and writes
-to the DOM; the browser's paint follows). Prints the median and the 95th percentile.
-Targets: under 4 ms at 50 keys, under 16 ms (one frame at 60 Hz) at 500 keys.
+Builds a one-page Sphinx site with the explorer and, for each size (6, 500, 2,000 keys), loads
+that many keys and measures inside the page:
 
-Run: ``.venv/bin/python benchmarks/bench_explorer.py [--keys 6 50 500] [--moves 200]``
+- **drag**: real pointer events on a key, each timed from its dispatch to the end of the
+  redraw it triggers (everything the page computes and writes to the DOM; the browser's paint
+  follows);
+- **play**: one play frame (the time, the dot, its velocity and acceleration vectors and the
+  speed plot's "now" line), with the vectors shown;
+- **import**: a key file of 10,000 keys, from the call to the finished drawing (the progress
+  note first), and one beyond the limit, which is refused with a message.
+
+Prints the median and the 95th percentile. Targets (issue 18): drag and play under 8 ms median
+and 16 ms p95 at 2,000 keys; 500 keys keeps 1.3 ms median; a 10^4-key import under 1 s.
+
+Run: ``.venv/bin/python benchmarks/bench_explorer.py [--keys 6 500 2000] [--moves 200]``
 """
 
 from __future__ import annotations
@@ -16,35 +24,71 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
-MEASURE = """async ([n, moves]) => {
-  const ex = TCBExplorer.instances[0];
+KEYS = """(n) => {
   const pts = [], times = [];
   for (let i = 0; i < n; i++) { pts.push([i * 10, 100 + 60 * Math.sin(i / 3)]); times.push(i); }
-  ex.importText('keys.json', JSON.stringify({points: pts, times: times}));
-  const dot = () => ex.svg.querySelectorAll('.tx-keydot')[Math.floor(n / 2)];
-  const box = dot().getBoundingClientRect();
+  return JSON.stringify({points: pts, times: times});
+}"""
+
+LOAD = """async ([n, text]) => {
+  const ex = TCBExplorer.instances[0];
+  ex.importText('keys.json', text);
+  while (ex.importing) await new Promise(r => setTimeout(r, 5));
+  return ex.state.points.length;
+}"""
+
+DRAG = """async ([n, moves]) => {
+  const ex = TCBExplorer.instances[0];
+  const dot = ex.keyNodes[Math.floor(n / 2)];
+  const box = dot.getBoundingClientRect();
   const x = box.left + box.width / 2, y = box.top + box.height / 2;
-  dot().dispatchEvent(new PointerEvent('pointerdown', {clientX: x, clientY: y, pointerId: 1, bubbles: true}));
-  const times_ = [];
+  dot.dispatchEvent(new PointerEvent('pointerdown', {clientX: x, clientY: y, pointerId: 1, bubbles: true}));
+  const spent = [];
   for (let k = 1; k <= moves; k++) {
     const event = new PointerEvent('pointermove',
         {clientX: x + k % 40, clientY: y - k % 25, pointerId: 1, bubbles: true});
     const start = performance.now();
     ex.svg.dispatchEvent(event);
-    times_.push(performance.now() - start);
+    spent.push(performance.now() - start);
     if (k % 20 === 0) await new Promise(r => requestAnimationFrame(r));
   }
   ex.svg.dispatchEvent(new PointerEvent('pointerup', {clientX: x, clientY: y, pointerId: 1, bubbles: true}));
-  times_.sort((a, b) => a - b);
-  return [times_[Math.floor(times_.length / 2)], times_[Math.floor(times_.length * 0.95)]];
+  spent.sort((a, b) => a - b);
+  return [spent[Math.floor(spent.length / 2)], spent[Math.floor(spent.length * 0.95)]];
+}"""
+
+PLAY = """async (frames) => {
+  const ex = TCBExplorer.instances[0];
+  ex.state.show.vectors = true;
+  ex.draw();
+  const spent = [];
+  for (let k = 0; k < frames; k++) {
+    const start = performance.now();
+    ex.playFrame((k % 97) / 97);
+    spent.push(performance.now() - start);
+    if (k % 20 === 0) await new Promise(r => requestAnimationFrame(r));
+  }
+  spent.sort((a, b) => a - b);
+  return [spent[Math.floor(spent.length / 2)], spent[Math.floor(spent.length * 0.95)]];
+}"""
+
+IMPORT = """async (text) => {
+  const ex = TCBExplorer.instances[0];
+  const start = performance.now();
+  ex.importText('big.json', text);
+  const note = ex.message.textContent;
+  while (ex.importing) await new Promise(r => setTimeout(r, 2));
+  await new Promise(r => requestAnimationFrame(r));
+  return [performance.now() - start, note, ex.state.points.length];
 }"""
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--keys", type=int, nargs="+", default=[6, 50, 500])
+    parser.add_argument("--keys", type=int, nargs="+", default=[6, 500, 2000])
     parser.add_argument("--moves", type=int, default=200)
     args = parser.parse_args(argv)
     from playwright.sync_api import sync_playwright
@@ -63,12 +107,24 @@ def main(argv: list[str] | None = None) -> int:
             page = browser.new_page(viewport={"width": 1280, "height": 1000})
             page.goto((project / "out" / "index.html").as_uri())
             page.wait_for_function("window.TCBExplorer && TCBExplorer.instances.length")
-            print(
-                f"{'keys':>6}{'median ms':>12}{'p95 ms':>10}   (targets: < 4 ms at 50 keys, < 16 ms at 500)"
-            )
+            print(f"{'keys':>6}{'drag median':>13}{'p95':>8}{'play median':>13}{'p95':>8}   ms")
             for n in args.keys:
-                median, p95 = page.evaluate(MEASURE, [n, args.moves])
-                print(f"{n:>6}{median:12.2f}{p95:10.2f}")
+                assert page.evaluate(LOAD, [n, page.evaluate(KEYS, n)]) == n
+                drag = page.evaluate(DRAG, [n, args.moves])
+                play = page.evaluate(PLAY, args.moves)
+                print(f"{n:>6}{drag[0]:13.2f}{drag[1]:8.2f}{play[0]:13.2f}{play[1]:8.2f}")
+            limit = page.evaluate("TCBExplorer.KEY_LIMIT")
+            for n in (10_000, limit + 1):
+                text = page.evaluate(KEYS, n)
+                wall = time.perf_counter()
+                spent, note, drawn = page.evaluate(IMPORT, text)
+                wall = time.perf_counter() - wall
+                message = page.inner_text(".tx-error")
+                print(
+                    f"import {n} keys: {spent:.0f} ms in the page ({wall:.2f} s with the transfer); "
+                    f"first note {note!r}; keys drawn {drawn}"
+                    + (f"; refused: {message!r}" if drawn != n else "")
+                )
             browser.close()
     return 0
 

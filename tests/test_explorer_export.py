@@ -111,7 +111,7 @@ def site(tmp_path_factory):
 def test_the_buttons_download_what_the_cli_writes(browser, site, tmp_path, state):
     url = (site / "index.html").as_uri() + "#" + urllib.parse.quote(json.dumps(state))
     ctx, page, problems = _open(browser, url)
-    page.click("summary:has-text('key file, Python, import, export')")
+    page.click("summary:has-text('export, code and files')")
     got = {}
     for kind in ("glb", "svg"):
         with page.expect_download() as info:

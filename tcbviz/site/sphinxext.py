@@ -268,9 +268,10 @@ class TCBExplorer(SphinxDirective):
         if "keys" in self.options:
             config.update(self._keys(self.options["keys"]))
         self.env.tcbviz_explorer_pages.add(self.env.docname)  # type: ignore[attr-defined]
-        attribute = json.dumps(config).replace("&", "&amp;").replace("'", "&#39;")
+        attribute = _attribute(config)
+        presets = _attribute(explorer_presets())
         html = (
-            f"<div class='tcbviz-explorer' data-config='{attribute}'>"
+            f"<div class='tcbviz-explorer' data-config='{attribute}' data-presets='{presets}'>"
             "<p>The explorer needs JavaScript.</p></div>"
         )
         return [nodes.raw("", html, format="html")]
@@ -301,6 +302,51 @@ class TCBExplorer(SphinxDirective):
         )
 
 
+#: The explorer's scripts in load order: the evaluator, the exports, then its three parts
+#: (state and undo, the text that comes and goes, the view).
+EXPLORER_SCRIPTS = ("tcb.js", "export.js", "state.js", "keyio.js", "explorer.js")
+
+#: A camera path for the presets: eight 3-D keys rising around a subject, uneven times.
+CAMERA_PATH = {
+    "points": [
+        [0.0, -120.0, 40.0],
+        [85.0, -85.0, 55.0],
+        [120.0, 0.0, 70.0],
+        [85.0, 85.0, 90.0],
+        [0.0, 120.0, 110.0],
+        [-85.0, 85.0, 120.0],
+        [-120.0, 0.0, 100.0],
+        [-60.0, -60.0, 60.0],
+    ],
+    "times": [0.0, 1.0, 2.5, 3.5, 4.5, 6.0, 7.0, 8.0],
+    "ends": "natural",
+    "tension": [0.0, 0.0, 0.3, 0.0, 0.0, 0.0, 0.3, 0.0],
+}
+
+
+def explorer_presets() -> dict[str, Any]:
+    """The curves the explorer offers under "preset": the note's Figures 3-6, the uneven-times
+    example and a 3-D camera path, as explorer states (from the figure registry, so a preset
+    shows what the figure shows)."""
+    from tcbviz.figures import get
+
+    names = {
+        "Figure 3: Catmull–Rom": "note-3-catmull-rom",
+        "Figure 4: tension": "note-4-tension",
+        "Figure 5: continuity": "note-5-continuity",
+        "Figure 6: bias": "note-6-bias",
+        "uneven times (steps 1, 3, 1, 2)": "nonuniform-rules",
+    }
+    presets: dict[str, Any] = {label: get(name).explore for label, name in names.items()}
+    presets["camera path (3-D keys)"] = CAMERA_PATH
+    return presets
+
+
+def _attribute(value: Any) -> str:
+    """JSON for a single-quoted HTML attribute."""
+    return json.dumps(value).replace("&", "&amp;").replace("'", "&#39;")
+
+
 def _explorer_assets(app: Any) -> None:
     """Ship the explorer's script and style with every HTML build (classic scripts: file://)."""
     folder = str(files("tcbviz") / "site" / "explorer")
@@ -311,9 +357,8 @@ def _explorer_assets(app: Any) -> None:
 def _explorer_page(app: Any, pagename: str, templatename: str, context: dict, doctree: Any) -> None:
     """Link the explorer's script and style into the pages that show an explorer, only."""
     if pagename in getattr(app.env, "tcbviz_explorer_pages", ()):
-        app.add_js_file("tcb.js")
-        app.add_js_file("export.js")
-        app.add_js_file("explorer.js")
+        for script in EXPLORER_SCRIPTS:
+            app.add_js_file(script)
         app.add_css_file("explorer.css")
 
 
@@ -358,4 +403,4 @@ def setup(app: Any) -> dict[str, Any]:
     app.connect("env-purge-doc", _purge)
     app.connect("env-merge-info", _merge)
     app.connect("build-finished", _remove_superseded)
-    return {"version": __version__, "parallel_read_safe": True, "parallel_write_safe": True, "env_version": 3}
+    return {"version": __version__, "parallel_read_safe": True, "parallel_write_safe": True, "env_version": 4}

@@ -431,60 +431,24 @@
     var te = binaryExponent(delta, STEP_LIMIT);
     var points = scaled(given, -e);
 
+    var w = weights(tension, continuity, bias), incoming = [], outgoing = [];
     var nb = neighbours(points, times, ends);
-    var t = rule(ruleName, nb, weights(tension, continuity, bias));
-    var incoming = t.incoming, outgoing = t.outgoing;
+    var t = rule(ruleName, nb, w);
+    incoming = t.incoming; outgoing = t.outgoing;
     if (match) matchSpeed(incoming, outgoing);
-    if (ends === "natural") {
-      if (n === 2) {
-        var line = sub(points[1], points[0]).map(function (x) { return x / delta[0]; });
-        incoming = [line.slice(), line.slice()];
-        outgoing = [line.slice(), line.slice()];
-      } else {
-        outgoing[0] = naturalStart(points[0], points[1], delta[0], incoming[1]);
-        incoming[n - 1] = naturalEnd(points[n - 2], points[n - 1], delta[n - 2], outgoing[n - 2]);
-      }
-      incoming[0] = outgoing[0].slice();
-      outgoing[n - 1] = incoming[n - 1].slice();
-    } else if (endTangents) {
-      var start = scaled([endTangents[0]], -e)[0], stop = scaled([endTangents[1]], -e)[0];
-      incoming[0] = start.slice(); outgoing[0] = start.slice();
-      incoming[n - 1] = stop.slice(); outgoing[n - 1] = stop.slice();
-    }
+    var start = endTangents ? scaled([endTangents[0]], -e)[0] : null, stop = endTangents ? scaled([endTangents[1]], -e)[0] : null;
+    applyEnds(ends, points, delta, incoming, outgoing, start, stop);
     // eq (1): A, B, C, D of every segment (hermite.hermite_coefficients), then PPoly's power
     // form over the scaled steps (hermite.power_coefficients)
     var segments = [], power = [], unit = [];
-    for (var s = 0; s < delta.length; s++) {
-      var p0 = points[s], p1 = points[(s + 1) % n], arriving = incoming[(s + 1) % n];
-      var chord = sub(p1, p0);
-      var stepOut = outgoing[s].map(function (x) { return delta[s] * x; });
-      var stepIn = arriving.map(function (x) { return delta[s] * x; });
-      var g = {
-        A: p0.slice(),
-        B: stepOut,
-        C: chord.map(function (x, j) { return 3 * x - 2 * stepOut[j] - stepIn[j]; }),
-        D: chord.map(function (x, j) { return -2 * x + stepOut[j] + stepIn[j]; }),
-      };
-      var inv = 1 / ldexp(delta[s], -te);
-      power.push([
-        g.D.map(function (d) { return d * inv * inv * inv; }),
-        g.C.map(function (c) { return c * inv * inv; }),
-        g.B.map(function (b) { return b * inv; }),
-        g.A.slice(),
-      ]);
-      segments.push({ A: scaled([g.A], e)[0], B: scaled([g.B], e)[0], C: scaled([g.C], e)[0], D: scaled([g.D], e)[0] });
-      unit.push(g);
+    for (var q2 = 0; q2 < delta.length; q2++) {
+      var piece = segment(points, incoming, outgoing, delta, q2, e, te);
+      segments.push(piece.segment); power.push(piece.power); unit.push(piece.unit);
     }
+    var scaledIn = incoming, scaledOut = outgoing;
     incoming = scaled(incoming, e);
     outgoing = scaled(outgoing, e);
-    var allFinite = function (rows) { return rows.every(function (r) { return r.every(Number.isFinite); }); };
-    var largest = 0, shortest = Infinity, longest = 0;
-    given.forEach(function (r) { r.forEach(function (x) { largest = Math.max(largest, Math.abs(x)); }); });
-    delta.forEach(function (d) { shortest = Math.min(shortest, d); longest = Math.max(longest, d); });
-    var overflow = function (what) {
-      return new TCBError("ValueError", "the " + what + " overflow float64: points up to " + pyG3(largest) +
-        " over time steps from " + pyG3(shortest) + " to " + pyG3(longest) + "; rescale the points or the times");
-    };
+    var overflow = overflowError(given, delta);
     if (!allFinite(incoming) || !allFinite(outgoing)) throw overflow("tangents");
     var coefficientsFinite = segments.every(function (g) { return allFinite([g.A, g.B, g.C, g.D]); }) &&
       power.every(function (c) { return allFinite(c); });
@@ -495,7 +459,161 @@
     spline.timeExponent = te;
     spline.breaks = times.map(function (x) { return ldexp(x, -te); });
     spline.unit = unit; // A, B, C, D of every segment, points scaled by 2**-e (arc length)
+    // what rebuild needs to redo a few keys: the weights, the unscaled tangents, the steps
+    spline.build = { w: w, delta: delta, scaledIn: scaledIn, scaledOut: scaledOut, start: start, stop: stop };
     return spline;
+  }
+
+  function allFinite(rows) { return rows.every(function (r) { return r.every(Number.isFinite); }); }
+
+  function overflowError(given, delta) {
+    return function (what) {
+      var largest = 0, shortest = Infinity, longest = 0;
+      given.forEach(function (r) { r.forEach(function (x) { largest = Math.max(largest, Math.abs(x)); }); });
+      delta.forEach(function (d) { shortest = Math.min(shortest, d); longest = Math.max(longest, d); });
+      return new TCBError("ValueError", "the " + what + " overflow float64: points up to " + pyG3(largest) +
+        " over time steps from " + pyG3(shortest) + " to " + pyG3(longest) + "; rescale the points or the times");
+    };
+  }
+
+  /* The end conditions that replace tangents after the rule: natural ends (ends.natural_start,
+   * natural_end; two keys: the straight line) and given end tangents. In place. */
+  function applyEnds(ends, points, delta, incoming, outgoing, start, stop) {
+    var n = points.length;
+    if (ends === "natural") {
+      if (n === 2) {
+        var line = sub(points[1], points[0]).map(function (x) { return x / delta[0]; });
+        incoming[0] = line.slice(); incoming[1] = line.slice();
+        outgoing[0] = line.slice(); outgoing[1] = line.slice();
+      } else {
+        outgoing[0] = naturalStart(points[0], points[1], delta[0], incoming[1]);
+        incoming[n - 1] = naturalEnd(points[n - 2], points[n - 1], delta[n - 2], outgoing[n - 2]);
+      }
+      incoming[0] = outgoing[0].slice();
+      outgoing[n - 1] = incoming[n - 1].slice();
+    } else if (start) {
+      incoming[0] = start.slice(); outgoing[0] = start.slice();
+      incoming[n - 1] = stop.slice(); outgoing[n - 1] = stop.slice();
+    }
+  }
+
+  /* Segment s: eq (1)'s A, B, C, D (hermite.hermite_coefficients) at the points' scale, the
+   * power form over the scaled step (hermite.power_coefficients), and both scaled back. */
+  function segment(points, incoming, outgoing, delta, s, e, te) {
+    var n = points.length, p0 = points[s], p1 = points[(s + 1) % n], arriving = incoming[(s + 1) % n];
+    var chord = sub(p1, p0);
+    var stepOut = outgoing[s].map(function (x) { return delta[s] * x; });
+    var stepIn = arriving.map(function (x) { return delta[s] * x; });
+    var g = {
+      A: p0.slice(),
+      B: stepOut,
+      C: chord.map(function (x, j) { return 3 * x - 2 * stepOut[j] - stepIn[j]; }),
+      D: chord.map(function (x, j) { return -2 * x + stepOut[j] + stepIn[j]; }),
+    };
+    var inv = 1 / ldexp(delta[s], -te);
+    var power = [
+      g.D.map(function (d) { return d * inv * inv * inv; }),
+      g.C.map(function (c) { return c * inv * inv; }),
+      g.B.map(function (b) { return b * inv; }),
+      g.A.slice(),
+    ];
+    return { segment: { A: scaled([g.A], e)[0], B: scaled([g.B], e)[0], C: scaled([g.C], e)[0], D: scaled([g.D], e)[0] },
+      power: power, unit: g };
+  }
+
+  /* The spline of ``previous`` with the keys ``moved`` at new positions ``points`` (everything
+   * else as before): only the tangents of the moved keys and their neighbours, and the
+   * segments they bound, are computed again, by the same functions as build, so the result is
+   * the same bits as build(options) (tests/test_explorer_views.py checks it). Anything that a
+   * local change cannot settle (a new scale, a bad value) goes to build, for its messages. */
+  function rebuild(previous, options, moved) {
+    var info = previous && previous.build, points0 = options.points, n = points0.length;
+    if (!info || previous.exponent !== 0 || n !== previous.points.length || !moved.length || !sameSettings(previous, options)) {
+      return build(options);
+    }
+    var dim = previous.dim, largest = 0;
+    for (var i = 0; i < n; i++) {
+      var row = points0[i];
+      for (var j = 0; j < row.length; j++) { var v = Math.abs(row[j]); if (v > largest) largest = v; }
+    }
+    if (largest > 0 && Math.abs(frexpExponent(largest)) > POINT_LIMIT) return build(options);
+    var given = previous.points.slice();
+    for (var m = 0; m < moved.length; m++) {
+      var k = moved[m], r = points0[k];
+      if (!Array.isArray(r) || r.length !== dim || !r.every(function (x) { return typeof x === "number" && Number.isFinite(x); })) return build(options);
+      given[k] = r.slice();
+    }
+    var ends = previous.ends, closed = ends === "closed", w = info.w, delta = info.delta, te = previous.timeExponent;
+    var incoming = info.scaledIn.slice(), outgoing = info.scaledOut.slice(), keys = {};
+    moved.forEach(function (c) {
+      for (var d = -1; d <= 1; d++) { var q = closed ? (c + d + n) % n : c + d; if (q >= 0 && q < n) keys[q] = true; }
+    });
+    var list = Object.keys(keys).map(Number);
+    list.forEach(function (q) {
+      var one = keyNeighbours(given, previous.times, ends, q);
+      var t = rule(previous.rule, { prev: [one.prev], next: [one.next], dPrev: [one.dPrev], dNext: [one.dNext] }, [w[q]]);
+      if (previous.matchSpeed) matchSpeed(t.incoming, t.outgoing);
+      incoming[q] = t.incoming[0]; outgoing[q] = t.outgoing[0];
+    });
+    applyEnds(ends, given, delta, incoming, outgoing, info.start, info.stop);
+    if (ends === "natural" || info.start) { keys[0] = true; keys[n - 1] = true; }
+    var segs = {};
+    Object.keys(keys).map(Number).forEach(function (q) {
+      if (q < delta.length) segs[q] = true;
+      var before = closed ? (q - 1 + n) % n : q - 1;
+      if (before >= 0 && before < delta.length) segs[before] = true;
+    });
+    var segments = previous.segments.slice(), power = previous.power.slice(), unit = previous.unit.slice(), redone = [];
+    Object.keys(segs).map(Number).forEach(function (q) {
+      var piece = segment(given, incoming, outgoing, delta, q, 0, te);
+      segments[q] = piece.segment; power[q] = piece.power; unit[q] = piece.unit;
+      redone.push(q);
+    });
+    var overflow = overflowError(given, delta);
+    var changedKeys = Object.keys(keys).map(Number);
+    if (!changedKeys.every(function (q) { return incoming[q].every(Number.isFinite) && outgoing[q].every(Number.isFinite); })) throw overflow("tangents");
+    if (!redone.every(function (q) { var g = segments[q]; return allFinite([g.A, g.B, g.C, g.D]) && allFinite(power[q]); })) throw overflow("segment coefficients");
+    var spline = new Spline(given, previous.times, previous.tension, previous.continuity, previous.bias, previous.rule, ends,
+      previous.matchSpeed, incoming.slice(), outgoing.slice(), segments);
+    spline.power = power;
+    spline.exponent = 0;
+    spline.timeExponent = te;
+    spline.breaks = previous.breaks;
+    spline.unit = unit;
+    spline.build = { w: w, delta: delta, scaledIn: incoming, scaledOut: outgoing, start: info.start, stop: info.stop };
+    return spline;
+  }
+
+  /* Whether options asks for previous's times, dials, rule, ends and speed matching (so that
+   * only points can differ). */
+  function sameSettings(previous, o) {
+    var same = function (a, b) {
+      if (!Array.isArray(a) || a.length !== b.length) return false;
+      for (var i = 0; i < a.length; i++) if (a[i] !== b[i]) return false;
+      return true;
+    };
+    var ends = Array.isArray(o.ends) ? "tangents" : o.ends === undefined ? "natural" : o.ends;
+    if (ends !== previous.ends || (o.rule || "eberly") !== previous.rule || (o.matchSpeed || false) !== previous.matchSpeed) return false;
+    if (ends === "tangents" && !(same(o.ends[0], previous.build.start) && same(o.ends[1], previous.build.stop))) return false;
+    return same(o.times, previous.times) && same(o.tension, previous.tension) && same(o.continuity, previous.continuity) &&
+      same(o.bias, previous.bias);
+  }
+
+  /* Key i's chords and steps to its neighbours: row i of neighbours(points, times, ends). */
+  function keyNeighbours(points, times, ends, i) {
+    var n = points.length;
+    if (ends === "closed") {
+      var j = (i + n - 1) % n;
+      return { prev: sub(points[(j + 1) % n], points[j]), next: sub(points[(i + 1) % n], points[i]),
+        dPrev: times[j + 1] - times[j], dNext: times[i + 1] - times[i] };
+    }
+    var zero = points[0].map(function () { return 0; }), chord = function (k) { return sub(points[k + 1], points[k]); };
+    return {
+      prev: i === 0 ? (ends === "duplicate" ? zero : chord(0)) : chord(i - 1),
+      next: i === n - 1 ? (ends === "duplicate" ? zero : chord(n - 2)) : chord(i),
+      dPrev: i === 0 ? times[1] - times[0] : times[i] - times[i - 1],
+      dNext: i === n - 1 ? times[n - 1] - times[n - 2] : times[i + 1] - times[i],
+    };
   }
 
   function Spline(points, times, tension, continuity, bias, ruleName, ends, match, incoming, outgoing, segments) {
@@ -536,10 +654,21 @@
       throw new TCBError("ValueError", "t=" + pyFloat(t) + " is outside the curve's time range [" +
         pyFloat(start) + ", " + pyFloat(stop) + "]");
     }
+    var values = this.evaluate(t, order);
+    if (!values.every(Number.isFinite)) {
+      throw new TCBError("ValueError", "the " + ORDER_NAMES[order] + " (order " + order + ") overflows float64 at t=" +
+        pyFloat(t) + "; rescale the points or the times");
+    }
+    return values;
+  };
+
+  /* The derivative without the checks of t and order (the explorer samples its own, valid,
+   * times): the same arithmetic as derivative, so the same bits. */
+  Spline.prototype.evaluate = function (t, order) {
     var tt = this.timeExponent ? ldexp(t, -this.timeExponent) : t;
     var i = this.segmentOf(tt), c = this.power[i], x = tt - this.breaks[i];
-    var shift = this.exponent - this.timeExponent * order;
-    var values = c[0].map(function (unused, j) {
+    var shift = this.exponent - this.timeExponent * order, dim = c[0].length, values = new Array(dim);
+    for (var j = 0; j < dim; j++) {
       var res = 0, z = 1;
       for (var kp = 0; kp < 4; kp++) {
         var prefactor = 1;
@@ -550,11 +679,7 @@
         res = res + c[3 - kp][j] * z * prefactor;
         if (kp < 3 && kp >= order) z *= x;
       }
-      return shift ? ldexp(res, shift) : res;
-    });
-    if (!values.every(Number.isFinite)) {
-      throw new TCBError("ValueError", "the " + ORDER_NAMES[order] + " (order " + order + ") overflows float64 at t=" +
-        pyFloat(t) + "; rescale the points or the times");
+      values[j] = shift ? ldexp(res, shift) : res;
     }
     return values;
   };
@@ -657,11 +782,40 @@
   /* The cumulative length at every key (unit scale), built on first use. */
   Spline.prototype.lengthTable = function () {
     if (!this._lengths) {
-      var table = [0];
-      for (var i = 0; i < this.unit.length; i++) table.push(table[i] + segmentLength(this.unit[i], 1));
+      var table = [0], pieces = this._pieces || [];
+      for (var i = 0; i < this.unit.length; i++) {
+        if (pieces[i] === undefined || pieces[i] === null) pieces[i] = segmentLength(this.unit[i], 1);
+        table.push(table[i] + pieces[i]);
+      }
+      this._pieces = pieces;
       this._lengths = table;
     }
     return this._lengths;
+  };
+
+  /* Take over the lengths of ``previous``'s segments that are the same cubic (equal A, B, C,
+   * D at the same scale): only the others are integrated again when the table is built. The
+   * table is the same bits as a fresh one (same per-segment values, summed in the same order);
+   * a drag changes at most four segments of thousands. */
+  /* Take over the lengths of ``previous``'s segments that are the same cubic (equal A, B, C,
+   * D at the same scale): only the others are integrated again when the table is built, and
+   * the table is the same bits as a fresh one (the same per-segment values, summed in the same
+   * order). A drag changes at most four segments of thousands. */
+  Spline.prototype.adoptLengths = function (previous) {
+    if (!previous || previous.exponent !== this.exponent || previous.unit.length !== this.unit.length) return this;
+    previous.lengthTable();
+    var same = function (a, b) {
+      for (var j = 0; j < a.length; j++) if (a[j] !== b[j]) return false;
+      return a.length === b.length;
+    };
+    var pieces = [];
+    for (var i = 0; i < this.unit.length; i++) {
+      var g = this.unit[i], h = previous.unit[i];
+      pieces.push(same(g.A, h.A) && same(g.B, h.B) && same(g.C, h.C) && same(g.D, h.D) ? previous._pieces[i] : null);
+    }
+    this._pieces = pieces;
+    this._lengths = null;
+    return this;
   };
 
   Spline.prototype.segmentAt = function (t) {
@@ -711,7 +865,7 @@
     return Math.min(this.times[i] + u * (this.times[i + 1] - this.times[i]), this.times[this.times.length - 1]);
   };
 
-  var api = { build: build, RULES: RULES, END_CONDITIONS: END_CONDITIONS, TCBError: TCBError, pyFloat: pyFloat,
+  var api = { build: build, rebuild: rebuild, RULES: RULES, END_CONDITIONS: END_CONDITIONS, TCBError: TCBError, pyFloat: pyFloat,
     pyRepr: pyRepr, pyType: pyType, pyStr: pyStr };
   if (typeof module !== "undefined" && module.exports) module.exports = api;
   else root.TCB = api;
