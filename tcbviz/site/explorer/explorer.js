@@ -585,8 +585,8 @@
 
   /* Data units per CSS pixel on the canvas (keys and strokes keep their screen size). */
   Explorer.prototype.pixel = function (f) {
-    var width = this.widths.canvas;
-    return width > 0 ? Math.max(f.w, f.h) / width : f.w / 600;
+    // the viewBox is fitted into the canvas whole ("meet"): the tighter of the two scales
+    return Math.max(f.w / this.widths.canvas, f.h / this.widths.canvasHeight);
   };
 
   Explorer.prototype.draw = function () {
@@ -894,7 +894,8 @@
   /* The canvas's and the speed plot's widths in CSS px, read once per drawing (a read after
    * the drawing's DOM writes would force the browser to lay out the page again). */
   Explorer.prototype.measure = function () {
-    this.widths = { canvas: this.svg.clientWidth || 600, speed: this.speed.clientWidth || 600 };
+    this.widths = { canvas: this.svg.clientWidth || 600, canvasHeight: this.svg.clientHeight || this.svg.clientWidth || 600,
+      speed: this.speed.clientWidth || 600 };
   };
 
   Explorer.prototype.speedFrame = function () {
@@ -1195,7 +1196,22 @@
     this.tablePage = Math.max(0, Math.min(pages - 1, this.tablePage));
     var from = this.tablePage * ROWS, to = Math.min(rowsTotal, from + ROWS);
     this.pageLabel.textContent = "rows " + (from + 1) + "–" + to + " of " + rowsTotal;
-    var table = this.table;
+    var table = this.table, shape = [from, to, n, cols.join()].join(":");
+    if (shape === this.tableShape && this.rowNodes) { // the same cells: new values in place (focus stays)
+      for (var q = from; q < to; q++) {
+        var row = this.rowNodes[q];
+        row.tr.className = self.selection.indexOf(q) >= 0 ? "tx-selected" : "";
+        Object.keys(row.cells).forEach(function (c) {
+          var input = row.cells[c];
+          if (input.getAttribute("aria-invalid") === "true") return; // what was typed stays until it is fixed
+          input.value = self.cellText(q, c);
+          input.classList.toggle("tx-own", DIALS.indexOf(c) >= 0 && st.own[c][q]);
+        });
+      }
+      return;
+    }
+    this.tableShape = shape;
+    var active = document.activeElement, keep = active && table.contains(active) ? [active.dataset.row, active.dataset.col] : null;
     table.innerHTML = "";
     var head = el("tr", {}, el("thead", {}, table));
     el("th", { scope: "col", text: "key" }, head);
@@ -1215,8 +1231,9 @@
         if (DIALS.indexOf(c) >= 0 && st.own[c][r]) input.classList.add("tx-own");
         cells[c] = input;
       });
-      this.rowNodes[r] = cells;
+      this.rowNodes[r] = { tr: tr, cells: cells };
     }
+    if (keep) { var again = table.querySelector("input[data-row='" + keep[0] + "'][data-col='" + keep[1] + "']"); if (again) again.focus(); }
   };
 
   Explorer.prototype.cellText = function (r, c) {
@@ -1229,7 +1246,7 @@
     if (!this.tableBox.open || !this.rowNodes) return;
     var self = this;
     keys.forEach(function (r) {
-      var cells = self.rowNodes[r];
+      var cells = self.rowNodes[r] && self.rowNodes[r].cells;
       if (!cells) return;
       Object.keys(cells).forEach(function (c) { if (document.activeElement !== cells[c]) cells[c].value = self.cellText(r, c); });
     });
@@ -1251,6 +1268,7 @@
       } else S.setDial(st, c, value, [r]);
     }, { say: (c === "t" && r >= this.state.points.length ? "closing time " : "key " + r + " " + c + " ") + raw });
     this.editing = null;
+    this.drawTable();
     if (!ok) { input.value = raw; input.setAttribute("aria-invalid", "true"); this.tableError.textContent = this.message.textContent; }
   };
 
@@ -1263,7 +1281,7 @@
     var m = /\b(points|times|tension|continuity|bias)\[(\d+)(?:, (\d+))?\]/.exec(message);
     if (!m) return;
     var row = Number(m[2]), col = m[1] === "times" ? "t" : m[1] === "points" ? ["x", "y", "z"][Number(m[3] || 0)] : m[1];
-    var cell = this.rowNodes[row] && this.rowNodes[row][col];
+    var cell = this.rowNodes[row] && this.rowNodes[row].cells[col];
     if (cell) cell.setAttribute("aria-invalid", "true");
   };
 
@@ -1398,7 +1416,7 @@
     e.preventDefault();
     var pan = e.altKey || e.ctrlKey || e.metaKey || e.button === 1, startX = e.clientX, startY = e.clientY, moved = false;
     var f0 = Object.assign({}, this.camera || this.frame), box = this.svg.getBoundingClientRect(), start = this.toData(e), band = null;
-    var perPx = this.pixel(f0);
+    var ctm = this.svg.getScreenCTM(), perPx = ctm && ctm.a ? 1 / ctm.a : this.pixel(f0); // the drawn scale, exactly
     track(this.svg, e, function (ev) {
       if (self.pinching) return;
       if (Math.abs(ev.clientX - startX) + Math.abs(ev.clientY - startY) > 4) moved = true;
