@@ -276,7 +276,8 @@ def test_the_phantom_keys_are_where_the_end_condition_puts_them(page, ends):
     page.select_option("select[aria-label='ends']", ends)
     page.evaluate("() => document.querySelector('input[aria-label=\"phantom keys\"]').click()")
     drawn = page.evaluate(
-        "() => [...document.querySelectorAll('.tx-phantom')].map(c => [Number(c.getAttribute('cx')), Number(c.getAttribute('cy'))])"
+        "() => [...document.querySelectorAll('.tx-phantom')]"
+        ".map(c => [Number(c.getAttribute('cx')), Number(c.getAttribute('cy'))])"
     )
     points = np.array(NOTE_KEYS, float)
     nb = neighbours(points, np.arange(6.0), ends)
@@ -335,7 +336,8 @@ def test_the_vectors_at_the_play_dot_are_the_derivatives(page):
     h = 5 / 5 / 3  # the drawing scale: the mean step over 3, as a handle
     for kind, order, scale in (("velocity", 1, h), ("acceleration", 2, h * h)):
         line = page.evaluate(
-            f"() => ['x1','y1','x2','y2'].map(a => Number(document.querySelector('.tx-{kind}').getAttribute(a)))"
+            f"() => ['x1','y1','x2','y2']"
+            f".map(a => Number(document.querySelector('.tx-{kind}').getAttribute(a)))"
         )
         np.testing.assert_allclose(line[:2], spline(t), rtol=1e-12)
         np.testing.assert_allclose(line[2:], spline(t) + scale * spline.derivative(t, order), rtol=1e-12)
