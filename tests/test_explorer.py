@@ -326,8 +326,8 @@ def test_add_delete_keyboard_undo_and_the_url_round_trip(browser, site):
 def test_a_time_that_breaks_the_order_shows_pythons_message_and_keeps_the_curve(browser, site):
     ctx, page, problems = _open(browser, (site / "index.html").as_uri())
     page.focus(".tx-keydot >> nth=2")
-    page.fill("#tx-time", "0.5")
-    page.dispatch_event("#tx-time", "change")
+    page.fill("input[aria-label='time of the selected key']", "0.5")
+    page.dispatch_event("input[aria-label='time of the selected key']", "change")
     assert (
         page.inner_text(".tx-error")
         == "ValueError: times must increase strictly: times[2]=0.5 is not greater than times[1]=1.0"

@@ -129,7 +129,7 @@ def test_a_typed_time_is_kept_when_another_key_is_clicked(browser, site):
     """Review B.4: the key's pointerdown prevented the field's blur, so the value was lost."""
     ctx, page, problems = _open(browser, (site / "index.html").as_uri())
     page.focus(".tx-keydot >> nth=2")
-    page.fill("#tx-time", "2.5")  # no Enter
+    page.fill("input[aria-label='time of the selected key']", "2.5")  # no Enter
     page.mouse.click(*_screen_of(page, NOTE_KEYS[4]))
     state = _state(page)
     assert state["times"][2] == 2.5
@@ -146,7 +146,7 @@ def test_a_typed_tension_applies_to_its_key_and_the_clicked_key_is_selected(brow
     page.mouse.click(*_screen_of(page, NOTE_KEYS[5]))
     assert _state(page)["tension"] == [0, 0, 0, 0.5, 0, 0]
     assert page.evaluate("TCBExplorer.instances[0].selected") == 5
-    page.fill("#tx-time", "5.5")
+    page.fill("input[aria-label='time of the selected key']", "5.5")
     page.keyboard.press("Enter")
     assert _state(page)["times"][5] == 5.5  # to the key now selected, not the previous one
     assert problems == []

@@ -239,12 +239,12 @@
     this.sliders = {};
     this.globals = {};
     DIALS.forEach(function (name) {
-      el("label", { "for": "tx-g-" + name, text: name + " " + SYMBOL[name] }, box);
+      el("label", { "for": self.uid("g-" + name), text: name + " " + SYMBOL[name] }, box);
       var g = el("span", { "class": "tx-pair" }, box);
-      var grange = el("input", { id: "tx-g-" + name, type: "range", min: "-1", max: "1", step: "0.01", "aria-label": name + " for all keys" }, g);
+      var grange = el("input", { id: self.uid("g-" + name), type: "range", min: "-1", max: "1", step: "0.01", "aria-label": name + " for all keys" }, g);
       var gnum = el("input", { type: "number", min: "-1", max: "1", step: "0.01", "aria-label": name + " for all keys value" }, g);
       var k = el("span", { "class": "tx-pair" }, box);
-      var range = el("input", { id: "tx-" + name, type: "range", min: "-1", max: "1", step: "0.01", "aria-label": name }, k);
+      var range = el("input", { id: self.uid(name), type: "range", min: "-1", max: "1", step: "0.01", "aria-label": name }, k);
       var number = el("input", { type: "number", min: "-1", max: "1", step: "0.01", "aria-label": name + " value" }, k);
       function setGlobal(v) {
         self.change(function (st) { S.setDial(st, name, v, null); }, { merge: self.sliding === "g" + name, say: name + " for all keys " + v });
@@ -276,7 +276,9 @@
       ["zoom in", function () { self.zoomBy(1 / 1.5); }], ["zoom out", function () { self.zoomBy(1.5); }]].forEach(function (b) {
       el("button", { type: "button", text: b[0] }, viewRow).addEventListener("click", b[1]);
     });
-    this.side = el("svg:svg", { "class": "tx-side", "aria-label": "side view: x across, z up; drag a key up or down to change its z" }, main);
+    // for the pointer; from the keyboard, z is a column of the table of keys
+    this.side = el("svg:svg", { "class": "tx-side", role: "img",
+      "aria-label": "side view: x across, z up; drag a key up or down to change its z, or type z in the table of keys" }, main);
     this.speedCaption = el("p", { "class": "tx-sr", id: this.uid("speeds") }, main);
     this.speed = el("svg:svg", { "class": "tx-speed", role: "img", "aria-label": "speed |dX/dt| against time",
       "aria-describedby": this.speedCaption.id }, main);
@@ -287,6 +289,29 @@
     this.timeline.addEventListener("pointerdown", function (e) { self.onTimelineDown(e); });
   };
 
+  /* Paints that draw a small mark inside a 24 px target: a radial gradient, solid to the
+   * mark's radius and transparent beyond (keys, tangent tips), and a linear one for the time
+   * ticks. One element per target, its box the target's size. */
+  function addPaints(svg, id) {
+    var defs = el("svg:defs", {}, svg);
+    [["key", 5, "--tx-key"], ["sel", 7, "--tx-sel"], ["own", 5, "--tx-compare"], ["ownsel", 7, "--tx-sel"], ["tip", 4, "--tx-out"]].forEach(function (p) {
+      var g = el("svg:radialGradient", { id: id + "-" + p[0] }, defs), edge = p[1] / HIT;
+      el("svg:stop", { offset: edge, style: "stop-color: var(" + p[2] + ")" }, g);
+      el("svg:stop", { offset: edge + 0.001, style: "stop-color: var(" + p[2] + "); stop-opacity: 0" }, g);
+    });
+    [["tick", "--tx-fg"], ["ticksel", "--tx-sel"]].forEach(function (p) {
+      var g = el("svg:linearGradient", { id: id + "-" + p[0] }, defs);
+      [[0, 0], [0.333, 0], [0.334, 1], [0.666, 1], [0.667, 0], [1, 0]].forEach(function (q) {
+        el("svg:stop", { offset: q[0], style: "stop-color: var(" + p[1] + "); stop-opacity: " + q[1] }, g);
+      });
+    });
+  }
+
+  Explorer.prototype.keyPaint = function (i) {
+    var chosen = this.selection.indexOf(i) >= 0, st = this.state, own = DIALS.some(function (d) { return st.own[d][i]; });
+    return "url(#" + this.uid(chosen ? (own ? "ownsel" : "sel") : own ? "own" : "key") + ")";
+  };
+
   var UID = 0;
   Explorer.prototype.uid = function (name) { if (!this.id) this.id = "tx" + (++UID); return this.id + "-" + name; };
 
@@ -294,16 +319,16 @@
     var self = this, panel = el("div", { "class": "tx-panel" }, this.root);
     this.keyLabel = el("p", { "class": "tx-key" }, panel);
     var row = el("div", { "class": "tx-row" }, panel);
-    el("button", { type: "button", text: "follow the global dials", "aria-label": "let the chosen keys follow the global dials" }, row)
+    el("button", { type: "button", text: "follow the global dials", title: "let the chosen keys follow the global dials again" }, row)
       .addEventListener("click", function () {
         var keys = self.selection.length ? self.selection.slice() : null;
         self.change(function (st) { S.clearOverrides(st, keys); }, { say: (keys ? "chosen keys" : "every key") + " follow the global dials" });
       });
-    el("button", { type: "button", text: "delete key", "aria-label": "delete the chosen keys" }, row)
+    el("button", { type: "button", text: "delete key", title: "delete the chosen keys" }, row)
       .addEventListener("click", function () { self.deleteSelected(); });
     var timeRow = el("div", { "class": "tx-row" }, panel);
-    el("label", { "for": "tx-time", text: "time" }, timeRow);
-    this.timeInput = el("input", { id: "tx-time", type: "number", step: "0.1", "aria-label": "time of the selected key" }, timeRow);
+    el("label", { "for": this.uid("time"), text: "time" }, timeRow);
+    this.timeInput = el("input", { id: this.uid("time"), type: "number", step: "0.1", "aria-label": "time of the selected key" }, timeRow);
     this.timeInput.addEventListener("change", function () {
       var v = Number(self.timeInput.value), i = self.selected;
       self.change(function (st) { if (i >= 0) st.times[i] = v; }, { say: "key " + i + " time " + v });
@@ -321,7 +346,7 @@
     el("button", { type: "button", text: "undo" }, playRow).addEventListener("click", function () { self.undo(); });
     el("button", { type: "button", text: "redo" }, playRow).addEventListener("click", function () { self.redo(); });
     var abRow = el("div", { "class": "tx-row tx-ab" }, panel);
-    el("button", { type: "button", text: "keep as A", "aria-label": "keep this curve as A and compare what follows with it" }, abRow)
+    el("button", { type: "button", text: "keep as A", title: "keep this curve as A and compare what follows with it" }, abRow)
       .addEventListener("click", function () { self.keepA(); });
     el("button", { type: "button", text: "swap A and B" }, abRow).addEventListener("click", function () { self.swapAB(); });
     el("button", { type: "button", text: "clear A" }, abRow).addEventListener("click", function () {
@@ -344,7 +369,7 @@
     this.pageLabel = el("span", { "class": "tx-pagelabel" }, bar);
     el("button", { type: "button", text: "previous rows" }, bar).addEventListener("click", function () { self.tablePage--; self.drawTable(); });
     el("button", { type: "button", text: "next rows" }, bar).addEventListener("click", function () { self.tablePage++; self.drawTable(); });
-    el("button", { type: "button", text: "copy table", "aria-label": "copy the table (tab-separated, with a header)" }, bar)
+    el("button", { type: "button", text: "copy table", title: "copy the table (tab-separated, with a header)" }, bar)
       .addEventListener("click", function () { self.copyText(K.tableText(self.state), "table"); });
     this.pasteBox = el("textarea", { rows: "2", "class": "tx-paste", "aria-label": "paste keys here: spreadsheet cells, CSV or a key file",
       placeholder: "paste keys here (spreadsheet cells, CSV or a key file)" }, box);
@@ -382,7 +407,7 @@
       ["copy key table", "copy the Hermite key table (CSV)", function () { self.copyTable(); }],
       ["copy Python", "copy the Python that rebuilds this curve", function () { self.copyText(K.pythonSnippet(self.state), "Python"); }],
       ["copy JavaScript", "copy the JavaScript (tcb.js) that rebuilds this curve", function () { self.copyText(K.javascriptSnippet(self.state), "JavaScript"); }],
-    ].forEach(function (b) { el("button", { type: "button", text: b[0], "aria-label": b[1] }, buttons).addEventListener("click", b[2]); });
+    ].forEach(function (b) { el("button", { type: "button", text: b[0], title: b[1] }, buttons).addEventListener("click", b[2]); });
     this.keyText = el("textarea", { readonly: "", rows: "6", "aria-label": "key file for tcbviz plot" }, files);
     this.pyText = el("textarea", { readonly: "", rows: "6", "aria-label": "Python that rebuilds this curve" }, files);
     this.jsText = el("textarea", { readonly: "", rows: "6", "aria-label": "JavaScript that rebuilds this curve with tcb.js" }, files);
@@ -597,6 +622,7 @@
     svg.setAttribute("viewBox", [f.x, f.y, f.w, f.h].join(" "));
     var focused = this.keyNodes ? this.keyNodes.indexOf(document.activeElement) : -1;
     svg.innerHTML = "";
+    addPaints(svg, this.uid("paint").replace(/-paint$/, ""));
     // y up (as the figures and the note draw it) unless the state asks for y down
     var scene = el("svg:g", st.yDown ? {} : { transform: "matrix(1 0 0 -1 0 " + (2 * f.y + f.h) + ")" }, svg);
     this.scene = scene;
@@ -643,12 +669,13 @@
   /* The keys: one circle each, a 24 px target; one tab stop for all of them (roving tabindex:
    * the chosen key, or key 0), arrows move the chosen keys and Ctrl+arrows go to the next key. */
   Explorer.prototype.drawKeys = function (focused) {
+    // r: the target's radius (+0.5 px: the scale is read in whole pixels); the dot drawn is smaller
     var self = this, st = this.state, u = this.unit, tab = this.selected >= 0 ? this.selected : 0;
     this.keyGroup = el("svg:g", { "class": "tx-keys", role: "group", "aria-label": st.points.length + " keys" }, this.scene);
     this.keyNodes = st.points.map(function (p, i) {
       var chosen = self.selection.indexOf(i) >= 0, own = DIALS.some(function (d) { return st.own[d][i]; });
-      var c = el("svg:circle", { cx: p[0], cy: p[1] || 0, r: (i === self.selected ? 7 : 5) * u, tabindex: i === tab ? "0" : "-1",
-        "stroke-width": 2 * (HIT - 5) * u, "class": "tx-keydot" + (chosen ? " tx-selected" : "") + (own ? " tx-own" : ""),
+      var c = el("svg:circle", { cx: p[0], cy: p[1] || 0, r: (HIT + 0.5) * u, tabindex: i === tab ? "0" : "-1", fill: self.keyPaint(i),
+        "class": "tx-keydot" + (chosen ? " tx-selected" : "") + (own ? " tx-own" : ""),
         role: "button", "aria-pressed": chosen ? "true" : "false", "aria-label": self.describeKey(i) }, self.keyGroup);
       return c;
     });
@@ -681,7 +708,7 @@
         var chosen = self.selection.indexOf(i) >= 0;
         c.classList.toggle("tx-selected", chosen);
         c.setAttribute("aria-pressed", chosen ? "true" : "false");
-        c.setAttribute("r", (i === self.selected ? 7 : 5) * self.unit);
+        c.setAttribute("fill", self.keyPaint(i));
         c.setAttribute("tabindex", i === (self.selected >= 0 ? self.selected : 0) ? "0" : "-1");
       });
     }
@@ -765,7 +792,7 @@
     [[0, t[1] - t[0], 1], [n - 1, t[n - 1] - t[n - 2], -1]].forEach(function (spec, which) {
       var i = spec[0], delta = spec[1], sign = spec[2], p = st.points[i], T = st.ends[which];
       var tip = [p[0] + sign * delta / 3 * T[0], (p[1] || 0) + sign * delta / 3 * (T[1] || 0)];
-      var c = el("svg:circle", { cx: tip[0], cy: tip[1], r: 4 * self.unit, tabindex: "-1", role: "button", "stroke-width": 2 * self.unit,
+      var c = el("svg:circle", { cx: tip[0], cy: tip[1], r: HIT * self.unit, tabindex: "-1", role: "button", fill: "url(#" + self.uid("tip") + ")",
         "class": "tx-tip", "aria-label": (which ? "end" : "start") + " tangent handle" }, self.scene);
       c.addEventListener("pointerdown", function (e) {
         self.commitPending();
@@ -862,18 +889,18 @@
     this.mainSegments.forEach(function (g) { g.samples.forEach(function (q) { z0 = Math.min(z0, q.p[2]); z1 = Math.max(z1, q.p[2]); }); });
     var padz = Math.max(10, 0.15 * (z1 - z0));
     z0 -= padz; z1 += padz;
-    var H = Math.max(60, f.w / 3);
+    var H = Math.max(60, f.w / 3), su = f.w / (svg.clientWidth || this.widths.canvas); // its own scale: data per px
     svg.setAttribute("viewBox", [f.x, 0, f.w, H].join(" "));
     var Z = function (z) { return H - (z - z0) / (z1 - z0) * H; };
     this.sideZ = { z0: z0, z1: z1, H: H };
-    var g = el("svg:g", { fill: "none", "stroke-width": 2 * this.unit, stroke: RULE_COLOURS[st.rule] }, svg);
+    var g = el("svg:g", { fill: "none", "stroke-width": 2 * su, stroke: RULE_COLOURS[st.rule] }, svg);
     this.mainSegments.forEach(function (seg) {
       el("svg:polyline", { points: seg.samples.map(function (q) { return q.p[0] + "," + Z(q.p[2]); }).join(" ") }, g);
     });
-    el("svg:text", { x: f.x + 6 * this.unit, y: 14 * this.unit, "font-size": 12 * this.unit, "class": "tx-label", text: "side view: z against x" }, svg);
+    el("svg:text", { x: f.x + 6 * su, y: 16 * su, "font-size": 12 * su, "class": "tx-label", text: "side view: z against x" }, svg);
     st.points.forEach(function (p, i) {
-      var c = el("svg:circle", { cx: p[0], cy: Z(p[2]), r: 5 * self.unit, "stroke-width": 2 * (HIT - 5) * self.unit,
-        "class": "tx-keydot-side" + (self.selection.indexOf(i) >= 0 ? " tx-selected" : ""), "aria-label": "z of key " + i + ": " + p[2] }, svg);
+      var c = el("svg:circle", { cx: p[0], cy: Z(p[2]), r: 5 * su, "stroke-width": 2 * (HIT - 5) * su,
+        "class": "tx-keydot-side" + (self.selection.indexOf(i) >= 0 ? " tx-selected" : "") }, svg);
       c.addEventListener("pointerdown", function (e) {
         e.preventDefault();
         self.select([i]);
@@ -1092,6 +1119,7 @@
     var W = F.W, H = 44;
     svg.setAttribute("viewBox", "0 0 " + W + " " + H);
     svg.innerHTML = "";
+    addPaints(svg, this.uid("paint").replace(/-paint$/, ""));
     var times = S.fullTimes(st), t0 = times[0], t1 = times[times.length - 1], n = st.points.length;
     var X = function (t) { return F.left + (W - F.left - F.right) * (t - t0) / (t1 - t0); };
     this.timelineX = X;
@@ -1138,7 +1166,9 @@
   Explorer.prototype.tickSlider = function (svg, times, i, tabbable) {
     var self = this, X = this.timelineX, n = this.state.points.length, t = times[i], closing = i >= n;
     var lo = i > 0 ? times[i - 1] : times[0] - 1e6, hi = i + 1 < times.length ? times[i + 1] : times[times.length - 1] + 1e6;
-    var tick = el("svg:rect", { x: X(t) - 4, y: 8, width: 8, height: 24, tabindex: tabbable ? "0" : "-1", role: "slider",
+    var chosen = this.selection.indexOf(i) >= 0;
+    var tick = el("svg:rect", { x: X(t) - 12, y: 8, width: 24, height: 24, tabindex: tabbable ? "0" : "-1", role: "slider",
+      fill: "url(#" + this.uid(chosen ? "ticksel" : "tick") + ")",
       "aria-label": closing ? "closing time: the loop returns to key 0" : "time of key " + i,
       "aria-valuenow": t, "aria-valuetext": "t = " + fmt(t), "aria-orientation": "horizontal", "aria-valuemin": lo, "aria-valuemax": hi,
       "class": "tx-tick" + (this.selection.indexOf(i) >= 0 ? " tx-selected" : "") }, svg);

@@ -1,0 +1,259 @@
+"""The explorer's accessibility (issue 18), in real headless Chromium: axe-core finds nothing
+in any mode, light or dark, at 360, 768 and 1280 px; and each item axe cannot judge has a
+test of its own: the timeline's sliders, the speed plot's text alternative, one tab stop for
+hundreds of keys, contrast, 24 px targets and near misses, Ctrl+Z in a field, the live region.
+
+Oracles: axe-core 4.14 (npm, pinned in .ci/node), WCAG's contrast formula, TCBSpline for the
+speeds the text alternative reads out, and the DOM's own hit testing for the targets.
+Screenshots of every mode land beside the test site, to look at.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+from test_explorer import NOTE_KEYS, _build_site, _open, _screen_of, _state
+
+from tcbviz import TCBSpline
+
+AXE = Path(__file__).resolve().parent.parent / ".ci" / "node" / "node_modules" / "axe-core" / "axe.min.js"
+TAGS = ["wcag2a", "wcag2aa", "wcag21a", "wcag21aa", "wcag22aa", "best-practice"]
+
+
+@pytest.fixture(scope="module")
+def site(tmp_path_factory) -> Path:
+    pages = {"index.rst": "Explore\n=======\n\n.. tcbviz-explorer::\n"}
+    return _build_site(tmp_path_factory.mktemp("access"), pages, conf='html_theme = "furo"\n')
+
+
+def _axe(page) -> list[dict]:
+    """axe-core's violations inside the explorer (the theme around it is not ours to judge)."""
+    assert AXE.exists(), "axe-core is needed: bash .ci/setup runs npm ci in .ci/node"
+    page.add_script_tag(path=str(AXE))
+    return page.evaluate(
+        """(tags) => axe.run(document.querySelector('.tcbviz-explorer'),
+                             {runOnly: {type: 'tag', values: tags}, preload: false})
+             .then(r => r.violations.map(v => ({id: v.id, help: v.help,
+                nodes: v.nodes.slice(0, 3).map(n => n.target.join(' ') + ': ' + n.failureSummary)})))""",
+        TAGS,
+    )
+
+
+MODES = {
+    "plain": "",
+    "table": "document.querySelector('.tx-tablebox').open = true;",
+    "ab": "ex.keepA(); ex.change(st => { st.tension[3] = 0.8; }, {});",
+    "3d": "ex.root.querySelector('select[aria-label=preset]').value = 'camera path (3-D keys)';"
+    " ex.root.querySelector('select[aria-label=preset]').dispatchEvent(new Event('change'));",
+    "zoomed": "ex.zoomBy(0.4); ex.root.querySelector('.tx-show').open = true;"
+    " ex.root.querySelector('.tx-files').open = true;",
+}
+
+
+@pytest.mark.parametrize("width", [360, 768, 1280])
+@pytest.mark.parametrize("scheme", ["light", "dark"])
+def test_axe_finds_no_violation_in_any_mode(browser, site, width, scheme):
+    shots = site.parent / "screenshots"
+    shots.mkdir(exist_ok=True)
+    for mode, setup in MODES.items():
+        ctx, page, problems = _open(
+            browser,
+            (site / "index.html").as_uri(),
+            viewport={"width": width, "height": 1000},
+            color_scheme=scheme,
+        )
+        page.evaluate(f"() => {{ const ex = TCBExplorer.instances[0]; {setup} }}")
+        page.wait_for_timeout(50)
+        page.screenshot(path=str(shots / f"explorer-{mode}-{width}-{scheme}.png"), full_page=True)
+        assert _axe(page) == [], (mode, width, scheme)
+        overflow = page.evaluate(
+            "() => { const e = document.querySelector('.tcbviz-explorer');"
+            " return e.scrollWidth - e.clientWidth; }"
+        )
+        assert overflow <= 1, (mode, width, overflow)
+        assert problems == [], problems
+        ctx.close()
+
+
+def test_the_timeline_ticks_are_sliders_that_the_arrow_keys_move(browser, site):
+    ctx, page, problems = _open(browser, (site / "index.html").as_uri())
+    ticks = page.locator(".tx-tick[role=slider]")
+    assert ticks.count() == 6
+    tick = ticks.nth(2)
+    assert tick.get_attribute("aria-valuemin") == "1" and tick.get_attribute("aria-valuemax") == "3"
+    assert tick.get_attribute("aria-valuetext") == "t = 2.0" and tick.get_attribute("aria-valuenow") == "2"
+    assert [ticks.nth(i).get_attribute("tabindex") for i in range(6)] == ["0"] + ["-1"] * 5  # one tab stop
+    tick.focus()
+    page.keyboard.press("ArrowRight")
+    assert _state(page)["times"][2] == 2.01
+    page.keyboard.press("Shift+ArrowLeft")
+    assert _state(page)["times"][2] == 1.91
+    focused = "document.activeElement.getAttribute('aria-label')"
+    assert page.evaluate(focused) == "time of key 2"
+    page.keyboard.press("Control+ArrowRight")  # on to the next tick
+    assert page.evaluate(focused) == "time of key 3"
+    assert page.evaluate("document.activeElement.getAttribute('aria-valuetext')") == "t = 3.0"
+    assert problems == []
+    ctx.close()
+
+
+def test_the_speed_plot_has_a_text_alternative_with_the_speeds_at_the_keys(browser, site):
+    ctx, page, problems = _open(browser, (site / "index.html").as_uri())
+    page.evaluate("() => TCBExplorer.instances[0].change(st => { st.continuity[2] = -0.5; }, {})")
+    plot = page.locator(".tx-speed")
+    assert plot.get_attribute("role") == "img"
+    described = page.locator("#" + plot.get_attribute("aria-describedby")).text_content()
+    state = _state(page)
+    spline = TCBSpline(state["points"], state["times"], continuity=state["continuity"], ends=state["ends"])
+    number = r"[\d.e+-]*\d"
+    pattern = rf"key (\d+) at t = [\d.]+: (?:arriving ({number}))?(?:, )?(?:leaving ({number}))?"
+    found = re.findall(pattern, described)
+    assert len(found) == 6
+    for key, arriving, leaving in found:
+        i = int(key)
+        if arriving:
+            assert float(arriving) == pytest.approx(np.linalg.norm(spline.incoming[i]), rel=1e-5)
+        if leaving:
+            assert float(leaving) == pytest.approx(np.linalg.norm(spline.outgoing[i]), rel=1e-5)
+    assert problems == []
+    ctx.close()
+
+
+def test_five_hundred_keys_are_one_tab_stop_with_ctrl_arrows_between_them(browser, site):
+    ctx, page, problems = _open(browser, (site / "index.html").as_uri())
+    page.evaluate(
+        """() => { const pts = []; for (let i = 0; i < 500; i++) pts.push([i * 4, 50 * Math.sin(i / 9)]);
+                   TCBExplorer.instances[0].importText('k.json', JSON.stringify({points: pts})); }"""
+    )
+    assert page.locator(".tx-keydot").count() == 500
+    stops = page.evaluate(
+        "() => [...document.querySelector('.tcbviz-explorer').querySelectorAll('[tabindex]')]"
+        ".filter(e => e.tabIndex >= 0 && e.getAttribute('tabindex') !== '-1').length"
+    )
+    focusable = page.evaluate(
+        "() => [...document.querySelector('.tcbviz-explorer')"
+        ".querySelectorAll('button, input, select, textarea, summary')]"
+        ".filter(e => !e.disabled).length"
+    )
+    assert stops == 2  # one for the keys, one for the timeline's ticks
+    assert stops + focusable < 80  # not a thousand tab stops
+    page.focus(".tx-keydot[tabindex='0']")
+    page.keyboard.press("Control+ArrowRight")
+    page.keyboard.press("Control+ArrowRight")
+    assert page.evaluate("TCBExplorer.instances[0].keyNodes.indexOf(document.activeElement)") == 2
+    page.keyboard.press("End")
+    assert page.evaluate("TCBExplorer.instances[0].keyNodes.indexOf(document.activeElement)") == 499
+    assert page.locator(".tx-keydot[tabindex='0']").count() == 1
+    assert problems == []
+    ctx.close()
+
+
+def _luminance(rgb: tuple[float, ...]) -> float:
+    """WCAG 2 relative luminance of an sRGB colour (0-255 channels)."""
+    c = [v / 255 for v in rgb[:3]]
+    lin = [v / 12.92 if v <= 0.04045 else ((v + 0.055) / 1.055) ** 2.4 for v in c]
+    return 0.2126 * lin[0] + 0.7152 * lin[1] + 0.0722 * lin[2]
+
+
+def _contrast(a, b) -> float:
+    la, lb = sorted((_luminance(a), _luminance(b)), reverse=True)
+    return (la + 0.05) / (lb + 0.05)
+
+
+def _rgb(text: str) -> tuple[float, ...]:
+    return tuple(float(v) for v in re.findall(r"[\d.]+", text)[:3])
+
+
+@pytest.mark.parametrize("scheme", ["light", "dark"])
+def test_every_text_has_contrast_of_at_least_4_5(browser, site, scheme):
+    """Review: the dark-mode error text was 3.7:1. Every text node's colour against the
+    explorer's background (which is opaque), computed with WCAG's formula."""
+    ctx, page, problems = _open(browser, (site / "index.html").as_uri(), color_scheme=scheme)
+    page.evaluate("() => TCBExplorer.instances[0].change(st => { st.tension[2] = 3; }, {})")  # an error shows
+    assert page.inner_text(".tx-error >> nth=0") != ""
+    pairs = page.evaluate(
+        """() => { const root = document.querySelector('.tcbviz-explorer');
+          root.querySelectorAll('details').forEach(d => d.open = true);
+          const bg = getComputedStyle(root).backgroundColor, out = [];
+          const walk = document.createTreeWalker(root, NodeFilter.SHOW_TEXT);
+          for (let n = walk.nextNode(); n; n = walk.nextNode()) {
+            if (!n.textContent.trim()) continue;
+            const e = n.parentElement, s = getComputedStyle(e);
+            if (s.visibility === 'hidden' || e.closest('.tx-sr')) continue;
+            const colour = e.namespaceURI.endsWith('svg') ? s.fill : s.color;
+            out.push([e.tagName + '.' + (e.getAttribute('class') || ''), colour, bg]);
+          }
+          return out; }"""
+    )
+    assert len(pairs) > 30
+    low = [
+        (name, round(_contrast(_rgb(fg), _rgb(bg)), 2))
+        for name, fg, bg in pairs
+        if _contrast(_rgb(fg), _rgb(bg)) < 4.5
+    ]
+    assert low == []
+    assert problems == []
+    ctx.close()
+
+
+def test_targets_are_24_px_at_360_px_and_a_near_miss_never_adds_a_key(browser, site):
+    ctx, page, problems = _open(
+        browser, (site / "index.html").as_uri(), viewport={"width": 360, "height": 900}
+    )
+    for i, key in enumerate(NOTE_KEYS):
+        box = page.locator(".tx-keydot").nth(i).bounding_box()
+        assert box["width"] >= 24 - 1e-6 and box["height"] >= 24 - 1e-6, box
+        x, y = _screen_of(page, key)
+        hit = page.evaluate("([x, y]) => document.elementFromPoint(x, y).getAttribute('class')", [x + 11, y])
+        assert "tx-keydot" in hit  # 11 px off the centre is still the key
+    small = page.evaluate(
+        """() => [...document.querySelector('.tcbviz-explorer')
+              .querySelectorAll('button, select, input, summary')]
+            .filter(e => e.offsetParent !== null && e.type !== 'file')
+            .map(e => e.type === 'checkbox' ? e.closest('label') : e)  // a checkbox's target is its label
+            .map(e => [e.tagName + ' ' + (e.getAttribute('aria-label') || e.textContent),
+                       e.getBoundingClientRect().height])
+            .filter(([_, h]) => h < 24)"""
+    )
+    assert small == []
+    # a near miss (18 px from key 2, beyond its target): chooses key 2, adds nothing
+    x, y = _screen_of(page, NOTE_KEYS[2])
+    page.mouse.click(x + 18, y)
+    assert len(_state(page)["points"]) == 6
+    assert page.evaluate("TCBExplorer.instances[0].selection") == [2]
+    assert problems == []
+    ctx.close()
+
+
+def test_ctrl_z_in_a_text_field_undoes_the_field_not_the_curve(browser, site):
+    ctx, page, problems = _open(browser, (site / "index.html").as_uri())
+    page.evaluate("() => TCBExplorer.instances[0].change(st => { st.points[1] = [20, 90]; }, {})")
+    page.focus(".tx-keydot >> nth=2")
+    field = "input[aria-label='time of the selected key']"
+    page.click(field)
+    page.keyboard.type("7")
+    page.keyboard.press("Control+z")
+    assert _state(page)["points"][1] == [20, 90]  # the curve's last change stays
+    page.focus(".tx-keydot >> nth=2")
+    page.keyboard.press("Control+z")  # outside a field, Ctrl+Z undoes the curve
+    assert _state(page)["points"][1] == [14, 86]
+    assert problems == []
+    ctx.close()
+
+
+def test_a_polite_live_region_says_what_changed(browser, site):
+    ctx, page, problems = _open(browser, (site / "index.html").as_uri())
+    live = page.locator(".tx-panel [aria-live=polite]")
+    assert live.count() == 1
+    page.focus(".tx-keydot >> nth=3")
+    page.fill("input[aria-label='tension value']", "0.5")
+    page.dispatch_event("input[aria-label='tension value']", "change")
+    assert live.text_content() == "key 3 tension 0.5"
+    page.focus(".tx-keydot >> nth=3")
+    page.keyboard.press("Delete")
+    assert live.text_content() == "deleted key 3"
+    assert problems == []
+    ctx.close()
