@@ -273,3 +273,72 @@ def test_subnormal_points_with_given_end_tangents_give_pythons_numbers():
     for k, time in enumerate(t):
         for order in range(4):
             assert js["values"][k][order] == spline.derivative(time, order).tolist(), (time, order)
+
+
+REBUILD = r"""
+const TCB = require(process.argv[1]);
+const cases = JSON.parse(require("fs").readFileSync(0, "utf8"));
+// every float of a spline's tangents, coefficients and power form, with the sign of zero
+function floats(s) {
+  const out = [];
+  const add = (row) => row.forEach((x) => out.push(Object.is(x, -0) ? "-0" : x));
+  s.incoming.forEach(add); s.outgoing.forEach(add);
+  s.segments.forEach((g) => [g.A, g.B, g.C, g.D].forEach(add));
+  s.power.forEach((c) => c.forEach(add));
+  s.unit.forEach((g) => [g.A, g.B, g.C, g.D].forEach(add));
+  return out;
+}
+let same = 0;
+const differ = [], local = [];
+cases.forEach((c) => {
+  const before = TCB.build(c.before), after = Object.assign({}, c.before, { points: c.points });
+  const rebuilt = TCB.rebuild(before, after, c.moved), built = TCB.build(after);
+  const a = floats(rebuilt), b = floats(built);
+  if (a.length === b.length && a.every((x, i) => Object.is(x, b[i]))) same++; else differ.push(c);
+  // and it is local: one moved key recomputes at most five segments (natural ends: two more)
+  const redone = rebuilt.segments.filter((g, i) => g !== before.segments[i]).length;
+  if (c.moved.length === 1 && redone > 7) local.push([c.before.ends, redone]);
+  // the lengths a drag reuses are the same bits as a fresh table
+  if (rebuilt.adoptLengths(before).length() !== built.length()) differ.push({ length: c });
+});
+process.stdout.write(JSON.stringify({ same: same, differ: differ.slice(0, 3), local: local.slice(0, 3) }));
+"""
+
+
+def test_rebuild_after_a_drag_is_the_same_bits_as_build():
+    """Property: TCB.rebuild (what a drag runs: only the moved keys' neighbourhood is computed
+    again) equals TCB.build of the new keys to the last bit, and recomputes at most seven
+    segments for one moved key, on 1,500 random curves of every
+    rule, end condition and speed matching, with one or two keys moved; and the lengths it
+    carries over equal a fresh arc-length table's. Oracle: TCB.build, itself equal to
+    TCBSpline (tests/test_explorer.py)."""
+    rng = np.random.default_rng(18)
+    cases = []
+    for _ in range(1500):
+        n, dim = int(rng.integers(2, 12)), int(rng.integers(1, 4))
+        ends = ["natural", "duplicate", "reflect", "closed", "tangents"][int(rng.integers(5))]
+        steps = rng.uniform(0.1, 3, n if ends == "closed" else n - 1)
+        points = rng.uniform(-100, 100, (n, dim))
+        before = {
+            "points": points.tolist(),
+            "times": np.concatenate([[0], np.cumsum(steps)]).tolist(),
+            "tension": rng.uniform(-1, 1, n).round(2).tolist(),
+            "continuity": rng.uniform(-1, 1, n).round(2).tolist(),
+            "bias": rng.uniform(-1, 1, n).round(2).tolist(),
+            "rule": ["eberly", "kochanek-bartels", "span", "barry-goldman"][int(rng.integers(4))],
+            "matchSpeed": bool(rng.random() < 0.3),
+            "ends": rng.uniform(-5, 5, (2, dim)).tolist() if ends == "tangents" else ends,
+        }
+        moved = sorted({int(rng.integers(n)) for _ in range(int(rng.integers(1, 3)))})
+        after = points.copy()
+        after[moved] += rng.uniform(-40, 40, (len(moved), dim))
+        cases.append({"before": before, "points": after.tolist(), "moved": moved})
+    if NODE is None:
+        pytest.fail("node is needed to test tcb.js")
+    done = subprocess.run(
+        [NODE, "-e", REBUILD, TCB_JS], input=json.dumps(cases), capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 0, done.stderr
+    result = json.loads(done.stdout)
+    assert result["differ"] == [] and result["same"] == len(cases)
+    assert result["local"] == []

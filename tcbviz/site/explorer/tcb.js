@@ -524,7 +524,7 @@
   /* The spline of ``previous`` with the keys ``moved`` at new positions ``points`` (everything
    * else as before): only the tangents of the moved keys and their neighbours, and the
    * segments they bound, are computed again, by the same functions as build, so the result is
-   * the same bits as build(options) (tests/test_explorer_views.py checks it). Anything that a
+   * the same bits as build(options) (tests/test_tcbjs.py checks it). Anything that a
    * local change cannot settle (a new scale, a bad value) goes to build, for its messages. */
   function rebuild(previous, options, moved) {
     var info = previous && previous.build, points0 = options.points, n = points0.length;
