@@ -257,3 +257,27 @@ def test_a_polite_live_region_says_what_changed(browser, site):
     assert live.text_content() == "deleted key 3"
     assert problems == []
     ctx.close()
+
+
+def test_at_768_px_the_themes_back_to_top_button_stays_off_and_labels_are_readable(browser, site):
+    """Review: furo's "back to top" button covered the legend at 768 px, and the speed plot's
+    label was 6.6 px tall at 360 px (an SVG text scaled down with its plot)."""
+    for width in (360, 768):
+        ctx, page, problems = _open(
+            browser, (site / "index.html").as_uri(), viewport={"width": width, "height": 700}
+        )
+        page.mouse.wheel(0, 600)
+        page.evaluate("() => window.scrollTo(0, 500)")
+        page.wait_for_timeout(100)
+        shown = page.evaluate(
+            "() => [...document.querySelectorAll('.back-to-top')]"
+            ".filter(b => getComputedStyle(b).display !== 'none').length"
+        )
+        assert shown == 0
+        heights = page.evaluate(
+            "() => [...document.querySelectorAll('.tx-speed text')].filter(t => t.textContent)"
+            ".map(t => t.getBoundingClientRect().height)"
+        )
+        assert heights and min(heights) >= 11, (width, min(heights))
+        assert problems == []
+        ctx.close()

@@ -469,3 +469,59 @@ def test_shift_click_and_box_choose_several_keys_that_move_and_dial_together(pag
     page.keyboard.press("ArrowUp")  # the arrows move every chosen key
     moved = _state(page)["points"]
     assert moved[2] == [142, 87] and moved[3] == [142, 257]
+
+
+# ---- speed and size: what the benchmark measures, as properties --------------------------------
+
+
+def test_play_moves_only_the_dot_and_undo_is_bounded(browser, site):
+    ctx, page, problems = _open(browser, (site / "index.html").as_uri(), clock=True)
+    page.evaluate(
+        """() => { const ex = TCBExplorer.instances[0];
+                   window.kept = [ex.keyNodes[2], ex.curveLayers[0].nodes[0], ex.speedLines[0]];
+                   window.drawn = 0; const draw = ex.draw;
+                   ex.draw = function () { drawn++; return draw.apply(this, arguments); }; }"""
+    )
+    page.click("text=play")
+    page.clock.run_for(700)
+    page.click("text=pause")
+    assert page.evaluate("TCBExplorer.instances[0].playTime") > 0.5
+    assert page.evaluate("drawn") == 0  # no full redraw while playing
+    assert page.evaluate("kept.every(n => n.isConnected)")  # keys, curve and speed plot untouched
+    # 250 changes, then undo as far as it goes: the last 200 come back, no more
+    page.evaluate(
+        "() => { const ex = TCBExplorer.instances[0];"
+        " for (let k = 1; k <= 250; k++) ex.change(st => { st.points[0] = [k, 0]; }, {}); }"
+    )
+    undone = page.evaluate(
+        "() => { const ex = TCBExplorer.instances[0]; let n = 0;"
+        " while (ex.history.past.length) { ex.undo(); n++; } return [n, ex.state.points[0]]; }"
+    )
+    assert undone == [200, [50, 0]]
+    assert problems == []
+    ctx.close()
+
+
+def test_ten_thousand_keys_import_with_a_note_and_beyond_the_limit_are_refused(page):
+    limit = page.evaluate("TCBExplorer.KEY_LIMIT")
+    note = page.evaluate(
+        """async () => { const ex = TCBExplorer.instances[0], pts = [];
+             for (let i = 0; i < 10000; i++) pts.push([i, Math.sin(i / 50) * 100]);
+             ex.importText('big.json', JSON.stringify({points: pts}));
+             const note = ex.message.textContent;
+             while (ex.importing) await new Promise(r => setTimeout(r, 10));
+             return note; }"""
+    )
+    assert note == "reading 10000 keys from big.json…"
+    assert page.evaluate("TCBExplorer.instances[0].state.points.length") == 10000
+    assert page.locator(".tx-keydot").count() == 10000
+    assert page.locator(".tx-canvas polyline").count() <= 300  # runs of segments, not 10,000 nodes
+    page.evaluate(
+        f"""() => {{ const pts = []; for (let i = 0; i <= {limit}; i++) pts.push([i, 0]);
+              TCBExplorer.instances[0].importText('huge.json', JSON.stringify({{points: pts}})); }}"""
+    )
+    assert page.inner_text(".tx-error >> nth=0") == (
+        f"tcbviz: error: huge.json: {limit + 1} keys is more than the explorer draws ({limit}); "
+        "tcbviz plot and tcbviz export take any number"
+    )
+    assert page.evaluate("TCBExplorer.instances[0].state.points.length") == 10000  # the last curve stays
