@@ -42,7 +42,9 @@ LOAD = """async ([n, text]) => {
 
 DRAG = """async ([n, moves]) => {
   const ex = TCBExplorer.instances[0];
-  const dot = ex.keyNodes[Math.floor(n / 2)];
+  const k = Math.floor(n / 2);
+  if (!ex.keyNodes[k]) { ex.select([k]); ex.draw(); } // above 2,000 keys only chosen keys are nodes
+  const dot = ex.keyNodes[k];
   const box = dot.getBoundingClientRect();
   const x = box.left + box.width / 2, y = box.top + box.height / 2;
   dot.dispatchEvent(new PointerEvent('pointerdown', {clientX: x, clientY: y, pointerId: 1, bubbles: true}));

@@ -514,7 +514,21 @@ def test_ten_thousand_keys_import_with_a_note_and_beyond_the_limit_are_refused(p
     )
     assert note == "reading 10000 keys from big.json…"
     assert page.evaluate("TCBExplorer.instances[0].state.points.length") == 10000
-    assert page.locator(".tx-keydot").count() == 10000
+    # one path draws the keys, one node is the keys' tab stop
+    assert page.locator(".tx-keypath").count() == 1 and page.locator(".tx-keydot").count() == 1
+    assert page.get_attribute(".tx-keypath", "d").count("M") == 9999
+    # a key drawn in the path is still dragged by the mouse, alone
+    before = page.evaluate("TCBExplorer.instances[0].state.points[5000]")
+    at = _screen_of(page, before)
+    page.mouse.move(*at)
+    page.mouse.down()
+    page.mouse.move(at[0], at[1] - 30, steps=3)
+    page.mouse.up()
+    after = page.evaluate(
+        "[TCBExplorer.instances[0].state.points[5000], TCBExplorer.instances[0].state.points[4999]]"
+    )
+    assert after[0][1] > before[1] + 100 and after[0][0] == pytest.approx(before[0], abs=1e-6)  # 30 px up
+    assert after[1] == page.evaluate("TCBExplorer.instances[0].spline.points[4999]")
     assert page.locator(".tx-canvas polyline").count() <= 300  # runs of segments, not 10,000 nodes
     page.evaluate(
         f"""() => {{ const pts = []; for (let i = 0; i <= {limit}; i++) pts.push([i, 0]);

@@ -21,6 +21,7 @@
   var LINK_KEYS = 2000; // curves up to this size live in the URL // imports from this size say so before they start
   var HANDLES_UP_TO = 500; // keys whose handles are all drawn; beyond, the chosen keys' only
   var TICKS_UP_TO = 200; // keys whose time ticks are each a slider node; beyond, one path and one slider
+  var NODES_UP_TO = 2000; // keys drawn as a node each; beyond, one path (and nodes for the chosen keys)
   var HIT = 12; // CSS px: the radius a key answers to (a 24 px target), and the near-miss radius
   var ACTIVE = { current: null, listening: false }; // the explorer that keyboard input goes to
 
@@ -51,7 +52,7 @@
 
   /* Samples per segment: 64 for a few keys, fewer for thousands, so that a full drawing stays
    * near 16k evaluations (the curve drawn is still smooth: each segment is one cubic). */
-  function samplesFor(segments) { return Math.max(8, Math.min(64, Math.floor(16384 / Math.max(1, segments)))); }
+  function samplesFor(segments) { return Math.max(2, Math.min(64, Math.floor(16384 / Math.max(1, segments)))); }
 
   /* One pointer gesture: ``move`` on every move, ``end`` once on up or cancel. Capture on the
    * element that stays across redraws. */
@@ -672,7 +673,18 @@
     // r: the target's radius (+0.5 px: the scale is read in whole pixels); the dot drawn is smaller
     var self = this, st = this.state, u = this.unit, tab = this.selected >= 0 ? this.selected : 0;
     this.keyGroup = el("svg:g", { "class": "tx-keys", role: "group", "aria-label": st.points.length + " keys" }, this.scene);
+    var many = st.points.length > NODES_UP_TO;
+    if (many) { // thousands of keys: one path draws them; the chosen ones and the tab stop are nodes
+      var r = 5 * u, d = [];
+      st.points.forEach(function (p, i) {
+        if (i !== tab && self.selection.indexOf(i) < 0) {
+          d.push("M" + (p[0] - r) + " " + (p[1] || 0) + "a" + r + " " + r + " 0 1 0 " + 2 * r + " 0a" + r + " " + r + " 0 1 0 " + -2 * r + " 0");
+        }
+      });
+      el("svg:path", { d: d.join(""), "class": "tx-keypath", "aria-hidden": "true" }, this.keyGroup);
+    }
     this.keyNodes = st.points.map(function (p, i) {
+      if (many && i !== tab && self.selection.indexOf(i) < 0) return null;
       var chosen = self.selection.indexOf(i) >= 0, own = DIALS.some(function (d) { return st.own[d][i]; });
       var c = el("svg:circle", { cx: p[0], cy: p[1] || 0, r: (HIT + 0.5) * u, tabindex: i === tab ? "0" : "-1", fill: self.keyPaint(i),
         "class": "tx-keydot" + (chosen ? " tx-selected" : "") + (own ? " tx-own" : ""),
@@ -703,8 +715,10 @@
   /* A change of which keys are chosen: classes, the roving tab stop and the panel, no redraw. */
   Explorer.prototype.refreshSelection = function () {
     var self = this;
+    if (this.state.points.length > NODES_UP_TO) { this.draw(); return; } // the path of keys changes
     if (this.keyNodes) {
       this.keyNodes.forEach(function (c, i) {
+        if (!c) return;
         var chosen = self.selection.indexOf(i) >= 0;
         c.classList.toggle("tx-selected", chosen);
         c.setAttribute("aria-pressed", chosen ? "true" : "false");
@@ -1439,6 +1453,10 @@
   Explorer.prototype.onCanvasDown = function (e) {
     var self = this;
     this.commitPending();
+    if (this.state.points.length > NODES_UP_TO && !e.shiftKey && !(e.altKey || e.ctrlKey || e.metaKey)) {
+      var near = this.nearestKey(this.toData(e), HIT * this.unit);
+      if (near >= 0) { this.startDrag(e, near); return; }
+    }
     this.pointers = this.pointers || {};
     this.pointers[e.pointerId] = [e.clientX, e.clientY];
     var ids = Object.keys(this.pointers);
@@ -1479,6 +1497,16 @@
       if (!moved) self.clickAt(ev);
     });
     void box;
+  };
+
+  /* The key nearest to data point ``at`` within ``reach``, or -1. */
+  Explorer.prototype.nearestKey = function (at, reach) {
+    var best = -1, nearest = Infinity, pts = this.state.points;
+    for (var k = 0; k < pts.length; k++) {
+      var d = Math.hypot(pts[k][0] - at[0], (pts[k][1] || 0) - at[1]);
+      if (d < nearest) { nearest = d; best = k; }
+    }
+    return nearest <= reach ? best : -1;
   };
 
   Explorer.prototype.clickAt = function (e) {
@@ -1608,8 +1636,9 @@
   };
 
   Explorer.prototype.focusKey = function (i) {
+    if (this.keyNodes && !this.keyNodes[i] && i >= 0 && i < this.state.points.length) { this.select([i]); this.draw(); }
     var dot = this.keyNodes && this.keyNodes[i];
-    if (dot) { this.keyNodes.forEach(function (c, k) { c.setAttribute("tabindex", k === i ? "0" : "-1"); }); dot.focus(); }
+    if (dot) { this.keyNodes.forEach(function (c, k) { if (c) c.setAttribute("tabindex", k === i ? "0" : "-1"); }); dot.focus(); }
   };
 
   Explorer.prototype.undo = function () {
