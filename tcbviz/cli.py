@@ -22,8 +22,6 @@ from tcbviz.export import FORMATS as _EXPORT_FORMATS
 from tcbviz.export import SUFFIXES as _EXPORT_SUFFIXES
 from tcbviz.render import FORMATS as _RENDER_FORMATS
 
-__all__ = ["build_parser", "main"]
-
 FORMATS = tuple(_RENDER_FORMATS)
 EXPORT_FORMATS = _EXPORT_FORMATS
 

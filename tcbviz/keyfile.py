@@ -54,7 +54,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["MAX_BYTES", "NUMBER", "KeyFileError", "close_loop", "parse_json_keys", "read_keys"]
+from tcbviz.errors import TCBVizError
 
 #: The largest key file read: 256 MiB holds some ten million keys.
 MAX_BYTES = 256 * 2**20
@@ -70,7 +70,7 @@ COLUMNS = (*TIME_COLUMNS, *COORDINATES, *PARAMETERS)
 JSON_FIELDS = ("points", "times", *PARAMETERS, "rule", "ends", "match_speed")
 
 
-class KeyFileError(ValueError):
+class KeyFileError(TCBVizError):
     """A key file that cannot be read; the message names the file and the line or field."""
 
 

@@ -16,16 +16,6 @@ from typing import Any
 
 import numpy as np
 
-__all__ = [
-    "FORMATS",
-    "STYLE",
-    "figure_data",
-    "graphics_png",
-    "new_figure",
-    "save",
-    "style",
-]
-
 #: The shipped matplotlib style file that every 2-D figure is drawn in.
 STYLE = files("tcbviz") / "style" / "tcbviz.mplstyle"
 #: Output formats and the metadata that would otherwise make them differ from run to run.

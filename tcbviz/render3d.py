@@ -16,16 +16,6 @@ from typing import Any
 
 import numpy as np
 
-__all__ = [
-    "HeadlessRenderingError",
-    "ensure_headless",
-    "graphics_png",
-    "mesh_data",
-    "new_plotter",
-    "renderer_info",
-    "screenshot_png",
-]
-
 #: Window size of every 3-D figure, in pixels.
 WINDOW_SIZE = (900, 700)
 _EGL_PLATFORM_DEVICE_EXT = 0x313F

@@ -92,7 +92,7 @@ def _interior_tangent_errors(rule, motion, velocity):
     if rule == "unadjusted":
         around = neighbours(points, TIMES, "natural")
         zeros = np.zeros(len(TIMES))
-        incoming, outgoing = unadjusted(*around, tcb_weights(zeros, zeros, zeros))
+        incoming, outgoing = unadjusted(around, tcb_weights(zeros, zeros, zeros))
     else:
         spline = TCBSpline(points, TIMES, rule=rule)
         incoming, outgoing = spline.incoming, spline.outgoing

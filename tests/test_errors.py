@@ -203,3 +203,25 @@ def test_any_input_gives_a_curve_or_a_clear_error(points, times, tension, ends, 
     except (ValueError, TypeError):
         return
     assert np.isfinite(value).all()
+
+
+def test_every_tcbviz_error_has_one_base():
+    """``except TCBVizError`` catches each error tcbviz raises about files, figures and formats
+    (and each is still a ValueError, as before). Oracle: the classes themselves."""
+    from tcbviz import TCBVizError
+    from tcbviz.conformance.identify import IdentifyError
+    from tcbviz.export import ExportError
+    from tcbviz.export.gltf import GLTFError
+    from tcbviz.figures import UnknownFigureError, get
+    from tcbviz.keyfile import KeyFileError
+    from tcbviz.regression.baseline import BaselineError
+    from tcbviz.regression.compare import ImageComparisonError
+    from tcbviz.regression.user import FigureNameError
+
+    errors = [
+        IdentifyError, ExportError, GLTFError, UnknownFigureError, KeyFileError, BaselineError,
+        ImageComparisonError, FigureNameError,
+    ]  # fmt: skip
+    assert all(issubclass(e, TCBVizError) and issubclass(e, ValueError) for e in errors)
+    with pytest.raises(TCBVizError, match="no figure named"):
+        get("no-such-figure")

@@ -13,8 +13,6 @@ from dataclasses import dataclass, field
 from tcbviz.core.ends import END_CONDITIONS
 from tcbviz.core.tangents import RULES
 
-__all__ = ["KEY_SETS", "Case", "catalogue"]
-
 _WAVE = [[0.0, 0.0], [1.0, 2.0], [3.0, 1.0], [4.0, 4.0], [6.0, 0.0]]
 
 

@@ -20,8 +20,6 @@ from dataclasses import dataclass
 import mpmath
 from mpmath.libmp import to_float
 
-__all__ = ["PRECISION", "ExactSpline", "nearest_float"]
-
 #: Working precision in bits.
 PRECISION = 200
 

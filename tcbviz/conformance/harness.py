@@ -22,16 +22,6 @@ from numpy.typing import NDArray
 
 from tcbviz.conformance import vectors as _vectors
 
-__all__ = [
-    "Built",
-    "CaseInputs",
-    "CaseResult",
-    "NotApplicable",
-    "Report",
-    "run",
-    "tcbviz_implementation",
-]
-
 FloatArray = NDArray[np.float64]
 QUANTITIES = ("position", "velocity", "acceleration")
 

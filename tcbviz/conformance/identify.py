@@ -38,19 +38,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from tcbviz.core.ends import natural_end, natural_start
+from tcbviz.core.ends import Neighbours, natural_end, natural_start
 from tcbviz.core.tangents import RULES, lengths, tcb_weights
 from tcbviz.core.tangents import match_speed as _match_speed
-
-__all__ = [
-    "ASSUMPTIONS",
-    "Candidate",
-    "HermiteKeys",
-    "Identification",
-    "IdentifyError",
-    "identify",
-    "keys_from_samples",
-]
+from tcbviz.errors import TCBVizError
 
 FloatArray = NDArray[np.float64]
 DIAL_NAMES = ("tension", "continuity", "bias")
@@ -61,7 +52,7 @@ _EPS32 = float(np.finfo(np.float32).eps)
 _NOISE_FACTOR = 64.0  # how many input roundings a key's residual may hold and still "fit"
 
 
-class IdentifyError(ValueError):
+class IdentifyError(TCBVizError):
     """The input cannot be identified; the message says what is missing."""
 
 
@@ -263,9 +254,8 @@ def _around(keys: HermiteKeys) -> tuple[FloatArray, FloatArray, FloatArray, Floa
 def _predict(
     rule: str, matched: bool, dials: FloatArray, around: tuple[FloatArray, ...]
 ) -> tuple[FloatArray, FloatArray]:
-    chord_prev, chord_next, delta_prev, delta_next = around[:4]
     weights = tcb_weights(dials[:, 0], dials[:, 1], dials[:, 2])
-    incoming, outgoing = RULES[rule](chord_prev, chord_next, delta_prev, delta_next, weights)
+    incoming, outgoing = RULES[rule](Neighbours(*around[:4]), weights)
     if matched:
         incoming, outgoing = _match_speed(incoming, outgoing)
     return incoming, outgoing
@@ -273,13 +263,13 @@ def _predict(
 
 def _basis(rule: str, around: tuple[FloatArray, ...]) -> tuple[FloatArray, ...]:
     """The vectors u, v with T^O = a u^O + b v^O and T^I = c u^I + d v^I (the rule with unit weights)."""
-    chord_prev, chord_next, delta_prev, delta_next = around[:4]
-    m = len(delta_prev)
+    nb = Neighbours(*around[:4])
+    m = len(nb.delta_prev)
     one, zero = np.ones((m, 1)), np.zeros((m, 1))
     from tcbviz.core.tangents import TCBWeights
 
     def part(w: TCBWeights) -> tuple[FloatArray, FloatArray]:
-        return RULES[rule](chord_prev, chord_next, delta_prev, delta_next, w)
+        return RULES[rule](nb, w)
 
     u_in, u_out = part(TCBWeights(one, zero, one, zero))  # a = c = 1: the previous chord's share
     v_in, v_out = part(TCBWeights(zero, one, zero, one))  # b = d = 1: the next chord's share

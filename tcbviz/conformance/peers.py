@@ -16,8 +16,6 @@ import numpy as np
 
 from tcbviz.conformance.harness import CaseInputs, NotApplicable
 
-__all__ = ["PEERS", "splines_kochanek_bartels", "vtk_kochanek_spline"]
-
 
 def _left_of_key(inputs: CaseInputs, segment: int, t: float) -> float:
     """``t``, or the float just below it when it is the end of a segment that is not the last."""

@@ -29,8 +29,6 @@ import numpy as np
 from tcbviz import keyfile
 from tcbviz.conformance.identify import HermiteKeys, IdentifyError, keys_from_samples
 
-__all__ = ["RawKeys", "is_key_table", "read_input", "read_key_table"]
-
 _COORDS = ("x", "y", "z")
 _COLUMNS = ("t", "time", *_COORDS, *(f"{s}_{c}" for s in ("in", "out") for c in _COORDS), "key")
 

@@ -20,8 +20,6 @@ from tcbviz import __version__
 from tcbviz.conformance.cases import DIALS, KEY_SETS, Case, catalogue
 from tcbviz.core.tangents import RULES
 
-__all__ = ["FORMAT", "TOLERANCE", "encode", "generate", "load", "shipped_bytes"]
-
 FORMAT = "tcbviz-conformance-vectors"
 VERSION = 1
 

@@ -15,19 +15,6 @@ from numbers import Real
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = [
-    "as_choice",
-    "as_ends",
-    "as_flag",
-    "as_lengths",
-    "as_order",
-    "as_parameter",
-    "as_points",
-    "as_query_times",
-    "as_times",
-    "as_vector",
-]
-
 FloatArray = NDArray[np.float64]
 
 

@@ -13,15 +13,6 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = [
-    "END_CONDITIONS",
-    "Neighbours",
-    "apply_end_condition",
-    "natural_end",
-    "natural_start",
-    "neighbours",
-]
-
 FloatArray = NDArray[np.float64]
 
 #: End conditions by the name :class:`~tcbviz.TCBSpline` takes as ``ends``

@@ -14,8 +14,6 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["hermite_basis", "hermite_coefficients", "power_coefficients"]
-
 FloatArray = NDArray[np.float64]
 
 

@@ -25,8 +25,6 @@ from tcbviz.core import _validate
 from tcbviz.core.along import AlongTheCurve
 from tcbviz.core.hermite import hermite_coefficients, power_coefficients
 
-__all__ = ["HermiteKeys", "HermiteSpline"]
-
 FloatArray = NDArray[np.float64]
 
 

@@ -10,8 +10,6 @@ from tcbviz.core.ends import END_CONDITIONS, apply_end_condition, neighbours
 from tcbviz.core.hermite_spline import HermiteSpline, _frozen
 from tcbviz.core.tangents import RULES, match_speed, tcb_weights
 
-__all__ = ["TCBSpline"]
-
 FloatArray = NDArray[np.float64]
 Ends = str | tuple[ArrayLike, ArrayLike]
 
@@ -131,7 +129,7 @@ class TCBSpline(HermiteSpline):
         """
         around = neighbours(points, times, self.ends)
         weights = tcb_weights(self.tension, self.continuity, self.bias)
-        incoming, outgoing = RULES[self.rule](*around, weights)
+        incoming, outgoing = RULES[self.rule](around, weights)
         if self.match_speed:
             incoming, outgoing = match_speed(incoming, outgoing)
         given = None if end_tangents is None else tuple(np.ldexp(v, -exponent) for v in end_tangents)

@@ -1,10 +1,12 @@
 r"""Tangent rules of Kochanek–Bartels splines, one small vectorised function each.
 
-Every rule takes, for each key ``i``, the chords to its neighbours
-``chord_prev = P[i] - P[i-1]`` and ``chord_next = P[i+1] - P[i]``, the time steps
-``delta_prev = t[i] - t[i-1]`` and ``delta_next = t[i+1] - t[i]``, and the key's TCB
-weights (:func:`tcb_weights`), and returns the ``(incoming, outgoing)`` tangents in time
-units (dX/dt), the quantities that enter the note's eq (1).
+Every rule takes one :class:`~tcbviz.core.ends.Neighbours` value, which holds for each key
+``i`` the chords to its neighbours ``chord_prev = P[i] - P[i-1]`` and
+``chord_next = P[i+1] - P[i]`` and the time steps ``delta_prev = t[i] - t[i-1]`` and
+``delta_next = t[i+1] - t[i]`` (:func:`tcbviz.core.ends.neighbours` builds it under an end
+condition), and the keys' TCB weights (:func:`tcb_weights`), and returns the
+``(incoming, outgoing)`` tangents in time units (dX/dt), the quantities that enter the note's
+eq (1).
 
 With uniform unit time steps every rule reduces to the note's eqs (6)–(7).
 """
@@ -17,18 +19,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = [
-    "RULES",
-    "TCBWeights",
-    "barry_goldman",
-    "eberly",
-    "kochanek_bartels",
-    "lengths",
-    "match_speed",
-    "span",
-    "tcb_weights",
-    "unadjusted",
-]
+from tcbviz.core.ends import Neighbours
 
 FloatArray = NDArray[np.float64]
 Tangents = tuple[FloatArray, FloatArray]
@@ -91,9 +82,7 @@ def tcb_weights(tension: FloatArray, continuity: FloatArray, bias: FloatArray) -
     )
 
 
-def _velocities(
-    chord_prev: FloatArray, chord_next: FloatArray, delta_prev: FloatArray, delta_next: FloatArray
-) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+def _velocities(nb: Neighbours) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
     r"""One-sided velocities and each step's share of the span, free of spurious overflow.
 
     Returns :math:`v_{i-1} = (P_i - P_{i-1})/\Delta_{i-1}`, :math:`v_i = (P_{i+1} - P_i)/\Delta_i`
@@ -103,20 +92,14 @@ def _velocities(
     a sum of velocities times factors of at most 1: no intermediate overflows or underflows
     where the tangent itself is representable.
     """
-    v_prev = chord_prev / delta_prev[:, None]
-    v_next = chord_next / delta_next[:, None]
-    share_prev = (1.0 / (1.0 + delta_next / delta_prev))[:, None]
-    share_next = (1.0 / (1.0 + delta_prev / delta_next))[:, None]
+    v_prev = nb.chord_prev / nb.delta_prev[:, None]
+    v_next = nb.chord_next / nb.delta_next[:, None]
+    share_prev = (1.0 / (1.0 + nb.delta_next / nb.delta_prev))[:, None]
+    share_next = (1.0 / (1.0 + nb.delta_prev / nb.delta_next))[:, None]
     return v_prev, v_next, share_prev, share_next
 
 
-def eberly(
-    chord_prev: FloatArray,
-    chord_next: FloatArray,
-    delta_prev: FloatArray,
-    delta_next: FloatArray,
-    w: TCBWeights,
-) -> Tangents:
+def eberly(nb: Neighbours, w: TCBWeights) -> Tangents:
     r"""The note's own rule, eqs (10)–(11): each chord divided by its own time step.
 
     .. math::
@@ -130,18 +113,12 @@ def eberly(
     γ = 0. Used by the Geometric Tools Library (``GTL/Mathematics/Curves/TCBSplineCurve.h``,
     version 0.0.2025.01.28).
     """
-    v_prev = chord_prev / delta_prev[:, None]
-    v_next = chord_next / delta_next[:, None]
+    v_prev = nb.chord_prev / nb.delta_prev[:, None]
+    v_next = nb.chord_next / nb.delta_next[:, None]
     return 0.5 * (w.c * v_prev + w.d * v_next), 0.5 * (w.a * v_prev + w.b * v_next)
 
 
-def kochanek_bartels(
-    chord_prev: FloatArray,
-    chord_next: FloatArray,
-    delta_prev: FloatArray,
-    delta_next: FloatArray,
-    w: TCBWeights,
-) -> Tangents:
+def kochanek_bartels(nb: Neighbours, w: TCBWeights) -> Tangents:
     r"""The note's eqs (8)–(9) in the per-segment reading, with inbetweens ``N`` ∝ Δ.
 
     Read as Kochanek and Bartels built their curves, the tangents are per unit of a local
@@ -161,20 +138,14 @@ def kochanek_bartels(
     shipping tool we know of uses this rule; :func:`span` is the same adjustment with its
     two factors assigned the other way round.
     """
-    v_prev, v_next, share_prev, share_next = _velocities(chord_prev, chord_next, delta_prev, delta_next)
-    ratio = (delta_next / delta_prev)[:, None]
+    v_prev, v_next, share_prev, share_next = _velocities(nb)
+    ratio = (nb.delta_next / nb.delta_prev)[:, None]
     incoming = share_next * (w.c * v_prev + w.d * ratio * v_next)
     outgoing = share_prev * (w.a * v_prev / ratio + w.b * v_next)
     return incoming, outgoing
 
 
-def span(
-    chord_prev: FloatArray,
-    chord_next: FloatArray,
-    delta_prev: FloatArray,
-    delta_next: FloatArray,
-    w: TCBWeights,
-) -> Tangents:
+def span(nb: Neighbours, w: TCBWeights) -> Tangents:
     r"""The inbetween adjustment of eqs (8)–(9) with the two factors swapped, as shipped.
 
     .. math::
@@ -187,20 +158,14 @@ def span(
     oracle tests), the LightWave SDK's ``envelope.c``, Doom 3's ``idCurve_KochanekBartelsSpline``
     and Geometric Tools Engine 6.0.2022.
     """
-    v_prev, v_next, share_prev, share_next = _velocities(chord_prev, chord_next, delta_prev, delta_next)
+    v_prev, v_next, share_prev, share_next = _velocities(nb)
     return (
         w.c * share_prev * v_prev + w.d * share_next * v_next,
         w.a * share_prev * v_prev + w.b * share_next * v_next,
     )
 
 
-def barry_goldman(
-    chord_prev: FloatArray,
-    chord_next: FloatArray,
-    delta_prev: FloatArray,
-    delta_next: FloatArray,
-    w: TCBWeights,
-) -> Tangents:
+def barry_goldman(nb: Neighbours, w: TCBWeights) -> Tangents:
     r"""Each one-sided velocity weighted by the other side's time step.
 
     .. math::
@@ -214,20 +179,14 @@ def barry_goldman(
     keys, the tangent that the Barry–Goldman pyramid gives a non-uniform Catmull–Rom
     spline. Used by the ``splines`` package (matched by the oracle tests).
     """
-    v_prev, v_next, share_prev, share_next = _velocities(chord_prev, chord_next, delta_prev, delta_next)
+    v_prev, v_next, share_prev, share_next = _velocities(nb)
     return (
         w.c * share_next * v_prev + w.d * share_prev * v_next,
         w.a * share_next * v_prev + w.b * share_prev * v_next,
     )
 
 
-def unadjusted(
-    chord_prev: FloatArray,
-    chord_next: FloatArray,
-    delta_prev: FloatArray,
-    delta_next: FloatArray,
-    w: TCBWeights,
-) -> Tangents:
+def unadjusted(nb: Neighbours, w: TCBWeights) -> Tangents:
     r"""Eqs (6)–(7) applied to uneven times unchanged: the baseline no rule should be.
 
     .. math::
@@ -239,10 +198,12 @@ def unadjusted(
     velocity at uneven times (see the docs' motion table), and it is not one of
     :data:`RULES`: it is here to show what the four rules correct.
     """
-    return 0.5 * (w.c * chord_prev + w.d * chord_next), 0.5 * (w.a * chord_prev + w.b * chord_next)
+    return 0.5 * (w.c * nb.chord_prev + w.d * nb.chord_next), 0.5 * (
+        w.a * nb.chord_prev + w.b * nb.chord_next
+    )
 
 
-Rule = Callable[[FloatArray, FloatArray, FloatArray, FloatArray, TCBWeights], Tangents]
+Rule = Callable[[Neighbours, TCBWeights], Tangents]
 
 #: The tangent rules by the name :class:`~tcbviz.TCBSpline` takes as ``rule``.
 RULES: dict[str, Rule] = {

@@ -18,11 +18,12 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from tcbviz.core.hermite_spline import HermiteSpline
+from tcbviz.errors import TCBVizError
 
 __all__ = ["FORMATS", "SUFFIXES", "ExportError", "export"]
 
 
-class ExportError(ValueError):
+class ExportError(TCBVizError):
     """The curve cannot be written in the asked format (the message says why)."""
 
 

@@ -24,8 +24,6 @@ from tcbviz.export import ExportError
 from tcbviz.export._numbers import shortest
 from tcbviz.export.tables import bezier_keys
 
-__all__ = ["BUILD", "to_script"]
-
 #: The code of the script after its data: ``build(obj=None, fps=None)``.
 BUILD = '''
 

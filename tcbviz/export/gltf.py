@@ -30,9 +30,8 @@ import numpy as np
 
 from tcbviz import __version__
 from tcbviz.core.hermite_spline import HermiteSpline
+from tcbviz.errors import TCBVizError
 from tcbviz.export import ExportError
-
-__all__ = ["GLTFError", "read_gltf", "to_glb", "to_gltf"]
 
 _GLB_MAGIC = 0x46546C67  # "glTF"
 _JSON_CHUNK, _BIN_CHUNK = 0x4E4F534A, 0x004E4942
@@ -41,7 +40,7 @@ CUBIC_NAME = "TCB curve (CUBICSPLINE, exact)"
 LINEAR_NAME = "TCB curve (LINEAR samples, for readers without CUBICSPLINE)"
 
 
-class GLTFError(ValueError):
+class GLTFError(TCBVizError):
     """A glTF file that holds no curve tcbviz can read (the message says why)."""
 
 

@@ -19,8 +19,6 @@ from tcbviz.core.hermite_spline import HermiteSpline
 from tcbviz.export import ExportError
 from tcbviz.export._numbers import shortest
 
-__all__ = ["bounding_box", "to_svg"]
-
 CURVE_COLOUR = "#1f5fa8"
 KEY_COLOUR = "#202020"
 

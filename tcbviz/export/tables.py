@@ -28,8 +28,6 @@ from tcbviz import __version__
 from tcbviz.core.hermite_spline import HermiteSpline
 from tcbviz.export._numbers import shortest
 
-__all__ = ["bezier_csv", "bezier_json", "bezier_keys", "keys_csv", "keys_json"]
-
 CHANNELS = ("x", "y", "z")
 HERMITE_CONVENTION = (
     "time, value, incoming and outgoing velocity (units per second) per key and channel: "

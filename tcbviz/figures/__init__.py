@@ -13,6 +13,8 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any, Literal
 
+from tcbviz.errors import TCBVizError
+
 __all__ = [
     "REGISTRY",
     "FigureSpec",
@@ -124,7 +126,7 @@ class Rendered:
         return self.graphics  # type: ignore[return-value]
 
 
-class UnknownFigureError(ValueError):
+class UnknownFigureError(TCBVizError):
     """A figure name that is not in the registry; the message suggests the closest names."""
 
 

@@ -6,8 +6,6 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["CURVE", "FAINT", "INCOMING", "INK", "OUTGOING", "RED", "SAMPLES_PER_SEGMENT", "sample_times"]
-
 INK = "#222222"
 RED = "#d62728"
 FAINT = "#b8b8b8"

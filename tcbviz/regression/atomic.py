@@ -9,8 +9,6 @@ import stat
 import tempfile
 from pathlib import Path
 
-__all__ = ["ensure_folder", "write_bytes_atomic"]
-
 
 def _umask() -> int:
     mask = os.umask(0o022)

@@ -10,6 +10,11 @@ For a figure ``NAME`` the folder (``figures/`` by default) holds
 - ``MANIFEST.json``: for every figure, the software stack that rendered it and a SHA-256 of
   each of its files, so that a mismatch can be told apart from a regression.
 
+:class:`Baselines` is that folder as one object: where files live, what the manifest records,
+reading a figure's files once (:meth:`Baselines.load`, the comparison's input: see
+:func:`tcbviz.regression.compare.judge`), writing, and the files nobody owns. The module
+functions below are the same operations on a folder given by path.
+
 Every file is written atomically (:func:`tcbviz.atomic.write_bytes_atomic`). The manifest is
 changed under a lock on the folder, so that two runs into one folder merge their entries,
 and a figure's entry is removed before its files are rewritten and restored after: however
@@ -29,31 +34,17 @@ from pathlib import Path
 from typing import Any
 
 from tcbviz.advice import DEFAULT_BASELINES
+from tcbviz.errors import TCBVizError
 from tcbviz.figures import REGISTRY, Rendered
 from tcbviz.regression.atomic import ensure_folder, write_bytes_atomic
 from tcbviz.regression.datadiff import canonical, compare_data
 from tcbviz.regression.stacks import for_kind
 
-__all__ = [
-    "DEFAULT_ROOT",
-    "BaselineError",
-    "BaselinePaths",
-    "data_bytes",
-    "entry_stack",
-    "figure_stack",
-    "load_data",
-    "orphans",
-    "paths",
-    "read_manifest",
-    "write",
-    "write_formats",
-]
-
 DEFAULT_ROOT = DEFAULT_BASELINES  # the one default, in tcbviz.advice
 MANIFEST = "MANIFEST.json"
 
 
-class BaselineError(ValueError):
+class BaselineError(TCBVizError):
     """A baseline file that exists but cannot be read; the message names the file."""
 
 
@@ -69,12 +60,131 @@ class BaselinePaths:
         return self.png, self.graphics, self.data
 
 
+@dataclass(frozen=True)
+class StoredBaseline:
+    """What the baseline folder holds for one figure, read once: the comparison's input.
+
+    Attributes
+    ----------
+    name : str
+    paths : BaselinePaths
+    entry : dict or None
+        The figure's manifest entry (its stack and the SHA-256 of each file).
+    png, graphics : bytes or None
+        The baseline images, None where the file does not exist.
+    data : dict or None
+        The data baseline, None where it does not exist or cannot be read.
+    data_error : str or None
+        Why the data baseline cannot be read (a :class:`BaselineError`'s message).
+    """
+
+    name: str
+    paths: BaselinePaths
+    entry: dict[str, Any] | None
+    png: bytes | None
+    graphics: bytes | None
+    data: dict[str, Any] | None
+    data_error: str | None = None
+
+    @property
+    def missing(self) -> tuple[Path, ...]:
+        """The baseline files that do not exist."""
+        present = (
+            self.png is not None,
+            self.graphics is not None,
+            self.data is not None or self.data_error is not None,
+        )
+        return tuple(p for p, here in zip(self.paths.all(), present, strict=True) if not here)
+
+    @property
+    def stack(self) -> dict[str, Any] | None:
+        """The stack that rendered these files, as the manifest records it."""
+        return entry_stack(self.entry)
+
+
+class Baselines:
+    """The baseline folder of a project (``figures/`` by default).
+
+    Parameters
+    ----------
+    root : path
+        The folder; it is created when something is written into it.
+    """
+
+    def __init__(self, root: Path | str = DEFAULT_ROOT) -> None:
+        self.root = Path(root)
+
+    def __repr__(self) -> str:
+        return f"Baselines({str(self.root)!r})"
+
+    def paths(self, name: str) -> BaselinePaths:
+        """Where the baseline files of figure ``name`` live."""
+        return BaselinePaths(
+            self.root / f"{name}.png",
+            self.root / "graphics" / f"{name}.png",
+            self.root / "data" / f"{name}.json",
+        )
+
+    def read_manifest(self) -> dict[str, Any]:
+        """The manifest (``{"figures": {name: entry}}``), or an empty one if unreadable."""
+        return read_manifest(self.root)
+
+    def figure_stack(self, name: str) -> dict[str, Any] | None:
+        """The stack recorded for figure ``name``'s baselines, or None."""
+        return entry_stack(self.read_manifest()["figures"].get(name))
+
+    def load_data(self, name: str) -> dict[str, Any]:
+        """Figure ``name``'s data baseline (raises :class:`BaselineError` when unreadable)."""
+        return load_data(self.paths(name).data)
+
+    def load(self, name: str) -> StoredBaseline:
+        """Read figure ``name``'s baseline files and manifest entry, once."""
+        where = self.paths(name)
+        data, error = None, None
+        if where.data.exists():
+            try:
+                data = load_data(where.data)
+            except BaselineError as exc:
+                error = str(exc)
+        return StoredBaseline(
+            name,
+            where,
+            self.read_manifest()["figures"].get(name),
+            _read(where.png),
+            _read(where.graphics),
+            data,
+            error,
+        )
+
+    def write(self, rendered: Rendered, *, restamp: bool = False) -> dict[Path, str]:
+        """Write a rendered figure's files and its manifest entry (see :func:`write`)."""
+        return write(self.root, rendered, restamp=restamp)
+
+    def write_formats(self, rendered: Rendered) -> dict[Path, str]:
+        """Write a rendered figure's other formats (see :func:`write_formats`)."""
+        return write_formats(self.root, rendered)
+
+    def orphans(self) -> list[Path]:
+        """Baseline files that no figure owns (see :func:`orphans`)."""
+        return orphans(self.root)
+
+
+def _read(path: Path) -> bytes | None:
+    """A baseline file's bytes, None when there is none; a FIFO, device or folder in its
+    place is refused (reading one could block or never end)."""
+    try:
+        if not path.is_file():
+            if path.exists():
+                raise BaselineError(f"baseline {path} is not a regular file")
+            return None
+        return path.read_bytes()
+    except FileNotFoundError:
+        return None
+
+
 def paths(root: Path | str, name: str) -> BaselinePaths:
     """Where the baseline files of figure ``name`` live under ``root``."""
-    root = Path(root)
-    return BaselinePaths(
-        root / f"{name}.png", root / "graphics" / f"{name}.png", root / "data" / f"{name}.json"
-    )
+    return Baselines(root).paths(name)
 
 
 def orphans(root: Path | str) -> list[Path]:

@@ -25,25 +25,11 @@ from typing import Any
 
 import numpy as np
 
+from tcbviz.errors import TCBVizError
 from tcbviz.regression.datadiff import ATOL, RTOL, DataDiff, compare_data
 
-__all__ = [
-    "DEFAULT_TOLERANCE",
-    "DataDiff",
-    "FigureCheck",
-    "FigureMismatch",
-    "ImageComparisonError",
-    "ImageDiff",
-    "Tolerance",
-    "check_figure",
-    "compare_data",
-    "compare_images",
-    "diff_image",
-    "load_image",
-]
 
-
-class ImageComparisonError(ValueError):
+class ImageComparisonError(TCBVizError):
     """An image that is missing, unreadable, or of another size than its counterpart."""
 
 
@@ -272,18 +258,17 @@ def _recorded_digest(entry: Any, layer: str) -> str | None:
     return value if isinstance(value, str) else None
 
 
-def _graphics_baseline_intact(entry: Any, path: Path, png: bytes) -> bool:
+def _graphics_baseline_intact(entry: Any, stored: bytes, png: bytes) -> bool:
     """On the fast path (identical PNG), whether the graphics baseline can still be trusted.
 
     It must be the file the manifest recorded, or, without a record, a readable image of the
     figure's size: a junk or truncated graphics baseline must not pass unseen.
     """
     recorded = _recorded_digest(entry, "graphics")
-    blob = path.read_bytes()
     if recorded is not None:
-        return _digest(blob) == recorded
+        return _digest(stored) == recorded
     try:
-        return load_image(blob).shape == load_image(png).shape
+        return load_image(stored).shape == load_image(png).shape
     except ImageComparisonError:
         return False
 
@@ -298,10 +283,78 @@ def check_figure(
 ) -> FigureCheck:
     """Compare a rendered figure with its baseline under ``root``.
 
+    Reads the baseline (:meth:`tcbviz.regression.baseline.Baselines.load`) and passes it to
+    :func:`judge`, which decides.
+
     Parameters
     ----------
     root : path
         The baseline folder (``figures/``).
+    rendered : tcbviz.figures.Rendered
+    tolerance, strict, cache
+        As for :func:`judge`.
+
+    Returns
+    -------
+    FigureCheck
+    """
+    from tcbviz.regression.baseline import BaselineError, Baselines
+
+    try:
+        stored = Baselines(root).load(rendered.spec.name)
+    except BaselineError as exc:
+        results = {"png": rendered.files["png"], "graphics": rendered.graphics, "data": rendered.data}
+        return FigureCheck(rendered.spec.name, False, [str(exc)], [], None, None, None, results)
+    return judge(stored, rendered, tolerance, strict=strict, cache=cache)
+
+
+@dataclass(frozen=True)
+class _Context:
+    """What a verdict depends on besides the images: the stacks and how strict to be."""
+
+    tol: Tolerance
+    stack: dict[str, tuple[Any, Any]]
+    raster_drift: bool
+    same_stack: bool
+
+
+def _context(stored: Any, rendered: Any, tolerance: Tolerance | None, strict: bool, current: Any) -> _Context:
+    from dataclasses import replace
+
+    from tcbviz.regression import stacks
+
+    spec = rendered.spec
+    tol = tolerance or replace(DEFAULT_TOLERANCE, **dict(spec.tolerance))
+    recorded = stored.stack or {}
+    running = current if current is not None else stacks.for_kind(spec.kind)
+    stack = stacks.differences(recorded, running) if recorded else {}
+    # On the stack that wrote the baselines the same figure is the same bytes, so there any
+    # image difference is a real change (a hand edit, a change of the code): no tolerance.
+    return _Context(
+        tol,
+        stack,
+        any(key in stack for key in stacks.RASTERISERS[spec.kind]) and not strict,
+        bool(recorded) and not any(key in stack for key in stacks.FILE_WRITERS[spec.kind]),
+    )
+
+
+def judge(
+    stored: Any,
+    rendered: Any,
+    tolerance: Tolerance | None = None,
+    *,
+    strict: bool = False,
+    cache: MutableMapping[str, Any] | None = None,
+    current_stack: dict[str, Any] | None = None,
+) -> FigureCheck:
+    """The verdict on a rendered figure against its stored baseline: data in, verdict out.
+
+    Nothing here reads the baseline folder; ``stored`` holds what it had.
+
+    Parameters
+    ----------
+    stored : tcbviz.regression.baseline.StoredBaseline
+        The figure's baseline files and manifest entry, as :meth:`Baselines.load` reads them.
     rendered : tcbviz.figures.Rendered
     tolerance : Tolerance, optional
         Default: the figure's own (its registry entry's ``tolerance``) over
@@ -315,6 +368,8 @@ def check_figure(
         rasterisation; its verdict is a function of the PNG just rendered, the graphics
         baseline, the tcbviz code and the stack, which together are the key. The pytest
         plugin passes pytest's cache.
+    current_stack : dict, optional
+        The running software stack (default: :func:`tcbviz.regression.stacks.for_kind`).
 
     Returns
     -------
@@ -322,87 +377,87 @@ def check_figure(
         ``passed`` is False when a baseline file is missing or unreadable: a comparison
         that did not run is not a pass.
     """
-    from dataclasses import replace
-
-    from tcbviz.regression import baseline, stacks
-
-    spec = rendered.spec
-    tol = tolerance or replace(DEFAULT_TOLERANCE, **dict(spec.tolerance))
-    where = baseline.paths(root, spec.name)
+    ctx = _context(stored, rendered, tolerance, strict, current_stack)
     results = {"png": rendered.files["png"], "graphics": rendered.graphics, "data": rendered.data}
-    entry = baseline.read_manifest(root)["figures"].get(spec.name)  # read once per check
-    recorded = baseline.entry_stack(entry) or {}
-    stack = stacks.differences(recorded, stacks.for_kind(spec.kind)) if recorded else {}
-    raster_drift = any(key in stack for key in stacks.RASTERISERS[spec.kind]) and not strict
-    # On the stack that wrote the baselines the same figure is the same bytes, so there any
-    # image difference is a real change (a hand edit, a change of the code): no tolerance.
-    same_stack = bool(recorded) and not any(key in stack for key in stacks.FILE_WRITERS[spec.kind])
 
     def verdict(reasons: list[str], missing: tuple[Path, ...] = (), **layers: Any) -> FigureCheck:
         return FigureCheck(
-            spec.name, not reasons, reasons, list(missing), layers.get("data"), layers.get("image"),
-            layers.get("graphics"), results, layers.get("drift", []), stack,
+            stored.name, not reasons, reasons, list(missing), layers.get("data"), layers.get("image"),
+            layers.get("graphics"), results, layers.get("drift", []), ctx.stack,
         )  # fmt: skip
 
-    missing = tuple(p for p in where.all() if not p.exists())
-    if missing:
-        return verdict([f"no baseline {p}" for p in missing], missing)
-    reasons: list[str] = []
-    data = None
-    try:
-        data = compare_data(baseline.load_data(where.data), rendered.data, tol.data_rtol, tol.data_atol)
-    except baseline.BaselineError as exc:
-        reasons.append(f"data: {exc}")
-    if data is not None and not data.equal:
-        reasons.append(
-            f"data: {data.mismatches} of {data.compared} values differ "
-            f"(largest by {data.max_abs:.3g}); first: {data.details[0]}"
-        )
-    expected_png = where.png.read_bytes()
-    if expected_png == rendered.files["png"]:  # the fast path of every clean run
-        if _graphics_baseline_intact(entry, where.graphics, expected_png):
+    if stored.missing:
+        return verdict([f"no baseline {p}" for p in stored.missing], stored.missing)
+    data, reasons = _judge_data(stored, rendered, ctx.tol)
+    if stored.png == rendered.files["png"]:  # the fast path of every clean run
+        if _graphics_baseline_intact(stored.entry, stored.graphics, stored.png):
             return verdict(reasons, data=data)
         results["graphics"] = rendered.graphics_layer()
-        graphics, findings = _compare_graphics(where.graphics, results["graphics"], tol)
-        return verdict(reasons + findings, data=data, graphics=graphics)
-    recorded_png = _recorded_digest(entry, "png")
-    if recorded_png is not None and recorded_png != _digest(expected_png):
-        reasons.append(
-            f"image: baseline {where.png} is not the PNG the manifest records (SHA-256 "
-            f"{_digest(expected_png)[:12]}… against {recorded_png[:12]}…): it was changed after "
-            "it was written; --accept re-renders it"
+        graphics, findings = _compare_graphics(
+            stored.paths.graphics, stored.graphics, results["graphics"], ctx.tol
         )
+        return verdict(reasons + findings, data=data, graphics=graphics)
+    reasons += _tampered(stored)
     try:
         image = _remembered(
             cache,
-            ["image", _digest(expected_png), _digest(rendered.files["png"]), str(tol.channel)],
-            lambda: compare_images(expected_png, rendered.files["png"], tol.channel),
+            ["image", _digest(stored.png), _digest(rendered.files["png"]), str(ctx.tol.channel)],
+            lambda: compare_images(stored.png, rendered.files["png"], ctx.tol.channel),
         )
     except ImageComparisonError as exc:
-        reasons.append(f"image: {exc}")
-        return verdict(reasons, data=data)
+        return verdict([*reasons, f"image: {exc}"], data=data)
     graphics, drift = None, []
     if not image.identical:
         # rasterised from the figure already drawn (Rendered.graphics_layer): no second build
-        graphics, findings = _cached_graphics(cache, where.graphics, rendered, results, tol)
-        reasons += findings
-        allowed = int(tol.image_unexplained * image.pixels)
-        if same_stack:
-            reasons.append(
-                f"image: {image.differing} pixels differ (largest channel difference "
-                f"{image.max_difference}, RMS {image.rms:.2f}) from a baseline rendered on this "
-                "same stack, where the same figure is the same bytes"
-            )
-        elif image.unexplained > allowed:
-            finding = (
-                f"image: {image.unexplained} pixels differ beyond anti-aliasing, "
-                f"{allowed} allowed; RMS {image.rms:.2f}"
-            )
-            if raster_drift:
-                drift.append(f"{finding} (reported, not failed: {stacks.describe(stack)})")
-            else:
-                reasons.append(finding)
+        graphics, findings = _cached_graphics(cache, stored, rendered, results, ctx.tol)
+        found, drift = _judge_image(image, ctx)
+        reasons += findings + found
     return verdict(reasons, data=data, image=image, graphics=graphics, drift=drift)
+
+
+def _judge_data(stored: Any, rendered: Any, tol: Tolerance) -> tuple[DataDiff | None, list[str]]:
+    """The data layer: its diff and what fails."""
+    if stored.data_error is not None:
+        return None, [f"data: {stored.data_error}"]
+    data = compare_data(stored.data, rendered.data, tol.data_rtol, tol.data_atol)
+    if data.equal:
+        return data, []
+    return data, [
+        f"data: {data.mismatches} of {data.compared} values differ "
+        f"(largest by {data.max_abs:.3g}); first: {data.details[0]}"
+    ]
+
+
+def _tampered(stored: Any) -> list[str]:
+    """A PNG baseline that is not what the manifest recorded (edited after it was written)."""
+    recorded_png = _recorded_digest(stored.entry, "png")
+    if recorded_png is None or recorded_png == _digest(stored.png):
+        return []
+    return [
+        f"image: baseline {stored.paths.png} is not the PNG the manifest records (SHA-256 "
+        f"{_digest(stored.png)[:12]}… against {recorded_png[:12]}…): it was changed after "
+        "it was written; --accept re-renders it"
+    ]
+
+
+def _judge_image(image: ImageDiff, ctx: _Context) -> tuple[list[str], list[str]]:
+    """The full-image layer of a PNG that differs: (reasons it fails, drift reported)."""
+    from tcbviz.regression import stacks
+
+    allowed = int(ctx.tol.image_unexplained * image.pixels)
+    if ctx.same_stack:
+        return [
+            f"image: {image.differing} pixels differ (largest channel difference "
+            f"{image.max_difference}, RMS {image.rms:.2f}) from a baseline rendered on this "
+            "same stack, where the same figure is the same bytes"
+        ], []
+    if image.unexplained <= allowed:
+        return [], []
+    finding = f"image: {image.unexplained} pixels differ beyond anti-aliasing, {allowed} allowed"
+    finding += f"; RMS {image.rms:.2f}"
+    if ctx.raster_drift:
+        return [], [f"{finding} (reported, not failed: {stacks.describe(ctx.stack)})"]
+    return [finding], []
 
 
 def _remembered(
@@ -434,7 +489,7 @@ def _digest(blob: bytes) -> str:
 
 def _cached_graphics(
     cache: MutableMapping[str, Any] | None,
-    path: Path,
+    stored: Any,
     rendered: Any,
     results: dict[str, Any],
     tol: Tolerance,
@@ -453,7 +508,7 @@ def _cached_graphics(
     parts = [
         "graphics",
         _digest(rendered.files["png"]),
-        _digest(path.read_bytes()),
+        _digest(stored.graphics),
         stacks.code_digest(),
         json.dumps(stacks.for_kind(rendered.spec.kind), sort_keys=True),
         repr(tol),
@@ -462,7 +517,7 @@ def _cached_graphics(
 
     def compare() -> ImageDiff | None:
         results["graphics"] = rendered.graphics_layer()
-        diff, found = _compare_graphics(path, results["graphics"], tol)
+        diff, found = _compare_graphics(stored.paths.graphics, stored.graphics, results["graphics"], tol)
         findings.extend(found)
         return diff
 
@@ -480,13 +535,14 @@ def _graphics_findings(diff: ImageDiff, tol: Tolerance) -> list[str]:
     return []
 
 
-def _compare_graphics(path: Path, layer: bytes, tol: Tolerance) -> tuple[ImageDiff | None, list[str]]:
-    """Compare a text-free layer with its baseline strictly: the diff and what fails.
-
-    An unreadable baseline is a finding, not a crash.
+def _compare_graphics(
+    path: Path, stored: bytes, layer: bytes, tol: Tolerance
+) -> tuple[ImageDiff | None, list[str]]:
+    """Compare a text-free layer with its baseline (``stored``, the file at ``path``)
+    strictly: the diff and what fails. An unreadable baseline is a finding, not a crash.
     """
     try:
-        graphics = compare_images(path.read_bytes(), layer, tol.channel)
+        graphics = compare_images(stored, layer, tol.channel)
     except ImageComparisonError as exc:
         return None, [f"graphics (text hidden): baseline {path}: {exc}"]
     return graphics, _graphics_findings(graphics, tol)

@@ -13,8 +13,6 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["DIGITS", "ZERO", "DataDiff", "canonical", "compare_data"]
-
 #: Per-number tolerance of the data layer: ``|a - b| <= ATOL + RTOL * |b|``.
 RTOL = 1e-9
 ATOL = 1e-9

@@ -11,8 +11,6 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-__all__ = ["EqualityCheck", "check_figures_equal"]
-
 
 @dataclass
 class EqualityCheck:

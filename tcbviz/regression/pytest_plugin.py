@@ -26,8 +26,6 @@ import pytest
 
 from tcbviz.advice import DEFAULT_BASELINES
 
-__all__ = ["FigureRegression"]
-
 _RECORD = "tcbviz_figure"
 
 

@@ -23,8 +23,6 @@ from tcbviz.regression import baseline
 from tcbviz.regression.atomic import write_bytes_atomic
 from tcbviz.regression.compare import ImageComparisonError, diff_image
 
-__all__ = ["SUMMARY", "record", "remove_results", "write_failure", "write_review"]
-
 SUMMARY = "summary.json"
 
 

@@ -18,17 +18,6 @@ from importlib.resources import files
 from pathlib import Path
 from typing import Any
 
-__all__ = [
-    "COMPARED",
-    "FILE_WRITERS",
-    "RASTERISERS",
-    "code_digest",
-    "describe",
-    "differences",
-    "for_kind",
-    "stack",
-]
-
 #: The stack entries whose difference can change a figure (versions of tcbviz and Python, and
 #: the machine, are recorded but not compared: they change no pixel or number by themselves).
 COMPARED = (

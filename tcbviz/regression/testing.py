@@ -12,16 +12,6 @@ from collections.abc import Iterator
 from typing import Any
 from unittest import mock
 
-__all__ = [
-    "MUTATIONS",
-    "font_drift",
-    "math_font_changed",
-    "perturbed_parameter",
-    "shifted_drawing",
-    "swapped_tangents",
-    "weight_sign_error",
-]
-
 
 @contextlib.contextmanager
 def perturbed_parameter(name: str = "tension", index: int = 3, delta: float = 0.01) -> Iterator[None]:

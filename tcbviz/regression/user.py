@@ -14,12 +14,12 @@ from collections.abc import Mapping
 from contextlib import nullcontext
 from typing import Any
 
-__all__ = ["FigureNameError", "check_name", "close", "kind_of", "rendered", "user_spec"]
+from tcbviz.errors import TCBVizError
 
 _NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9._-]*")
 
 
-class FigureNameError(ValueError):
+class FigureNameError(TCBVizError):
     """A figure name that cannot name baseline files (the message says why)."""
 
 

@@ -43,8 +43,6 @@ from docutils import nodes
 from docutils.parsers.rst import directives
 from sphinx.util.docutils import SphinxDirective
 
-__all__ = ["TCBExplorer", "TCBFigure", "figure_key", "setup"]
-
 FOLDER = "tcbviz-figures"
 
 
