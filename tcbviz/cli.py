@@ -416,83 +416,25 @@ def _figures(args: argparse.Namespace) -> int:
 
 def _figures_into(args: argparse.Namespace) -> int:
     from tcbviz.figures import UnknownFigureError, select
-    from tcbviz.regression import baseline
-    from tcbviz.regression.compare import check_figure
 
     try:
         specs = select(args.names)
     except UnknownFigureError as exc:
         _error(str(exc), sys.stderr)
         return 2
-    if args.accept_stack and args.names:
-        _error("--accept-stack re-renders every baseline; name no figures", sys.stderr)
-        return 2
-    if args.accept and not args.accept_stack:
-        refusal = _stack_refusal(args.out, specs)
-        if refusal:
-            _error(refusal, sys.stderr)
-            return 1
+    refused = _refuse_accept(args, specs)
+    if refused is not None:
+        return refused
     formats = tuple(dict.fromkeys(["png", *(args.formats or [])]))
     started = time.perf_counter()
     # 3-D figures take longest: start them first so the 2-D ones fill the other workers
     order = sorted(specs, key=lambda s: s.kind != "3d")
     progress = _Progress(len(order), args.quiet)
-    failures, counts = [], {"new": 0, "changed": 0, "unchanged": 0, "kept": 0}
+    counts = {"new": 0, "changed": 0, "unchanged": 0, "kept": 0}
     jobs = min(args.jobs, len(order)) or 1
-
-    def finish(result: Any) -> None:
-        if args.accept and check_figure(args.out, result).passed:  # leave passing baselines alone
-            counts["kept"] += 1
-            # but make the other formats asked for (not baselines: no manifest entry)
-            for path, state in baseline.write_formats(args.out, result).items():
-                if state != "unchanged" and not args.quiet:
-                    progress.close()
-                    print(f"{state:>9}  {path}")
-            progress.step(result.spec.name)
-            return
-        statuses = baseline.write(args.out, result, restamp=args.accept_stack)
-        # a figure is new if its PNG is, changed if any of its files is
-        status = max(statuses.values(), key=("unchanged", "changed", "new").index)
-        counts[status] += 1
-        if status != "unchanged" and not args.quiet:
-            touched = [str(path) for path, state in statuses.items() if state != "unchanged"]
-            progress.close()
-            print(f"{status:>9}  {', '.join(touched)}")
-        progress.step(result.spec.name)
-
-    if jobs == 1:
-        for spec in order:
-            try:
-                finish(_render_job(spec.name, formats))
-            except OSError:  # the output cannot be written: no use going on
-                raise
-            except Exception as exc:  # report and go on with the other figures
-                failures.append((spec.name, exc))
-    else:
-        context = multiprocessing.get_context(_start_method())
-        with ProcessPoolExecutor(jobs, mp_context=context) as pool:
-            futures = {pool.submit(_render_job, s.name, formats): s.name for s in order}
-            try:
-                for future in as_completed(futures):
-                    try:
-                        finish(future.result())
-                    except OSError:
-                        raise
-                    except Exception as exc:
-                        failures.append((futures[future], exc))
-            except BaseException:
-                for future in futures:
-                    future.cancel()
-                raise
+    failures = _render_all(order, formats, jobs, lambda result: _store(args, result, progress, counts))
     progress.close()
-    from tcbviz.advice import missing_extra
-
-    for name, exc in failures:
-        install = missing_extra(exc.name or "") if isinstance(exc, ModuleNotFoundError) else None
-        if install:
-            _error(f"figure {name!r} needs {exc.name}, an optional dependency: {install}", sys.stderr)
-        else:
-            _error(f"figure {name!r} failed: {type(exc).__name__}: {exc}", sys.stderr)
+    _report_failures(failures)
     elapsed = time.perf_counter() - started
     parts = [f"{counts[k]} {k}" for k in ("new", "changed", "unchanged") if counts[k]]
     if args.accept:
@@ -504,6 +446,87 @@ def _figures_into(args: argparse.Namespace) -> int:
         f"{jobs} job{'s' * (jobs != 1)} into {args.out}/: {', '.join(parts)}"
     )
     return 1 if failures else 0
+
+
+def _refuse_accept(args: argparse.Namespace, specs: list[Any]) -> int | None:
+    """The exit code when ``--accept``/``--accept-stack`` must not run as asked, else None."""
+    if args.accept_stack and args.names:
+        _error("--accept-stack re-renders every baseline; name no figures", sys.stderr)
+        return 2
+    if args.accept and not args.accept_stack:
+        refusal = _stack_refusal(args.out, specs)
+        if refusal:
+            _error(refusal, sys.stderr)
+            return 1
+    return None
+
+
+def _store(args: argparse.Namespace, result: Any, progress: _Progress, counts: dict[str, int]) -> None:
+    """Write one rendered figure's baselines (with ``--accept``, only if it fails its check)."""
+    from tcbviz.regression import baseline
+    from tcbviz.regression.compare import check_figure
+
+    if args.accept and check_figure(args.out, result).passed:  # leave passing baselines alone
+        counts["kept"] += 1
+        # but make the other formats asked for (not baselines: no manifest entry)
+        for path, state in baseline.write_formats(args.out, result).items():
+            if state != "unchanged" and not args.quiet:
+                progress.close()
+                print(f"{state:>9}  {path}")
+        progress.step(result.spec.name)
+        return
+    statuses = baseline.write(args.out, result, restamp=args.accept_stack)
+    # a figure is new if its PNG is, changed if any of its files is
+    status = max(statuses.values(), key=("unchanged", "changed", "new").index)
+    counts[status] += 1
+    if status != "unchanged" and not args.quiet:
+        touched = [str(path) for path, state in statuses.items() if state != "unchanged"]
+        progress.close()
+        print(f"{status:>9}  {', '.join(touched)}")
+    progress.step(result.spec.name)
+
+
+def _render_all(
+    order: list[Any], formats: tuple[str, ...], jobs: int, finish: Any
+) -> list[tuple[str, Exception]]:
+    """Render every figure (in ``jobs`` processes) and ``finish`` each; the figures that
+    failed, with why. An output that cannot be written stops the run (OSError)."""
+    failures: list[tuple[str, Exception]] = []
+
+    def done(name: str, get: Any) -> None:
+        try:
+            finish(get())
+        except OSError:  # the output cannot be written: no use going on
+            raise
+        except Exception as exc:  # report and go on with the other figures
+            failures.append((name, exc))
+
+    if jobs == 1:
+        for spec in order:
+            done(spec.name, lambda spec=spec: _render_job(spec.name, formats))
+        return failures
+    context = multiprocessing.get_context(_start_method())
+    with ProcessPoolExecutor(jobs, mp_context=context) as pool:
+        futures = {pool.submit(_render_job, s.name, formats): s.name for s in order}
+        try:
+            for future in as_completed(futures):
+                done(futures[future], future.result)
+        except BaseException:
+            for future in futures:
+                future.cancel()
+            raise
+    return failures
+
+
+def _report_failures(failures: list[tuple[str, Exception]]) -> None:
+    from tcbviz.advice import missing_extra
+
+    for name, exc in failures:
+        install = missing_extra(exc.name or "") if isinstance(exc, ModuleNotFoundError) else None
+        if install:
+            _error(f"figure {name!r} needs {exc.name}, an optional dependency: {install}", sys.stderr)
+        else:
+            _error(f"figure {name!r} failed: {type(exc).__name__}: {exc}", sys.stderr)
 
 
 def _stack_refusal(root: Path, specs: list[Any]) -> str:

@@ -319,16 +319,10 @@ def close_loop(keys: dict[str, Any], period: float | None, where: str) -> dict[s
         finite number or does not exceed the keys' span; or the file's closing time and
         ``period`` disagree.
     """
-    keys = dict(keys)
-    points = keys["points"]
     if period is not None and not (math.isfinite(period) and period > 0):
         raise KeyFileError(f"--period must be a positive number of time units; got {period!r}")
-    if len(points) > 2 and points[-1] == points[0]:
-        points = keys["points"] = points[:-1]
-        for name in PARAMETERS:
-            if isinstance(keys.get(name), list):
-                keys[name] = keys[name][:-1]
-    n = len(points)
+    keys = _drop_repeated_first(dict(keys))
+    n = len(keys["points"])
     times = keys.get("times")
     if times is None:
         if period is not None:
@@ -337,19 +331,15 @@ def close_loop(keys: dict[str, Any], period: float | None, where: str) -> dict[s
     if not (isinstance(times, list) and all(isinstance(x, (int, float)) for x in times)):
         return keys  # TCBSpline says what is wrong with them
     if len(times) == n + 1:  # the file gives the closing time
-        if period is not None and times[-1] - times[0] != period:
-            raise KeyFileError(
-                f"{where}: the keys close the loop at t={times[-1]!r}, a period of "
-                f"{times[-1] - times[0]!r}, but --period is {period!r}; give one closing time"
-            )
+        _check_period(times, period, where)
         return keys
-    if len(times) != n or period is None:
-        if len(times) == n:
-            raise KeyFileError(
-                f"{where}: a closed curve needs one time more than its {n} keys: when the loop "
-                "returns to the first key. Add that time, end the keys with a row that repeats "
-                "the first point at that time, or give --period"
-            )
+    if len(times) == n and period is None:
+        raise KeyFileError(
+            f"{where}: a closed curve needs one time more than its {n} keys: when the loop "
+            "returns to the first key. Add that time, end the keys with a row that repeats "
+            "the first point at that time, or give --period"
+        )
+    if len(times) != n:
         return keys  # TCBSpline names the shape it wants
     span = times[-1] - times[0]
     if not period > span:
@@ -359,3 +349,23 @@ def close_loop(keys: dict[str, Any], period: float | None, where: str) -> dict[s
         )
     keys["times"] = [*times, times[0] + period]
     return keys
+
+
+def _drop_repeated_first(keys: dict[str, Any]) -> dict[str, Any]:
+    """A last row that repeats the first point closes the loop: drop it (and its parameters)."""
+    points = keys["points"]
+    if len(points) > 2 and points[-1] == points[0]:
+        keys["points"] = points[:-1]
+        for name in PARAMETERS:
+            if isinstance(keys.get(name), list):
+                keys[name] = keys[name][:-1]
+    return keys
+
+
+def _check_period(times: list[float], period: float | None, where: str) -> None:
+    """n + 1 times and a --period must agree on when the loop closes."""
+    if period is not None and times[-1] - times[0] != period:
+        raise KeyFileError(
+            f"{where}: the keys close the loop at t={times[-1]!r}, a period of "
+            f"{times[-1] - times[0]!r}, but --period is {period!r}; give one closing time"
+        )

@@ -135,6 +135,38 @@ class HermiteKeys:
         return _EPS32 if np.array_equal(used.astype(np.float32).astype(np.float64), used) else _EPS64
 
 
+def _checked_samples(
+    t: ArrayLike, x: ArrayLike, key_times: ArrayLike
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Samples and key times as arrays, refused with a message when they cannot be fitted."""
+    t = np.asarray(t, dtype=np.float64)
+    x = np.asarray(x, dtype=np.float64)
+    if x.ndim == 1:
+        x = x[:, None]
+    keys = np.asarray(key_times, dtype=np.float64)
+    if t.ndim != 1 or len(t) != len(x):
+        raise IdentifyError(f"samples: {t.size} times for {len(x)} values")
+    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(x))):
+        row = int(np.argwhere(~(np.isfinite(t) & np.isfinite(x).all(axis=1)))[0][0])
+        raise IdentifyError(f"sample {row} is not finite")
+    if np.any(np.diff(t) <= 0):
+        row = int(np.argmax(np.diff(t) <= 0)) + 1
+        raise IdentifyError(f"sample times must increase strictly; row {row} has t={float(t[row])!r}")
+    if keys.ndim != 1 or len(keys) < 2 or np.any(np.diff(keys) <= 0):
+        raise IdentifyError(f"key times must be at least 2 increasing times; got {keys.tolist()!r}")
+    if t[0] < keys[0] or t[-1] > keys[-1]:
+        outside = t[0] if t[0] < keys[0] else t[-1]
+        raise IdentifyError(
+            f"the samples run from t={float(t[0])!r} to t={float(t[-1])!r}, beyond the key times "
+            f"({float(keys[0])!r} to {float(keys[-1])!r}; t={float(outside)!r} lies outside): "
+            "give every key time"
+        )
+    for i, key in enumerate(keys):
+        if not np.any(t == key):
+            raise IdentifyError(f"key time {i} ({float(key)!r}) is not one of the sample times")
+    return t, x, keys
+
+
 def keys_from_samples(
     t: ArrayLike, x: ArrayLike, key_times: ArrayLike, *, closed: bool = False
 ) -> HermiteKeys:
@@ -161,31 +193,7 @@ def keys_from_samples(
         If a key time is not a sample time, or a segment has fewer than 5 samples (4 fix a
         cubic; the fifth shows whether it is one).
     """
-    t = np.asarray(t, dtype=np.float64)
-    x = np.asarray(x, dtype=np.float64)
-    if x.ndim == 1:
-        x = x[:, None]
-    keys = np.asarray(key_times, dtype=np.float64)
-    if t.ndim != 1 or len(t) != len(x):
-        raise IdentifyError(f"samples: {t.size} times for {len(x)} values")
-    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(x))):
-        row = int(np.argwhere(~(np.isfinite(t) & np.isfinite(x).all(axis=1)))[0][0])
-        raise IdentifyError(f"sample {row} is not finite")
-    if np.any(np.diff(t) <= 0):
-        row = int(np.argmax(np.diff(t) <= 0)) + 1
-        raise IdentifyError(f"sample times must increase strictly; row {row} has t={float(t[row])!r}")
-    if keys.ndim != 1 or len(keys) < 2 or np.any(np.diff(keys) <= 0):
-        raise IdentifyError(f"key times must be at least 2 increasing times; got {keys.tolist()!r}")
-    if t[0] < keys[0] or t[-1] > keys[-1]:
-        outside = t[0] if t[0] < keys[0] else t[-1]
-        raise IdentifyError(
-            f"the samples run from t={float(t[0])!r} to t={float(t[-1])!r}, beyond the key times "
-            f"({float(keys[0])!r} to {float(keys[-1])!r}; t={float(outside)!r} lies outside): "
-            "give every key time"
-        )
-    for i, key in enumerate(keys):
-        if not np.any(t == key):
-            raise IdentifyError(f"key time {i} ({float(key)!r}) is not one of the sample times")
+    t, x, keys = _checked_samples(t, x, key_times)
     size = float(np.abs(x).max()) or 1.0
     n_points = len(keys) - closed
     dim = x.shape[1]

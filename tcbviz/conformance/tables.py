@@ -154,53 +154,11 @@ def read_key_table(path: str | Path, closed: bool | None = None, text: str | Non
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix in (".gltf", ".glb"):
-        from tcbviz.export.gltf import GLTFError, read_gltf
-
-        try:
-            times, values, incoming, outgoing, is_closed = read_gltf(path)
-        except OSError as exc:
-            raise IdentifyError(f"{path}: cannot read it: {exc.strerror or exc}") from None
-        except (GLTFError, KeyError, IndexError, TypeError, ValueError) as exc:
-            raise IdentifyError(f"{path}: not a glTF curve tcbviz can read: {exc}") from None
-        return RawKeys(times, values, incoming, outgoing, is_closed)
+        return _gltf_keys(path)
     if text is None:
         text = _read_text(path)
     if suffix == ".json":
-        try:
-            data = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise IdentifyError(f"{path}: not valid JSON: {exc}") from None
-        if not isinstance(data, dict):
-            raise IdentifyError(
-                f"{path}: a key table is a JSON object with times, values, incoming, outgoing"
-            )
-        missing = [k for k in ("times", "values", "incoming", "outgoing") if k not in data]
-        if missing:
-            raise IdentifyError(f"{path}: a key table needs {', '.join(missing)}")
-        try:
-            arrays = [
-                np.asarray(data[k], dtype=np.float64) for k in ("times", "values", "incoming", "outgoing")
-            ]
-        except (TypeError, ValueError) as exc:
-            raise IdentifyError(
-                f"{path}: the key table holds something that is not a number: {exc}"
-            ) from None
-        times, values, incoming, outgoing = (
-            a if a.ndim != 1 or k == 0 else a[:, None] for k, a in enumerate(arrays)
-        )
-        if not (
-            values.shape == incoming.shape == outgoing.shape
-            and values.ndim == 2
-            and len(times) == len(values)
-        ):
-            raise IdentifyError(
-                f"{path}: times, values, incoming and outgoing must have one row per key; got "
-                f"{len(times)} times and values {values.shape}, incoming {incoming.shape}, "
-                f"outgoing {outgoing.shape}"
-            )
-        if bool(data.get("closed", False) if closed is None else closed):
-            return _close(times, values, incoming, outgoing, path)
-        return RawKeys(times, values, incoming, outgoing, False)
+        return _json_keys(path, text, closed)
     if suffix != ".csv":
         raise IdentifyError(f"{path}: unknown kind of file {path.suffix!r}; use .csv, .json, .gltf or .glb")
     columns = _table(path, text)
@@ -213,6 +171,50 @@ def read_key_table(path: str | Path, closed: bool | None = None, text: str | Non
     if closed:
         return _close(columns["t"], values, incoming, outgoing, path)
     return RawKeys(columns["t"], values, incoming, outgoing, False)
+
+
+def _gltf_keys(path: Path) -> RawKeys:
+    """A glTF file's CUBICSPLINE translation as Hermite keys."""
+    from tcbviz.export.gltf import GLTFError, read_gltf
+
+    try:
+        times, values, incoming, outgoing, is_closed = read_gltf(path)
+    except OSError as exc:
+        raise IdentifyError(f"{path}: cannot read it: {exc.strerror or exc}") from None
+    except (GLTFError, KeyError, IndexError, TypeError, ValueError) as exc:
+        raise IdentifyError(f"{path}: not a glTF curve tcbviz can read: {exc}") from None
+    return RawKeys(times, values, incoming, outgoing, is_closed)
+
+
+def _json_keys(path: Path, text: str, closed: bool | None) -> RawKeys:
+    """A JSON key table (times, values, incoming, outgoing; optionally closed)."""
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise IdentifyError(f"{path}: not valid JSON: {exc}") from None
+    if not isinstance(data, dict):
+        raise IdentifyError(f"{path}: a key table is a JSON object with times, values, incoming, outgoing")
+    missing = [k for k in ("times", "values", "incoming", "outgoing") if k not in data]
+    if missing:
+        raise IdentifyError(f"{path}: a key table needs {', '.join(missing)}")
+    try:
+        arrays = [np.asarray(data[k], dtype=np.float64) for k in ("times", "values", "incoming", "outgoing")]
+    except (TypeError, ValueError) as exc:
+        raise IdentifyError(f"{path}: the key table holds something that is not a number: {exc}") from None
+    times, values, incoming, outgoing = (
+        a if a.ndim != 1 or k == 0 else a[:, None] for k, a in enumerate(arrays)
+    )
+    if not (
+        values.shape == incoming.shape == outgoing.shape and values.ndim == 2 and len(times) == len(values)
+    ):
+        raise IdentifyError(
+            f"{path}: times, values, incoming and outgoing must have one row per key; got "
+            f"{len(times)} times and values {values.shape}, incoming {incoming.shape}, "
+            f"outgoing {outgoing.shape}"
+        )
+    if bool(data.get("closed", False) if closed is None else closed):
+        return _close(times, values, incoming, outgoing, path)
+    return RawKeys(times, values, incoming, outgoing, False)
 
 
 def read_input(

@@ -78,8 +78,8 @@ def _first_non_real(seq: list | tuple, prefix: tuple[int, ...] = ()) -> tuple[tu
     return None
 
 
-def _real_array(value: object, name: str) -> FloatArray:
-    """Convert ``value`` to a float64 array, rejecting non-real kinds with ``TypeError``."""
+def _refuse_non_real(value: object, name: str) -> None:
+    """Strings, booleans, and sequences holding anything but real numbers: TypeError."""
     if isinstance(value, (str, bytes)):
         raise TypeError(f"{name} must be real numbers, not {type(value).__name__} {value!r}")
     if isinstance(value, (bool, np.bool_)):
@@ -94,17 +94,50 @@ def _real_array(value: object, name: str) -> FloatArray:
             raise TypeError(
                 f"{name} must be real numbers; {_where(name, index)}={item!r} is {type(item).__name__}"
             )
-    if isinstance(value, np.ma.MaskedArray):
-        # A mask hides a sentinel (-999, 0) that would otherwise silently become a key.
-        masked = np.ma.getmaskarray(value)
-        if masked.any():
-            index = tuple(np.argwhere(masked)[0]) if masked.ndim else ()
-            raise ValueError(
-                f"{name} is a masked array with masked entries, first {_where(name, index)}; "
-                "tcbviz does not guess what a masked key means: drop those keys or fill them "
-                "(e.g. with .compressed() or .filled(value)) before passing them"
+
+
+def _unmasked(value: np.ma.MaskedArray, name: str) -> FloatArray:
+    """A masked array's data; any masked entry is refused."""
+    # A mask hides a sentinel (-999, 0) that would otherwise silently become a key.
+    masked = np.ma.getmaskarray(value)
+    if masked.any():
+        index = tuple(np.argwhere(masked)[0]) if masked.ndim else ()
+        raise ValueError(
+            f"{name} is a masked array with masked entries, first {_where(name, index)}; "
+            "tcbviz does not guess what a masked key means: drop those keys or fill them "
+            "(e.g. with .compressed() or .filled(value)) before passing them"
+        )
+    return np.ma.getdata(value)
+
+
+def _from_objects(array: np.ndarray, name: str) -> FloatArray:
+    """An object array (ints, Fractions, Decimals...) as float64, each item checked."""
+    flat = array.ravel()
+    for i, item in enumerate(flat):
+        if isinstance(item, bool) or not isinstance(item, Real):
+            index = np.unravel_index(i, array.shape) if array.ndim else ()
+            raise TypeError(
+                f"{name} must be real numbers; {_where(name, index)}={item!r} is {type(item).__name__}"
             )
-        value = np.ma.getdata(value)
+    converted = np.empty(flat.shape, dtype=np.float64)
+    for i, item in enumerate(flat):
+        try:
+            converted[i] = float(item)
+        except OverflowError:  # an int or Fraction beyond float64, e.g. 10**400
+            index = np.unravel_index(i, array.shape) if array.ndim else ()
+            digits = len(str(abs(int(item)))) if isinstance(item, int) else None
+            shown = f"an integer of {digits} digits" if digits else repr(item)
+            raise ValueError(
+                f"{name} must fit in float64 (magnitude below 1.8e308); {_where(name, index)} is {shown}"
+            ) from None
+    return converted.reshape(array.shape)
+
+
+def _real_array(value: object, name: str) -> FloatArray:
+    """Convert ``value`` to a float64 array, rejecting non-real kinds with ``TypeError``."""
+    _refuse_non_real(value, name)
+    if isinstance(value, np.ma.MaskedArray):
+        value = _unmasked(value, name)
     try:
         array = np.asarray(value)
     except ValueError as exc:  # ragged nested sequences
@@ -113,25 +146,7 @@ def _real_array(value: object, name: str) -> FloatArray:
         raise ValueError(f"{name} cannot be read as an array of numbers: {exc}") from None
     kind = array.dtype.kind
     if kind == "O":
-        flat = array.ravel()
-        for i, item in enumerate(flat):
-            if isinstance(item, bool) or not isinstance(item, Real):
-                index = np.unravel_index(i, array.shape) if array.ndim else ()
-                raise TypeError(
-                    f"{name} must be real numbers; {_where(name, index)}={item!r} is {type(item).__name__}"
-                )
-        converted = np.empty(flat.shape, dtype=np.float64)
-        for i, item in enumerate(flat):
-            try:
-                converted[i] = float(item)
-            except OverflowError:  # an int or Fraction beyond float64, e.g. 10**400
-                index = np.unravel_index(i, array.shape) if array.ndim else ()
-                digits = len(str(abs(int(item)))) if isinstance(item, int) else None
-                shown = f"an integer of {digits} digits" if digits else repr(item)
-                raise ValueError(
-                    f"{name} must fit in float64 (magnitude below 1.8e308); {_where(name, index)} is {shown}"
-                ) from None
-        return converted.reshape(array.shape)
+        return _from_objects(array, name)
     if kind == "b":
         raise TypeError(f"{name} must be real numbers, not booleans")
     if kind == "c":

@@ -326,12 +326,7 @@ def write(root: Path | str, rendered: Rendered, *, restamp: bool = False) -> dic
     root = Path(root)
     name = rendered.spec.name
     where = paths(root, name)
-    contents = {where.png: rendered.files["png"], where.graphics: rendered.graphics_layer()}
-    if not _same_data(where.data, rendered.data):
-        contents[where.data] = data_bytes(rendered.data)
-    for fmt, blob in rendered.files.items():
-        if fmt != "png":
-            contents[root / f"{name}.{fmt}"] = blob
+    contents = _contents(root, where, rendered)
     status = dict.fromkeys((where.data, *contents), "unchanged")
     pending = {p: b for p, b in contents.items() if not (p.exists() and p.read_bytes() == b)}
     entry = read_manifest(root)["figures"].get(name)
@@ -351,14 +346,19 @@ def write(root: Path | str, rendered: Rendered, *, restamp: bool = False) -> dic
         # the stack that rendered these files: the running one, unless no file changed
         keep = isinstance(known, dict) and not pending and not restamp
         rendered_by = known if keep else for_kind(rendered.spec.kind)
-        _update_manifest(
-            root,
-            name,
-            {
-                "source": rendered.spec.source,
-                "kind": rendered.spec.kind,
-                "stack": rendered_by,
-                "sha256": digests,
-            },
-        )
+        spec = rendered.spec
+        entry = {"source": spec.source, "kind": spec.kind, "stack": rendered_by, "sha256": digests}
+        _update_manifest(root, name, entry)
     return status
+
+
+def _contents(root: Path, where: BaselinePaths, rendered: Rendered) -> dict[Path, bytes]:
+    """Every file a rendered figure writes, by path; a data file that already holds the same
+    numbers within tolerance is left out (kept as it is)."""
+    contents = {where.png: rendered.files["png"], where.graphics: rendered.graphics_layer()}
+    if not _same_data(where.data, rendered.data):
+        contents[where.data] = data_bytes(rendered.data)
+    for fmt, blob in rendered.files.items():
+        if fmt != "png":
+            contents[root / f"{rendered.spec.name}.{fmt}"] = blob
+    return contents
