@@ -23,10 +23,7 @@ HERE = Path(__file__).parent
 ROOT = HERE.parent
 FIGURES = ROOT / "figures"
 sys.path.insert(0, str(HERE))
-from test_regression_sensitivity import (  # noqa: E402  (one list of what must fail)
-    IMAGE_ONLY_ON_A_DRIFTED_STACK,
-    MUST_FAIL,
-)
+from cases import IMAGE_ONLY_ON_A_DRIFTED_STACK, MUST_FAIL  # noqa: E402  (one list of what must fail)
 
 pytest_plugins = ["pytester"]
 

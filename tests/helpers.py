@@ -1,4 +1,5 @@
-"""Shared test helpers: where the repository's files are, and baselines with a stack of choice.
+"""Shared test helpers: where the repository's files are, baselines with a stack of choice,
+Sphinx builds, a quiet local web server, and the explorer's page in headless Chromium.
 
 A test that depends on which software stack rendered the baselines fakes that stack in a
 copy of the manifest, instead of depending on what this machine has installed: the copy
@@ -8,8 +9,15 @@ it is another, in exactly the entries named).
 
 from __future__ import annotations
 
+import contextlib
+import functools
+import http.server
 import json
 import shutil
+import subprocess
+import sys
+import threading
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -39,3 +47,126 @@ def restamp(root: Path, kinds: tuple[str, ...] = ("2d", "3d"), **overrides: Any)
         if entry["kind"] in kinds:
             entry["stack"].update(overrides)
     (root / "MANIFEST.json").write_text(json.dumps(manifest, indent=1) + "\n")
+
+
+def copy_figures(target: Path) -> Path:
+    """A plain copy of the committed baselines (manifest as committed) at ``target``."""
+    shutil.copytree(FIGURES, target)
+    return target
+
+
+# ---- Sphinx -------------------------------------------------------------------------------
+
+
+def sphinx(
+    *args: str, env: dict[str, str] | None = None, cwd: Path | None = None
+) -> subprocess.CompletedProcess:
+    """``python -m sphinx ARGS`` in a subprocess, output captured.
+
+    ``python -m`` puts the working folder first on sys.path: pass ``cwd`` to keep a
+    checkout's tcbviz/ from shadowing the one on PYTHONPATH.
+    """
+    return subprocess.run(
+        [sys.executable, "-m", "sphinx", *args], capture_output=True, text=True, env=env, cwd=cwd
+    )
+
+
+def build_site(project: Path, pages: dict[str, str], conf: str = "") -> Path:
+    """A Sphinx project of ``pages`` with the real extension, built to HTML with -W."""
+    project.mkdir(parents=True, exist_ok=True)
+    (project / "conf.py").write_text(f'extensions = ["tcbviz.sphinxext"]\nproject = "t"\n{conf}')
+    for name, content in pages.items():
+        (project / name).parent.mkdir(parents=True, exist_ok=True)
+        (project / name).write_text(content)
+    out = project / "_build"
+    done = sphinx("-W", "-q", "-b", "html", str(project), str(out), cwd=project)
+    assert done.returncode == 0, done.stderr[-3000:]
+    return out
+
+
+# ---- a local web server ----------------------------------------------------------------------
+
+
+class QuietHandler(http.server.SimpleHTTPRequestHandler):
+    """Serves a folder without logging every request."""
+
+    def log_message(self, format: str, *args: Any) -> None:
+        pass
+
+
+@contextlib.contextmanager
+def serve(folder: Path) -> Iterator[str]:
+    """Serve ``folder`` on a free local port; yields the base URL."""
+    handler = functools.partial(QuietHandler, directory=str(folder))
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    try:
+        yield f"http://127.0.0.1:{server.server_address[1]}"
+    finally:
+        server.shutdown()
+        server.server_close()
+
+
+# ---- the explorer in headless Chromium -----------------------------------------------------
+
+#: The note's six keys (Geometric Tools' unit test), the explorer's default curve.
+NOTE_KEYS = [[14, 256], [14, 86], [142, 86], [142, 256], [270, 256], [270, 86]]
+
+
+def open_page(browser: Any, url: str, wait: bool = True, clock: bool = False, init: str = "", **context: Any):
+    """A new context and page at ``url``; returns ``(context, page, problems)``, where
+    ``problems`` collects console errors, failed loads, page errors and any request that
+    leaves the site (the explorer must need no network)."""
+    ctx = browser.new_context(viewport=context.pop("viewport", {"width": 1280, "height": 1000}), **context)
+    page = ctx.new_page()
+    if clock:  # Playwright's clock: performance.now and requestAnimationFrame, from t = 0
+        page.clock.install(time=0)
+    if init:
+        page.add_init_script(init)
+    problems: list[str] = []
+    page.on(
+        "console",
+        lambda m: (
+            problems.append(m.text) if m.type == "error" and "Failed to load resource" not in m.text else None
+        ),
+    )
+    # a failed load is reported by URL (the browser's own favicon.ico probe excepted)
+    page.on(
+        "response",
+        lambda r: (
+            problems.append(f"{r.status} {r.url}")
+            if r.status >= 400 and not r.url.endswith("/favicon.ico")
+            else None
+        ),
+    )
+    page.on("pageerror", lambda e: problems.append(str(e)))
+    origin = url.split("/")[0] + "//" + url.split("/")[2] if url.startswith("http") else "file:"
+    page.on(
+        "request",
+        lambda r: problems.append(r.url) if not r.url.startswith(("file:", "data:", origin)) else None,
+    )
+    page.goto(url)
+    if wait:
+        page.wait_for_function("window.TCBExplorer && window.TCBExplorer.instances.length > 0")
+    if clock:  # from here on, time moves only by page.clock.run_for
+        page.clock.pause_at(60_000)
+    return ctx, page, problems
+
+
+def page_state(page: Any) -> dict:
+    """The first explorer's state, as its data-state attribute shows it."""
+    return json.loads(page.get_attribute(".tcbviz-explorer", "data-state"))
+
+
+def key_file(page: Any) -> dict:
+    """The key file the explorer offers for ``tcbviz plot``."""
+    return json.loads(page.input_value("textarea[aria-label='key file for tcbviz plot']"))
+
+
+def screen_of(page: Any, point: list[float]) -> list[float]:
+    """Where a data point of the canvas is on the screen (CSS px)."""
+    return page.evaluate(
+        """(p) => { const svg = document.querySelector('.tx-canvas > g'); const m = svg.getScreenCTM();
+                  return [m.a * p[0] + m.c * p[1] + m.e, m.b * p[0] + m.d * p[1] + m.f]; }""",
+        point,
+    )

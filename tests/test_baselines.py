@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import shutil
 import signal
 import subprocess
 import sys
@@ -13,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers import FIGURES, copy_baselines
+from helpers import FIGURES, copy_baselines, copy_figures
 
 from tcbviz import baseline
 from tcbviz.cli import main
@@ -43,7 +42,7 @@ def test_committed_data_is_rounded_to_the_recorded_precision():
 def test_last_bit_differences_change_no_file(tmp_path):
     """Another CPU's last bits (camera values from OpenBLAS, SIMD sums) must leave every
     baseline file and the manifest as they are, so the main job keeps git status clean."""
-    shutil.copytree(FIGURES, tmp_path / "figures")
+    copy_figures(tmp_path / "figures")
     root = tmp_path / "figures"
     before = {p: p.read_bytes() for p in root.rglob("*") if p.is_file()}
     for name in (NAME, "space-curve"):
@@ -54,7 +53,7 @@ def test_last_bit_differences_change_no_file(tmp_path):
 
 
 def test_the_changed_line_names_the_file_that_changed(tmp_path, capsys):
-    shutil.copytree(FIGURES, tmp_path / "figures")
+    copy_figures(tmp_path / "figures")
     data = tmp_path / "figures" / "data" / f"{NAME}.json"
     data.write_text(data.read_text().replace('"size":[', '"size":[1,', 1))
     assert main(["figures", NAME, "--out", str(tmp_path / "figures"), "-j", "1"]) == 0
@@ -177,7 +176,7 @@ def test_a_corrupt_baseline_is_a_reported_mismatch_and_accept_repairs_it(
 
 def test_a_valid_but_wrong_graphics_baseline_does_not_pass_on_the_fast_path(tmp_path):
     """The PNG is byte-identical, so the fast path used to skip the graphics baseline."""
-    shutil.copytree(FIGURES, tmp_path / "figures")
+    copy_figures(tmp_path / "figures")
     root = tmp_path / "figures"
     other = baseline.paths(root, "note-4-tension").graphics.read_bytes()
     baseline.paths(root, NAME).graphics.write_bytes(other)

@@ -2,32 +2,17 @@
 
 from __future__ import annotations
 
-import functools
-import http.server
 import os
 import re
 import shutil
-import subprocess
-import sys
-import threading
 from pathlib import Path
 
 import pytest
+from helpers import ROOT, serve, sphinx
 
 from tcbviz.compare import compare_images
 
-ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
-
-
-def sphinx(
-    *args: str, env: dict[str, str] | None = None, cwd: Path | None = None
-) -> subprocess.CompletedProcess:
-    # `python -m` puts the working folder first on sys.path: pass cwd to keep a checkout's
-    # tcbviz/ from shadowing the one on PYTHONPATH
-    return subprocess.run(
-        [sys.executable, "-m", "sphinx", *args], capture_output=True, text=True, env=env, cwd=cwd
-    )
 
 
 @pytest.fixture(scope="session")
@@ -72,20 +57,10 @@ def test_code_examples_run(tmp_path):
     assert "0 failures in tests" in report
 
 
-class _QuietHandler(http.server.SimpleHTTPRequestHandler):
-    def log_message(self, format, *args):
-        pass
-
-
 @pytest.fixture
 def served(site):
-    handler = functools.partial(_QuietHandler, directory=str(site))
-    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
-    thread = threading.Thread(target=server.serve_forever, daemon=True)
-    thread.start()
-    yield f"http://127.0.0.1:{server.server_address[1]}"
-    server.shutdown()
-    server.server_close()
+    with serve(site) as base:
+        yield base
 
 
 CHECK_PAGE = """async () => {

@@ -7,10 +7,10 @@ import re
 import shutil
 import stat
 import subprocess
-import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+from helpers import ROOT, sphinx
+
 TWO_FIGURE_PAGES = {
     f"page{i}.rst": f"Page {i}\n{'=' * 6}\n\n.. tcbviz-figure:: note-3-catmull-rom\n\n"
     ".. tcbviz-figure:: note-4-tension\n"
@@ -33,13 +33,7 @@ def _project(tmp_path: Path, pages: dict[str, str]) -> tuple[Path, dict[str, str
 
 
 def _build(project: Path, out: Path, env: dict[str, str], *extra: str) -> subprocess.CompletedProcess[str]:
-    done = subprocess.run(
-        [sys.executable, "-m", "sphinx", "-W", *extra, "-b", "html", str(project), str(out)],
-        capture_output=True,
-        text=True,
-        env=env,
-        cwd=project.parent,
-    )
+    done = sphinx("-W", *extra, "-b", "html", str(project), str(out), env=env, cwd=project.parent)
     assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-4000:]
     assert "Traceback" not in done.stderr, done.stderr
     return done

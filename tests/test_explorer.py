@@ -8,98 +8,31 @@ extension (the same assets the site ships), opened over file:// and over a local
 
 from __future__ import annotations
 
-import functools
-import http.server
+import contextlib
 import json
 import math
 import subprocess
 import sys
-import threading
 from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers import NOTE_KEYS, build_site, key_file, open_page, page_state, screen_of, serve
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from tcbviz import RULES, TCBSpline
 
-NOTE_KEYS = [[14, 256], [14, 86], [142, 86], [142, 256], [270, 256], [270, 86]]
-
-
-def _build_site(project: Path, pages: dict[str, str], conf: str = "") -> Path:
-    """A Sphinx project of ``pages`` with the real extension, built to HTML with -W."""
-    project.mkdir(parents=True, exist_ok=True)
-    (project / "conf.py").write_text(f'extensions = ["tcbviz.sphinxext"]\nproject = "t"\n{conf}')
-    for name, content in pages.items():
-        (project / name).parent.mkdir(parents=True, exist_ok=True)
-        (project / name).write_text(content)
-    out = project / "_build"
-    done = subprocess.run(
-        [sys.executable, "-m", "sphinx", "-W", "-q", "-b", "html", str(project), str(out)],
-        capture_output=True,
-        text=True,
-        cwd=project,
-    )
-    assert done.returncode == 0, done.stderr[-3000:]
-    return out
-
 
 @pytest.fixture(scope="module")
 def site(tmp_path_factory) -> Path:
     pages = {"index.rst": "Explore\n=======\n\n.. tcbviz-explorer::\n"}
-    return _build_site(tmp_path_factory.mktemp("explorer"), pages, conf='html_theme = "furo"\n')
-
-
-def _open(browser, url: str, wait: bool = True, clock: bool = False, init: str = "", **context):
-    ctx = browser.new_context(viewport=context.pop("viewport", {"width": 1280, "height": 1000}), **context)
-    page = ctx.new_page()
-    if clock:  # Playwright's clock: performance.now and requestAnimationFrame, from t = 0
-        page.clock.install(time=0)
-    if init:
-        page.add_init_script(init)
-    problems: list[str] = []
-    # a failed load is reported by URL below (the browser's own favicon.ico probe excepted)
-    page.on(
-        "console",
-        lambda m: (
-            problems.append(m.text) if m.type == "error" and "Failed to load resource" not in m.text else None
-        ),
-    )
-    page.on(
-        "response",
-        lambda r: (
-            problems.append(f"{r.status} {r.url}")
-            if r.status >= 400 and not r.url.endswith("/favicon.ico")
-            else None
-        ),
-    )
-    page.on("pageerror", lambda e: problems.append(str(e)))
-    page.on(
-        "request",
-        lambda r: (
-            problems.append(r.url)
-            if not r.url.startswith(
-                (
-                    "file:",
-                    "data:",
-                    url.split("/")[0] + "//" + url.split("/")[2] if url.startswith("http") else "file:",
-                )
-            )
-            else None
-        ),
-    )
-    page.goto(url)
-    if wait:
-        page.wait_for_function("window.TCBExplorer && window.TCBExplorer.instances.length > 0")
-    if clock:  # from here on, time moves only by page.clock.run_for
-        page.clock.pause_at(60_000)
-    return ctx, page, problems
+    return build_site(tmp_path_factory.mktemp("explorer"), pages, conf='html_theme = "furo"\n')
 
 
 @pytest.fixture(scope="module")
 def evaluator(browser, site):
-    ctx, page, problems = _open(browser, (site / "index.html").as_uri())
+    ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
     yield page
     assert problems == []
     ctx.close()
@@ -217,31 +150,15 @@ def test_bad_input_is_refused_with_pythons_message(evaluator, change, fragment):
 # ---- a reader's interactions ----
 
 
-def _state(page) -> dict:
-    return json.loads(page.get_attribute(".tcbviz-explorer", "data-state"))
-
-
-def _key_file(page) -> dict:
-    return json.loads(page.input_value("textarea[aria-label='key file for tcbviz plot']"))
-
-
-def _screen_of(page, point):
-    return page.evaluate(
-        """(p) => { const svg = document.querySelector('.tx-canvas > g'); const m = svg.getScreenCTM();
-                  return [m.a * p[0] + m.c * p[1] + m.e, m.b * p[0] + m.d * p[1] + m.f]; }""",
-        point,
-    )
-
-
 def test_a_mouse_drag_moves_the_key_and_the_key_file_by_exactly_the_drag(browser, site):
-    ctx, page, problems = _open(browser, (site / "index.html").as_uri())
-    start = _screen_of(page, NOTE_KEYS[3])
+    ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
+    start = screen_of(page, NOTE_KEYS[3])
     scale = page.evaluate("() => document.querySelector('.tx-canvas').getScreenCTM().a")
     page.mouse.move(*start)
     page.mouse.down()
     page.mouse.move(start[0] + 40, start[1] - 25, steps=5)
     page.mouse.up()
-    moved = _key_file(page)["points"][3]
+    moved = key_file(page)["points"][3]
     # y up, as the note's figures: 25 px up the screen is +25/scale in data
     np.testing.assert_allclose(moved, [142 + 40 / scale, 256 + 25 / scale], atol=1e-9)
     drawn = page.evaluate("() => TCBExplorer.instances[0].spline.points[3]")
@@ -251,13 +168,13 @@ def test_a_mouse_drag_moves_the_key_and_the_key_file_by_exactly_the_drag(browser
 
 
 def test_a_slider_gives_the_tangents_python_gives(browser, site, tmp_path):
-    ctx, page, problems = _open(browser, (site / "index.html").as_uri())
+    ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
     page.focus(".tx-keydot >> nth=3")
     page.fill("input[aria-label='continuity value']", "-0.4")
     page.dispatch_event("input[aria-label='continuity value']", "change")
     page.fill("input[aria-label='bias value']", "0.7")
     page.dispatch_event("input[aria-label='bias value']", "change")
-    keys = _key_file(page)
+    keys = key_file(page)
     assert keys["continuity"][3] == -0.4 and keys["bias"][3] == 0.7 and keys["bias"][2] == 0
     spline = TCBSpline(
         keys["points"],
@@ -292,39 +209,39 @@ def test_a_slider_gives_the_tangents_python_gives(browser, site, tmp_path):
 
 
 def test_add_delete_keyboard_undo_and_the_url_round_trip(browser, site):
-    ctx, page, problems = _open(browser, (site / "index.html").as_uri())
+    ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
     # add: a click on empty canvas near the segment between keys 1 and 2
-    page.mouse.click(*_screen_of(page, [78, 70]))
-    state = _state(page)
+    page.mouse.click(*screen_of(page, [78, 70]))
+    state = page_state(page)
     assert len(state["points"]) == 7 and state["times"][2] == 1.5
     # keyboard: the focused key moves by 1, with Shift by 10
     page.focus(".tx-keydot >> nth=0")
     page.keyboard.press("ArrowRight")
     page.keyboard.press("Shift+ArrowDown")
-    assert _state(page)["points"][0] == [15, 246]  # y up: Shift+ArrowDown moves it 10 down
+    assert page_state(page)["points"][0] == [15, 246]  # y up: Shift+ArrowDown moves it 10 down
     # delete with the Delete key, then undo it
     page.keyboard.press("Delete")
-    assert len(_state(page)["points"]) == 6
+    assert len(page_state(page)["points"]) == 6
     page.keyboard.press("Control+z")
-    assert len(_state(page)["points"]) == 7
+    assert len(page_state(page)["points"]) == 7
     page.keyboard.press("Control+Shift+z")
-    assert len(_state(page)["points"]) == 6
+    assert len(page_state(page)["points"]) == 6
     # the whole state is in the URL: a reload restores it
-    before = _state(page)
+    before = page_state(page)
     page.reload()
     page.wait_for_function("window.TCBExplorer && window.TCBExplorer.instances.length > 0")
-    assert _state(page)["points"] == before["points"] and _state(page)["times"] == before["times"]
+    assert page_state(page)["points"] == before["points"] and page_state(page)["times"] == before["times"]
     # the last two keys stay
     for _ in range(6):
         page.focus(".tx-keydot >> nth=0")
         page.keyboard.press("Delete")
-    assert len(_state(page)["points"]) == 2
+    assert len(page_state(page)["points"]) == 2
     assert problems == []
     ctx.close()
 
 
 def test_a_time_that_breaks_the_order_shows_pythons_message_and_keeps_the_curve(browser, site):
-    ctx, page, problems = _open(browser, (site / "index.html").as_uri())
+    ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
     page.focus(".tx-keydot >> nth=2")
     page.fill("input[aria-label='time of the selected key']", "0.5")
     page.dispatch_event("input[aria-label='time of the selected key']", "change")
@@ -332,7 +249,7 @@ def test_a_time_that_breaks_the_order_shows_pythons_message_and_keeps_the_curve(
         page.inner_text(".tx-error")
         == "ValueError: times must increase strictly: times[2]=0.5 is not greater than times[1]=1.0"
     )
-    assert _state(page)["times"] == [0, 1, 2, 3, 4, 5]
+    assert page_state(page)["times"] == [0, 1, 2, 3, 4, 5]
     assert problems == []
     ctx.close()
 
@@ -348,43 +265,35 @@ def test_import_of_a_good_and_a_bad_key_file(browser, site, tmp_path):
         capture_output=True,
         text=True,
     )
-    ctx, page, problems = _open(browser, (site / "index.html").as_uri())
+    ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
     page.set_input_files("input[type=file]", str(good))
     page.wait_for_function(
         "JSON.parse(document.querySelector('.tcbviz-explorer').dataset.state).points.length === 3"
     )
-    assert _state(page)["points"] == [[10, 10], [100, 50], [200, 10]] and _state(page)["times"] == [0, 1, 3]
+    assert page_state(page)["points"] == [[10, 10], [100, 50], [200, 10]] and page_state(page)["times"] == [
+        0,
+        1,
+        3,
+    ]
     page.set_input_files("input[type=file]", str(bad))
     page.wait_for_function("document.querySelector('.tx-error').textContent.length > 0")
     assert page.inner_text(".tx-error") == cli.stderr.strip()  # the CLI's own line
-    assert len(_state(page)["points"]) == 3  # the last good curve stays
+    assert len(page_state(page)["points"]) == 3  # the last good curve stays
     assert problems == []
     ctx.close()
-
-
-class _Quiet(http.server.SimpleHTTPRequestHandler):
-    def log_message(self, *args):
-        pass
 
 
 @pytest.mark.parametrize("scheme", ["file", "http"])
 def test_no_console_error_no_network_and_screenshots(browser, site, scheme, tmp_path_factory):
     """Light and dark, 360 px and 1280 px; the screenshots land beside the site to look at."""
-    server = None
-    if scheme == "http":
-        server = http.server.ThreadingHTTPServer(
-            ("127.0.0.1", 0), functools.partial(_Quiet, directory=str(site))
-        )
-        threading.Thread(target=server.serve_forever, daemon=True).start()
-        url = f"http://127.0.0.1:{server.server_address[1]}/index.html"
-    else:
-        url = (site / "index.html").as_uri()
     shots = site.parent / "screenshots"
     shots.mkdir(exist_ok=True)
-    try:
+    with contextlib.ExitStack() as stack:
+        base = stack.enter_context(serve(site)) if scheme == "http" else None
+        url = f"{base}/index.html" if base else (site / "index.html").as_uri()
         for width in (360, 1280):
             for scheme_name in ("light", "dark"):
-                ctx, page, problems = _open(
+                ctx, page, problems = open_page(
                     browser, url, viewport={"width": width, "height": 1100}, color_scheme=scheme_name
                 )
                 page.evaluate("() => document.querySelector('input[aria-label=\"all four rules\"]').click()")
@@ -398,10 +307,6 @@ def test_no_console_error_no_network_and_screenshots(browser, site, scheme, tmp_
                 assert overflow <= 1, (width, overflow)
                 assert problems == [], problems
                 ctx.close()
-    finally:
-        if server:
-            server.shutdown()
-            server.server_close()
 
 
 # ---- from a static figure to the explorer ----
@@ -419,7 +324,7 @@ def linked_site(tmp_path_factory) -> Path:
         "one.rst": "One\n===\n\n.. tcbviz-explorer::\n   :figure: nonuniform-match-speed\n",
         "figures/all.rst": "Figures\n=======\n\n" + "".join(f".. tcbviz-figure:: {n}\n\n" for n in names),
     }
-    return _build_site(tmp_path_factory.mktemp("linked"), pages)
+    return build_site(tmp_path_factory.mktemp("linked"), pages)
 
 
 SAMPLE = """(ts) => ts.map(t => TCBExplorer.instances[0].spline.derivative(t, 0))"""
@@ -436,14 +341,14 @@ def test_open_in_the_explorer_reproduces_each_figures_curve(browser, linked_site
     from tcbviz.figures import REGISTRY
     from tcbviz.figures._draw import sample_times
 
-    ctx, page, problems = _open(browser, (linked_site / "figures" / "all.html").as_uri(), wait=False)
+    ctx, page, problems = open_page(browser, (linked_site / "figures" / "all.html").as_uri(), wait=False)
     links = page.eval_on_selector_all(".tcbviz-explore-link a", "as => as.map(a => a.href)")
     names = [n for n, s in REGISTRY.items() if s.explore is not None]
     assert len(links) == len(names)
     for name, href in zip(names, links):
         page.goto(href)
         page.wait_for_function("window.TCBExplorer && TCBExplorer.instances.length > 0")
-        state = _state(page)
+        state = page_state(page)
         assert state["points"] == REGISTRY[name].explore["points"], name
         times = np.array(page.evaluate("() => TCBExplorer.instances[0].spline.times"))
         candidates = [sample_times(times), *(np.linspace(times[0], times[-1], k) for k in (200, 600))]
@@ -462,8 +367,8 @@ def test_open_in_the_explorer_reproduces_each_figures_curve(browser, linked_site
 def test_the_figure_option_starts_on_that_figure(browser, linked_site):
     from tcbviz.figures import get
 
-    ctx, page, problems = _open(browser, (linked_site / "one.html").as_uri())
-    state = _state(page)
+    ctx, page, problems = open_page(browser, (linked_site / "one.html").as_uri())
+    state = page_state(page)
     expected = get("nonuniform-match-speed").explore
     assert state["points"] == expected["points"] and state["continuity"] == expected["continuity"]
     assert state["matchSpeed"] is True
@@ -472,16 +377,16 @@ def test_the_figure_option_starts_on_that_figure(browser, linked_site):
 
 
 def test_given_end_tangents_with_draggable_handles(browser, site):
-    ctx, page, problems = _open(browser, (site / "index.html").as_uri())
+    ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
     page.select_option("select[aria-label=ends]", "tangents")
     start = page.evaluate("() => TCBExplorer.instances[0].spline.outgoing[0]")
-    assert _state(page)["ends"][0] == start
+    assert page_state(page)["ends"][0] == start
     tip = page.locator(".tx-tip").first.bounding_box()
     page.mouse.move(tip["x"] + tip["width"] / 2, tip["y"] + tip["height"] / 2)
     page.mouse.down()
     page.mouse.move(tip["x"] + 30, tip["y"] + 20, steps=4)
     page.mouse.up()
-    keys = _key_file(page)
+    keys = key_file(page)
     assert keys["ends"][0] != start
     spline = TCBSpline(keys["points"], keys["times"], ends=tuple(keys["ends"]), rule=keys["rule"])
     page_out = page.evaluate("() => TCBExplorer.instances[0].spline.outgoing")
@@ -493,7 +398,7 @@ def test_given_end_tangents_with_draggable_handles(browser, site):
 def test_play_moves_in_real_time_pause_holds_and_scrub_jumps(browser, site):
     """One time unit a second, on Playwright's clock (no wall-clock timing: a loaded machine
     cannot break it): after 1 s of play the dot is within one frame of t = 1."""
-    ctx, page, problems = _open(browser, (site / "index.html").as_uri(), clock=True)
+    ctx, page, problems = open_page(browser, (site / "index.html").as_uri(), clock=True)
     page.click("text=play")
     page.clock.run_for(1000)
     page.click("text=pause")
@@ -515,7 +420,7 @@ def test_play_survives_a_first_frame_stamped_before_the_click(browser, site):
       const raf = window.requestAnimationFrame.bind(window);
       window.requestAnimationFrame = (cb) => raf((now) => cb(now - 40));  // every frame stamped early
     """
-    ctx, page, problems = _open(browser, (site / "index.html").as_uri(), clock=True, init=early)
+    ctx, page, problems = open_page(browser, (site / "index.html").as_uri(), clock=True, init=early)
     page.click("text=play")
     page.clock.run_for(17)  # one frame, stamped before the click
     first = page.evaluate("[TCBExplorer.instances[0].playTime, Number(TCBExplorer.instances[0].scrub.value)]")

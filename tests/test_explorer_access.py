@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from test_explorer import NOTE_KEYS, _build_site, _open, _screen_of, _state
+from helpers import NOTE_KEYS, build_site, open_page, page_state, screen_of
 
 from tcbviz import TCBSpline
 
@@ -26,7 +26,7 @@ TAGS = ["wcag2a", "wcag2aa", "wcag21a", "wcag21aa", "wcag22aa", "best-practice"]
 @pytest.fixture(scope="module")
 def site(tmp_path_factory) -> Path:
     pages = {"index.rst": "Explore\n=======\n\n.. tcbviz-explorer::\n"}
-    return _build_site(tmp_path_factory.mktemp("access"), pages, conf='html_theme = "furo"\n')
+    return build_site(tmp_path_factory.mktemp("access"), pages, conf='html_theme = "furo"\n')
 
 
 def _axe(page) -> list[dict]:
@@ -59,7 +59,7 @@ def test_axe_finds_no_violation_in_any_mode(browser, site, width, scheme):
     shots = site.parent / "screenshots"
     shots.mkdir(exist_ok=True)
     for mode, setup in MODES.items():
-        ctx, page, problems = _open(
+        ctx, page, problems = open_page(
             browser,
             (site / "index.html").as_uri(),
             viewport={"width": width, "height": 1000},
@@ -79,7 +79,7 @@ def test_axe_finds_no_violation_in_any_mode(browser, site, width, scheme):
 
 
 def test_the_timeline_ticks_are_sliders_that_the_arrow_keys_move(browser, site):
-    ctx, page, problems = _open(browser, (site / "index.html").as_uri())
+    ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
     ticks = page.locator(".tx-tick[role=slider]")
     assert ticks.count() == 6
     tick = ticks.nth(2)
@@ -88,9 +88,9 @@ def test_the_timeline_ticks_are_sliders_that_the_arrow_keys_move(browser, site):
     assert [ticks.nth(i).get_attribute("tabindex") for i in range(6)] == ["0"] + ["-1"] * 5  # one tab stop
     tick.focus()
     page.keyboard.press("ArrowRight")
-    assert _state(page)["times"][2] == 2.01
+    assert page_state(page)["times"][2] == 2.01
     page.keyboard.press("Shift+ArrowLeft")
-    assert _state(page)["times"][2] == 1.91
+    assert page_state(page)["times"][2] == 1.91
     focused = "document.activeElement.getAttribute('aria-label')"
     assert page.evaluate(focused) == "time of key 2"
     page.keyboard.press("Control+ArrowRight")  # on to the next tick
@@ -101,12 +101,12 @@ def test_the_timeline_ticks_are_sliders_that_the_arrow_keys_move(browser, site):
 
 
 def test_the_speed_plot_has_a_text_alternative_with_the_speeds_at_the_keys(browser, site):
-    ctx, page, problems = _open(browser, (site / "index.html").as_uri())
+    ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
     page.evaluate("() => TCBExplorer.instances[0].change(st => { st.continuity[2] = -0.5; }, {})")
     plot = page.locator(".tx-speed")
     assert plot.get_attribute("role") == "img"
     described = page.locator("#" + plot.get_attribute("aria-describedby")).text_content()
-    state = _state(page)
+    state = page_state(page)
     spline = TCBSpline(state["points"], state["times"], continuity=state["continuity"], ends=state["ends"])
     number = r"[\d.e+-]*\d"
     pattern = rf"key (\d+) at t = [\d.]+: (?:arriving ({number}))?(?:, )?(?:leaving ({number}))?"
@@ -123,7 +123,7 @@ def test_the_speed_plot_has_a_text_alternative_with_the_speeds_at_the_keys(brows
 
 
 def test_five_hundred_keys_are_one_tab_stop_with_ctrl_arrows_between_them(browser, site):
-    ctx, page, problems = _open(browser, (site / "index.html").as_uri())
+    ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
     page.evaluate(
         """() => { const pts = []; for (let i = 0; i < 500; i++) pts.push([i * 4, 50 * Math.sin(i / 9)]);
                    TCBExplorer.instances[0].importText('k.json', JSON.stringify({points: pts})); }"""
@@ -171,7 +171,7 @@ def _rgb(text: str) -> tuple[float, ...]:
 def test_every_text_has_contrast_of_at_least_4_5(browser, site, scheme):
     """Review: the dark-mode error text was 3.7:1. Every text node's colour against the
     explorer's background (which is opaque), computed with WCAG's formula."""
-    ctx, page, problems = _open(browser, (site / "index.html").as_uri(), color_scheme=scheme)
+    ctx, page, problems = open_page(browser, (site / "index.html").as_uri(), color_scheme=scheme)
     page.evaluate("() => TCBExplorer.instances[0].change(st => { st.tension[2] = 3; }, {})")  # an error shows
     assert page.inner_text(".tx-error >> nth=0") != ""
     pairs = page.evaluate(
@@ -200,13 +200,13 @@ def test_every_text_has_contrast_of_at_least_4_5(browser, site, scheme):
 
 
 def test_targets_are_24_px_at_360_px_and_a_near_miss_never_adds_a_key(browser, site):
-    ctx, page, problems = _open(
+    ctx, page, problems = open_page(
         browser, (site / "index.html").as_uri(), viewport={"width": 360, "height": 900}
     )
     for i, key in enumerate(NOTE_KEYS):
         box = page.locator(".tx-keydot").nth(i).bounding_box()
         assert box["width"] >= 24 - 1e-6 and box["height"] >= 24 - 1e-6, box
-        x, y = _screen_of(page, key)
+        x, y = screen_of(page, key)
         hit = page.evaluate("([x, y]) => document.elementFromPoint(x, y).getAttribute('class')", [x + 11, y])
         assert "tx-keydot" in hit  # 11 px off the centre is still the key
     small = page.evaluate(
@@ -220,32 +220,32 @@ def test_targets_are_24_px_at_360_px_and_a_near_miss_never_adds_a_key(browser, s
     )
     assert small == []
     # a near miss (18 px from key 2, beyond its target): chooses key 2, adds nothing
-    x, y = _screen_of(page, NOTE_KEYS[2])
+    x, y = screen_of(page, NOTE_KEYS[2])
     page.mouse.click(x + 18, y)
-    assert len(_state(page)["points"]) == 6
+    assert len(page_state(page)["points"]) == 6
     assert page.evaluate("TCBExplorer.instances[0].selection") == [2]
     assert problems == []
     ctx.close()
 
 
 def test_ctrl_z_in_a_text_field_undoes_the_field_not_the_curve(browser, site):
-    ctx, page, problems = _open(browser, (site / "index.html").as_uri())
+    ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
     page.evaluate("() => TCBExplorer.instances[0].change(st => { st.points[1] = [20, 90]; }, {})")
     page.focus(".tx-keydot >> nth=2")
     field = "input[aria-label='time of the selected key']"
     page.click(field)
     page.keyboard.type("7")
     page.keyboard.press("Control+z")
-    assert _state(page)["points"][1] == [20, 90]  # the curve's last change stays
+    assert page_state(page)["points"][1] == [20, 90]  # the curve's last change stays
     page.focus(".tx-keydot >> nth=2")
     page.keyboard.press("Control+z")  # outside a field, Ctrl+Z undoes the curve
-    assert _state(page)["points"][1] == [14, 86]
+    assert page_state(page)["points"][1] == [14, 86]
     assert problems == []
     ctx.close()
 
 
 def test_a_polite_live_region_says_what_changed(browser, site):
-    ctx, page, problems = _open(browser, (site / "index.html").as_uri())
+    ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
     live = page.locator(".tx-panel [aria-live=polite]")
     assert live.count() == 1
     page.focus(".tx-keydot >> nth=3")
@@ -263,7 +263,7 @@ def test_at_768_px_the_themes_back_to_top_button_stays_off_and_labels_are_readab
     """Review: furo's "back to top" button covered the legend at 768 px, and the speed plot's
     label was 6.6 px tall at 360 px (an SVG text scaled down with its plot)."""
     for width in (360, 768):
-        ctx, page, problems = _open(
+        ctx, page, problems = open_page(
             browser, (site / "index.html").as_uri(), viewport={"width": width, "height": 700}
         )
         page.mouse.wheel(0, 600)

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from test_explorer import NOTE_KEYS, _build_site, _key_file, _open, _screen_of, _state
+from helpers import NOTE_KEYS, build_site, key_file, open_page, page_state, screen_of
 
 from tcbviz import TCBSpline
 from tcbviz.core.ends import neighbours
@@ -31,12 +31,12 @@ EXPLORER = Path(__file__).resolve().parent.parent / "tcbviz" / "site" / "explore
 @pytest.fixture(scope="module")
 def site(tmp_path_factory) -> Path:
     pages = {"index.rst": "Explore\n=======\n\n.. tcbviz-explorer::\n"}
-    return _build_site(tmp_path_factory.mktemp("editor"), pages, conf='html_theme = "furo"\n')
+    return build_site(tmp_path_factory.mktemp("editor"), pages, conf='html_theme = "furo"\n')
 
 
 @pytest.fixture
 def page(browser, site):
-    ctx, page, problems = _open(browser, (site / "index.html").as_uri())
+    ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
     yield page
     assert problems == [], problems
     ctx.close()
@@ -64,7 +64,7 @@ def _page_spline(page, field: str = "spline"):
 
 
 def _assert_same_curve(page, state: dict | None = None) -> None:
-    state = state or _state(page)
+    state = state or page_state(page)
     spline = _spline(state)
     incoming, outgoing, times = _page_spline(page)
     np.testing.assert_allclose(incoming, spline.incoming, rtol=1e-12, atol=1e-12)
@@ -90,7 +90,7 @@ def test_the_table_edits_with_tab_between_cells_and_python_checks_each_cell(page
     page.fill(_cell(page, 3, "tension"), "0.5")
     page.keyboard.press("Tab")  # commits the cell, and Tab goes on to the next one
     assert page.evaluate("document.activeElement.dataset.col") == "continuity"
-    assert _state(page)["tension"] == [0, 0, 0, 0.5, 0, 0]
+    assert page_state(page)["tension"] == [0, 0, 0, 0.5, 0, 0]
     assert page.get_attribute(_cell(page, 3, "tension"), "class") == "tx-own"
     _assert_same_curve(page)
     # a value TCBSpline refuses: Python's message, under the table and marked on that cell
@@ -103,11 +103,11 @@ def test_the_table_edits_with_tab_between_cells_and_python_checks_each_cell(page
         assert page.inner_text(".tx-error >> nth=0") == expected
         assert page.get_attribute(_cell(page, 2, "bias"), "aria-invalid") == "true"
         assert page.input_value(_cell(page, 2, "bias")) == typed  # what was typed stays to fix
-        assert _state(page)["bias"] == [0] * 6  # the last good curve stays
+        assert page_state(page)["bias"] == [0] * 6  # the last good curve stays
     page.fill(_cell(page, 2, "bias"), "0.25")
     page.keyboard.press("Tab")
     assert page.get_attribute(_cell(page, 2, "bias"), "aria-invalid") is None
-    assert _state(page)["bias"][2] == 0.25
+    assert page_state(page)["bias"][2] == 0.25
 
 
 def test_a_spreadsheet_paste_becomes_the_keys_and_copy_gives_it_back(page, tmp_path):
@@ -120,7 +120,7 @@ def test_a_spreadsheet_paste_becomes_the_keys_and_copy_gives_it_back(page, tmp_p
              {clipboardData: data, bubbles: true, cancelable: true})); }""",
         block,
     )
-    state = _state(page)
+    state = page_state(page)
     assert state["points"] == [[0, 0], [50, 80], [120, 10], [200, 90]]
     assert state["times"] == [0, 1.5, 2, 4] and state["tension"] == [0, 0.3, 0, -0.5]
     # the CLI reads the same block (as CSV) to the same keys
@@ -141,9 +141,9 @@ def test_a_spreadsheet_paste_becomes_the_keys_and_copy_gives_it_back(page, tmp_p
     page.click("button:has-text('copy table')")
     copied = page.evaluate("TCBExplorer.instances[0].lastCopied")
     assert copied.splitlines()[0] == "x\ty\tt\ttension\tcontinuity\tbias"
-    before = _state(page)
+    before = page_state(page)
     page.evaluate("(t) => TCBExplorer.instances[0].pasteKeys(t)", copied)
-    after = _state(page)
+    after = page_state(page)
     for field in ("points", "times", "tension", "continuity", "bias"):
         assert after[field] == before[field]
 
@@ -157,14 +157,14 @@ def test_global_dials_set_every_key_that_has_no_value_of_its_own(page):
     page.dispatch_event("input[aria-label='tension value']", "change")
     page.fill("input[aria-label='tension for all keys value']", "-0.3")
     page.dispatch_event("input[aria-label='tension for all keys value']", "change")
-    state = _state(page)
+    state = page_state(page)
     assert state["tension"] == [-0.3, -0.3, -0.3, 0.8, -0.3, -0.3]
     assert state["dials"]["tension"] == -0.3 and state["own"]["tension"][3] is True
     assert "tx-own" in page.get_attribute(".tx-keydot >> nth=3", "class")  # visibly its own
     _assert_same_curve(page)
     page.focus(".tx-keydot >> nth=3")
     page.click("button:has-text('follow the global dials')")
-    assert _state(page)["tension"] == [-0.3] * 6
+    assert page_state(page)["tension"] == [-0.3] * 6
     assert "tx-own" not in page.get_attribute(".tx-keydot >> nth=3", "class")
     _assert_same_curve(page)
 
@@ -180,7 +180,7 @@ TO_DATA = "(p) => TCBExplorer.instances[0].toData({clientX: p[0], clientY: p[1]}
 
 def test_wheel_zooms_about_the_pointer_alt_drag_pans_and_fit_returns(page):
     fitted = page.evaluate(VIEWBOX)
-    screen = [round(c) for c in _screen_of(page, [100, 150])]  # events carry whole pixels
+    screen = [round(c) for c in screen_of(page, [100, 150])]  # events carry whole pixels
     under = page.evaluate(TO_DATA, screen)
     page.mouse.move(*screen)
     page.mouse.wheel(0, -300)  # closer
@@ -196,7 +196,7 @@ def test_wheel_zooms_about_the_pointer_alt_drag_pans_and_fit_returns(page):
     page.keyboard.up("Alt")
     # to a ten-thousandth of a unit (the browser's screen matrices are single precision)
     np.testing.assert_allclose(page.evaluate(TO_DATA, [screen[0] + 60, screen[1] + 30]), start, atol=1e-4)
-    assert len(_state(page)["points"]) == 6  # no key added by the pan
+    assert len(page_state(page)["points"]) == 6  # no key added by the pan
     page.click("button:has-text('fit to curve')")
     assert page.evaluate(VIEWBOX) == pytest.approx(fitted)
 
@@ -206,12 +206,12 @@ def test_the_grid_snaps_a_dragged_key(page):
     page.evaluate("() => document.querySelector('input[aria-label=\"grid\"]').click()")
     assert page.locator(".tx-grid path").count() == 1
     step = page.evaluate("TCBExplorer.instances[0].gridStep()")
-    start = _screen_of(page, NOTE_KEYS[2])
+    start = screen_of(page, NOTE_KEYS[2])
     page.mouse.move(*start)
     page.mouse.down()
     page.mouse.move(start[0] + 37, start[1] - 23, steps=3)
     page.mouse.up()
-    moved = _state(page)["points"][2]
+    moved = page_state(page)["points"][2]
     assert moved != NOTE_KEYS[2]
     assert all(abs(c / step - round(c / step)) < 1e-9 for c in moved), (moved, step)
 
@@ -221,7 +221,7 @@ def test_the_grid_snaps_a_dragged_key(page):
 
 def test_3d_keys_show_in_the_table_and_the_side_view_and_z_drags(page):
     page.select_option("select[aria-label=preset]", "camera path (3-D keys)")
-    state = _state(page)
+    state = page_state(page)
     assert len(state["points"][0]) == 3
     _assert_same_curve(page)
     assert page.is_visible(".tx-side")
@@ -232,7 +232,7 @@ def test_3d_keys_show_in_the_table_and_the_side_view_and_z_drags(page):
     page.mouse.down()
     page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2 - 20, steps=4)
     page.mouse.up()
-    after = _state(page)
+    after = page_state(page)
     assert after["points"][4][:2] == state["points"][4][:2]  # x and y stay
     assert after["points"][4][2] > state["points"][4][2]  # up the side view is up in z
     _assert_same_curve(page, after)
@@ -240,13 +240,13 @@ def test_3d_keys_show_in_the_table_and_the_side_view_and_z_drags(page):
     assert page.input_value(_cell(page, 4, "z")) == repr(after["points"][4][2])
     page.fill(_cell(page, 4, "z"), "33")
     page.keyboard.press("Tab")
-    assert _state(page)["points"][4][2] == 33
+    assert page_state(page)["points"][4][2] == 33
     # a 2-D curve gets z by the checkbox; dropping it needs every z at 0
     page.select_option("select[aria-label=preset]", "Figure 3: Catmull–Rom")
     page.check("input[aria-label='3-D keys (z)']")
-    assert all(len(p) == 3 and p[2] == 0 for p in _state(page)["points"])
+    assert all(len(p) == 3 and p[2] == 0 for p in page_state(page)["points"])
     page.uncheck("input[aria-label='3-D keys (z)']")
-    assert all(len(p) == 2 for p in _state(page)["points"])
+    assert all(len(p) == 2 for p in page_state(page)["points"])
 
 
 # ---- 5. loops: the closing time and per-segment durations -------------------------------------
@@ -258,12 +258,12 @@ def test_a_loops_closing_time_and_the_durations_are_typed_in_the_table(page):
     assert page.input_value(_cell(page, 6, "t")) == "6.0"  # the loop row: back to key 0
     page.fill(_cell(page, 6, "t"), "7.5")
     page.keyboard.press("Tab")
-    assert _state(page)["times"] == [0, 1, 2, 3, 4, 5, 7.5]
+    assert page_state(page)["times"] == [0, 1, 2, 3, 4, 5, 7.5]
     _assert_same_curve(page)
     page.fill(_cell(page, 1, "Δt"), "2.5")  # key 1 to key 2 now takes 2.5: later keys keep their steps
     page.keyboard.press("Tab")
-    assert _state(page)["times"] == [0, 1, 3.5, 4.5, 5.5, 6.5, 9.0]
-    spline = _spline(_state(page))
+    assert page_state(page)["times"] == [0, 1, 3.5, 4.5, 5.5, 6.5, 9.0]
+    spline = _spline(page_state(page))
     assert spline.times[2] - spline.times[1] == 2.5
     assert page.locator(".tx-duration").count() == 6  # the durations, shown on the timeline
 
@@ -295,7 +295,7 @@ def test_ab_draws_a_over_b_with_the_speed_difference(page):
     page.focus(".tx-keydot >> nth=3")
     page.fill("input[aria-label='tension value']", "0.9")
     page.dispatch_event("input[aria-label='tension value']", "change")
-    state = _state(page)
+    state = page_state(page)
     assert state["compare"]["tension"] == [0] * 6 and state["tension"][3] == 0.9
     assert page.locator(".tx-compare polyline").count() >= 1
     assert page.locator(".tx-speedcompare").count() == 1 and page.locator(".tx-diff").count() == 1
@@ -306,9 +306,9 @@ def test_ab_draws_a_over_b_with_the_speed_difference(page):
     most, at = (float(x) for x in re.search(r"B − A: ([\d.e+-]+) at t = ([\d.e+-]+)", text).groups())
     assert most == pytest.approx(diff.max(), rel=1e-5) and at == pytest.approx(t[diff.argmax()], rel=1e-5)
     page.click("button:has-text('swap A and B')")
-    assert _state(page)["tension"] == [0] * 6 and _state(page)["compare"]["tension"][3] == 0.9
+    assert page_state(page)["tension"] == [0] * 6 and page_state(page)["compare"]["tension"][3] == 0.9
     page.click("button:has-text('clear A')")
-    assert _state(page)["compare"] is None and page.locator(".tx-compare").count() == 0
+    assert page_state(page)["compare"] is None and page.locator(".tx-compare").count() == 0
 
 
 @pytest.mark.parametrize(
@@ -319,7 +319,7 @@ def test_a_preset_is_the_figures_own_curve(page, label, figure):
     from tcbviz.figures import get
 
     page.select_option("select[aria-label=preset]", label)
-    state, explore = _state(page), get(figure).explore
+    state, explore = page_state(page), get(figure).explore
     for field in ("points", "times", "tension", "continuity", "bias", "rule", "ends"):
         assert state[field] == explore[field], field
     _assert_same_curve(page)
@@ -332,7 +332,7 @@ def test_the_vectors_at_the_play_dot_are_the_derivatives(page):
     page.evaluate("() => document.querySelector('input[aria-label=\"velocity and acceleration\"]').click()")
     page.fill("input[aria-label='scrub the time']", "0.37")
     t = page.evaluate("TCBExplorer.instances[0].playTime")
-    spline = _spline(_state(page))
+    spline = _spline(page_state(page))
     h = 5 / 5 / 3  # the drawing scale: the mean step over 3, as a handle
     for kind, order, scale in (("velocity", 1, h), ("acceleration", 2, h * h)):
         line = page.evaluate(
@@ -349,7 +349,7 @@ def test_the_curvature_comb_teeth_are_the_curvature(page):
     teeth = [
         [float(v) for v in re.split(r"[ L]", m)] for m in re.findall(r"M([^ML]+ [^ML]+L[^ML]+ [^ML]+)", d)
     ]
-    spline = _spline(_state(page))
+    spline = _spline(page_state(page))
     per = 4000 // 5
     times = np.concatenate([i + np.arange(per) / per for i in range(5)])
     v, a = spline.derivative(times, 1), spline.derivative(times, 2)
@@ -381,13 +381,13 @@ def test_the_speed_plot_has_ticks_a_readout_and_both_one_sided_speeds(page):
     page.mouse.move(box["x"] + box["width"] * 0.6, box["y"] + box["height"] / 2)
     read = page.text_content(".tx-readout")
     t, v = (float(x) for x in re.fullmatch(r"t = ([\d.e+-]+), speed ([\d.e+-]+)", read).groups())
-    spline = _spline(_state(page))
+    spline = _spline(page_state(page))
     assert v == pytest.approx(np.linalg.norm(spline.derivative(t)), rel=1e-5)
     # key 2 with continuity -0.6: a corner, two speeds
     page.focus(".tx-keydot >> nth=2")
     page.fill("input[aria-label='continuity value']", "-0.6")
     page.dispatch_event("input[aria-label='continuity value']", "change")
-    spline = _spline(_state(page))
+    spline = _spline(page_state(page))
     text = page.inner_text(".tx-speedtext")
     before, after = (float(x) for x in re.search(r"arriving ([\d.e+-]+), leaving ([\d.e+-]+)", text).groups())
     assert before == pytest.approx(np.linalg.norm(spline.incoming[2]), rel=1e-5)
@@ -408,14 +408,14 @@ def test_download_key_file_and_copy_as_code_in_python_and_javascript(page, tmp_p
     keys = tmp_path / download.value.suggested_filename
     download.value.save_as(keys)
     assert keys.name == "tcb-keys.json"
-    assert json.loads(keys.read_text()) == _key_file(page)
+    assert json.loads(keys.read_text()) == key_file(page)
     plotted = subprocess.run(
         [sys.executable, "-m", "tcbviz", "plot", str(keys), "--out", str(tmp_path / "k.png")],
         capture_output=True,
         text=True,
     )
     assert plotted.returncode == 0, plotted.stderr
-    spline = _spline(_state(page))
+    spline = _spline(page_state(page))
     page.click("button:has-text('copy Python')")
     scope: dict = {}
     exec(page.evaluate("TCBExplorer.instances[0].lastCopied"), scope)
@@ -441,33 +441,33 @@ def test_download_key_file_and_copy_as_code_in_python_and_javascript(page, tmp_p
 def test_shift_click_and_box_choose_several_keys_that_move_and_dial_together(page):
     for i in (1, 4):
         page.keyboard.down("Shift")
-        page.mouse.click(*_screen_of(page, NOTE_KEYS[i]))
+        page.mouse.click(*screen_of(page, NOTE_KEYS[i]))
         page.keyboard.up("Shift")
     assert page.evaluate("TCBExplorer.instances[0].selection") == [1, 4]
-    start = _screen_of(page, NOTE_KEYS[1])
+    start = screen_of(page, NOTE_KEYS[1])
     page.mouse.move(*start)
     page.mouse.down()
     page.mouse.move(start[0] + 30, start[1] + 10, steps=3)
     page.mouse.up()
-    points = _state(page)["points"]
+    points = page_state(page)["points"]
     d1 = np.subtract(points[1], NOTE_KEYS[1])
     d4 = np.subtract(points[4], NOTE_KEYS[4])
     np.testing.assert_allclose(d1, d4)  # moved together, by the same step
     assert np.linalg.norm(d1) > 10 and points[2] == NOTE_KEYS[2]
     page.fill("input[aria-label='tension value']", "0.6")
     page.dispatch_event("input[aria-label='tension value']", "change")
-    assert _state(page)["tension"] == [0, 0.6, 0, 0, 0.6, 0]
+    assert page_state(page)["tension"] == [0, 0.6, 0, 0, 0.6, 0]
     _assert_same_curve(page)
     # a box drawn on empty space chooses the keys inside it: keys 2 and 3 (x = 142)
-    a, b = _screen_of(page, [120, 60]), _screen_of(page, [165, 280])
+    a, b = screen_of(page, [120, 60]), screen_of(page, [165, 280])
     page.mouse.move(*a)
     page.mouse.down()
     page.mouse.move(*b, steps=5)
     page.mouse.up()
     assert page.evaluate("TCBExplorer.instances[0].selection") == [2, 3]
-    assert len(_state(page)["points"]) == 6  # a box adds no key
+    assert len(page_state(page)["points"]) == 6  # a box adds no key
     page.keyboard.press("ArrowUp")  # the arrows move every chosen key
-    moved = _state(page)["points"]
+    moved = page_state(page)["points"]
     assert moved[2] == [142, 87] and moved[3] == [142, 257]
 
 
@@ -475,7 +475,7 @@ def test_shift_click_and_box_choose_several_keys_that_move_and_dial_together(pag
 
 
 def test_play_moves_only_the_dot_and_undo_is_bounded(browser, site):
-    ctx, page, problems = _open(browser, (site / "index.html").as_uri(), clock=True)
+    ctx, page, problems = open_page(browser, (site / "index.html").as_uri(), clock=True)
     page.evaluate(
         """() => { const ex = TCBExplorer.instances[0];
                    window.kept = [ex.keyNodes[2], ex.curveLayers[0].nodes[0], ex.speedLines[0]];
@@ -519,7 +519,7 @@ def test_ten_thousand_keys_import_with_a_note_and_beyond_the_limit_are_refused(p
     assert page.get_attribute(".tx-keypath", "d").count("M") == 9999
     # a key drawn in the path is still dragged by the mouse, alone
     before = page.evaluate("TCBExplorer.instances[0].state.points[5000]")
-    at = _screen_of(page, before)
+    at = screen_of(page, before)
     page.mouse.move(*at)
     page.mouse.down()
     page.mouse.move(at[0], at[1] - 30, steps=3)

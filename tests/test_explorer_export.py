@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from test_explorer import _build_site, _open
+from helpers import build_site, open_page
 
 import tcbviz
 from tcbviz import TCBSpline
@@ -97,7 +97,7 @@ def test_export_js_writes_pythons_bytes():
 @pytest.fixture(scope="module")
 def site(tmp_path_factory):
     pages = {"index.rst": "Explore\n=======\n\n.. tcbviz-explorer::\n"}
-    return _build_site(tmp_path_factory.mktemp("explorer-export"), pages)
+    return build_site(tmp_path_factory.mktemp("explorer-export"), pages)
 
 
 @pytest.mark.parametrize(
@@ -110,7 +110,7 @@ def site(tmp_path_factory):
 )
 def test_the_buttons_download_what_the_cli_writes(browser, site, tmp_path, state):
     url = (site / "index.html").as_uri() + "#" + urllib.parse.quote(json.dumps(state))
-    ctx, page, problems = _open(browser, url)
+    ctx, page, problems = open_page(browser, url)
     page.click("summary:has-text('export, code and files')")
     got = {}
     for kind in ("glb", "svg"):

@@ -10,13 +10,11 @@ inside the viewBox).
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 import urllib.parse
 from pathlib import Path
 
 import pytest
-from test_explorer import NOTE_KEYS, _build_site, _key_file, _open, _screen_of, _state
+from helpers import NOTE_KEYS, build_site, key_file, open_page, page_state, screen_of, sphinx
 
 from tcbviz.cli import main
 from tcbviz.keyfile import KeyFileError, read_keys
@@ -27,7 +25,7 @@ CASES = json.loads((Path(__file__).parent / "data" / "keyfile_cases.json").read_
 @pytest.fixture(scope="module")
 def site(tmp_path_factory) -> Path:
     pages = {"index.rst": "Explore\n=======\n\n.. tcbviz-explorer::\n"}
-    return _build_site(tmp_path_factory.mktemp("explorer"), pages)
+    return build_site(tmp_path_factory.mktemp("explorer"), pages)
 
 
 def _keys_drawn(page) -> int:
@@ -51,29 +49,29 @@ BAD_LINKS = [
 def test_a_bad_link_keeps_a_working_explorer_and_says_why(browser, site, fragment, message):
     """Review B.1: the message showed but no keys were drawn and every click threw."""
     url = (site / "index.html").as_uri() + "#" + urllib.parse.quote(fragment)
-    ctx, page, problems = _open(browser, url)
+    ctx, page, problems = open_page(browser, url)
     assert message in page.inner_text(".tx-error")
     assert _keys_drawn(page) == 6  # the default curve, alive
-    page.mouse.click(*_screen_of(page, [78, 70]))  # a click adds a key instead of throwing
+    page.mouse.click(*screen_of(page, [78, 70]))  # a click adds a key instead of throwing
     assert _keys_drawn(page) == 7
     assert problems == []
     ctx.close()
 
 
 def test_a_link_with_null_times_means_uniform_times(browser, site):
-    ctx, page, problems = _open(
+    ctx, page, problems = open_page(
         browser, (site / "index.html").as_uri() + "#" + urllib.parse.quote('{"times":null}')
     )
-    assert _state(page)["times"] == [0, 1, 2, 3, 4, 5] and page.inner_text(".tx-error") == ""
+    assert page_state(page)["times"] == [0, 1, 2, 3, 4, 5] and page.inner_text(".tx-error") == ""
     assert problems == []
     ctx.close()
 
 
 def test_a_bad_state_in_one_explorer_does_not_stop_the_next(browser, tmp_path):
     pages = {"index.rst": "Two\n===\n\n.. tcbviz-explorer::\n\n.. tcbviz-explorer::\n"}
-    out = _build_site(tmp_path / "two", pages)
+    out = build_site(tmp_path / "two", pages)
     url = (out / "index.html").as_uri() + "#" + urllib.parse.quote('{"show":null}')
-    ctx, page, problems = _open(browser, url)
+    ctx, page, problems = open_page(browser, url)
     assert page.evaluate("TCBExplorer.instances.length") == 2
     assert page.locator(".tx-keydot").count() == 12
     assert problems == []
@@ -106,12 +104,12 @@ def _import(page, name: str, text: str) -> bool:
 def test_a_loop_keeps_its_closing_time_in_and_out(browser, site, tmp_path, name, text):
     """Review B.2: the closing step was reset to the mean step on import, and the export of a
     closed curve was refused by tcbviz plot."""
-    ctx, page, problems = _open(browser, (site / "index.html").as_uri())
+    ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
     if name.endswith(".csv"):
         page.select_option("select[aria-label='ends']", "closed")
     assert _import(page, name, text), page.inner_text(".tx-error")
-    assert _state(page)["times"] == [0, 1, 2, 3, 10]
-    exported = _key_file(page)
+    assert page_state(page)["times"] == [0, 1, 2, 3, 10]
+    exported = key_file(page)
     assert exported["times"] == [0, 1, 2, 3, 10] and exported["ends"] == "closed"
     path = tmp_path / "exported.json"
     path.write_text(json.dumps(exported))
@@ -127,11 +125,11 @@ def test_a_loop_keeps_its_closing_time_in_and_out(browser, site, tmp_path, name,
 
 def test_a_typed_time_is_kept_when_another_key_is_clicked(browser, site):
     """Review B.4: the key's pointerdown prevented the field's blur, so the value was lost."""
-    ctx, page, problems = _open(browser, (site / "index.html").as_uri())
+    ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
     page.focus(".tx-keydot >> nth=2")
     page.fill("input[aria-label='time of the selected key']", "2.5")  # no Enter
-    page.mouse.click(*_screen_of(page, NOTE_KEYS[4]))
-    state = _state(page)
+    page.mouse.click(*screen_of(page, NOTE_KEYS[4]))
+    state = page_state(page)
     assert state["times"][2] == 2.5
     assert page.evaluate("TCBExplorer.instances[0].selected") == 4
     assert page.inner_text(".tx-key").startswith("key 4")
@@ -140,26 +138,26 @@ def test_a_typed_time_is_kept_when_another_key_is_clicked(browser, site):
 
 
 def test_a_typed_tension_applies_to_its_key_and_the_clicked_key_is_selected(browser, site):
-    ctx, page, problems = _open(browser, (site / "index.html").as_uri())
+    ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
     page.focus(".tx-keydot >> nth=3")
     page.fill("input[aria-label='tension value']", "0.5")  # no Enter
-    page.mouse.click(*_screen_of(page, NOTE_KEYS[5]))
-    assert _state(page)["tension"] == [0, 0, 0, 0.5, 0, 0]
+    page.mouse.click(*screen_of(page, NOTE_KEYS[5]))
+    assert page_state(page)["tension"] == [0, 0, 0, 0.5, 0, 0]
     assert page.evaluate("TCBExplorer.instances[0].selected") == 5
     page.fill("input[aria-label='time of the selected key']", "5.5")
     page.keyboard.press("Enter")
-    assert _state(page)["times"][5] == 5.5  # to the key now selected, not the previous one
+    assert page_state(page)["times"][5] == 5.5  # to the key now selected, not the previous one
     assert problems == []
     ctx.close()
 
 
 def test_the_focused_key_keeps_the_focus_across_a_redraw(browser, site):
-    ctx, page, problems = _open(browser, (site / "index.html").as_uri())
+    ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
     page.focus(".tx-keydot >> nth=2")
     page.keyboard.press("ArrowRight")  # a committed change redraws every circle
     assert page.evaluate("document.activeElement === document.querySelectorAll('.tx-keydot')[2]")
     page.keyboard.press("ArrowRight")
-    assert _state(page)["points"][2] == [144, 86]  # both presses moved key 2
+    assert page_state(page)["points"][2] == [144, 86]  # both presses moved key 2
     assert problems == []
     ctx.close()
 
@@ -170,7 +168,7 @@ def test_the_focused_key_keeps_the_focus_across_a_redraw(browser, site):
 def test_the_browser_reads_key_files_as_the_cli_does(browser, site, tmp_path):
     """Review C.8: every case of the shared table, the same value or the same message as the
     CLI's reader (tcbviz.keyfile)."""
-    ctx, page, problems = _open(browser, (site / "index.html").as_uri())
+    ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
     texts = [f"t,x\n0,0\n1,{case['cell']}\n" for case in CASES["csv"]]
     got = page.evaluate(
         """(texts) => texts.map((t) => {
@@ -214,7 +212,7 @@ def test_bad_csv_gets_the_clis_own_line(browser, site, tmp_path, capsys, text):
     path.write_text(text)
     assert main(["plot", str(path), "--out", str(tmp_path / "a.png")]) == 1
     cli = capsys.readouterr().err.strip().replace(str(path), "k.csv")
-    ctx, page, problems = _open(browser, (site / "index.html").as_uri())
+    ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
     assert not _import(page, "k.csv", text)
     assert page.inner_text(".tx-error") == cli
     assert _keys_drawn(page) == 6
@@ -245,7 +243,7 @@ INSIDE = """() => {
 def test_the_view_fits_the_curve_not_only_the_keys(browser, site, state):
     """Review B.8: overshoot and handles were clipped (the view fitted the keys)."""
     url = (site / "index.html").as_uri() + "#" + urllib.parse.quote(json.dumps(state))
-    ctx, page, problems = _open(browser, url)
+    ctx, page, problems = open_page(browser, url)
     assert page.inner_text(".tx-error") == ""
     main_only = page.evaluate(
         INSIDE.replace("x.curveLayers.forEach", "x.curveLayers.filter((l) => l.layer.main).forEach")
@@ -262,9 +260,9 @@ def test_keys_default_per_key_and_take_the_key_file_spelling(browser, tmp_path):
     """Review C.2: any number of keys but 6 gave an empty explorer; match_speed was ignored."""
     keys = {"points": [[0, 0], [100, 50], [200, 0]], "tension": [0, 0.5, 0], "match_speed": True}
     page_text = f"Keys\n====\n\n.. tcbviz-explorer::\n   :keys: {json.dumps(keys)}\n"
-    out = _build_site(tmp_path / "keys", {"index.rst": page_text})
-    ctx, page, problems = _open(browser, (out / "index.html").as_uri())
-    state = _state(page)
+    out = build_site(tmp_path / "keys", {"index.rst": page_text})
+    ctx, page, problems = open_page(browser, (out / "index.html").as_uri())
+    state = page_state(page)
     assert state["points"] == keys["points"] and state["times"] == [0, 1, 2]
     assert (
         state["tension"] == [0, 0.5, 0] and state["continuity"] == [0, 0, 0] and state["matchSpeed"] is True
@@ -296,11 +294,7 @@ def test_bad_keys_are_a_sphinx_error_with_file_and_line(tmp_path, keys, message)
     project.mkdir()
     (project / "conf.py").write_text('extensions = ["tcbviz.sphinxext"]\nproject = "t"\n')
     (project / "index.rst").write_text(f"Bad\n===\n\nText.\n\n.. tcbviz-explorer::\n   :keys: {keys}\n")
-    done = subprocess.run(
-        [sys.executable, "-m", "sphinx", "-W", "-q", "-b", "html", str(project), str(project / "_build")],
-        capture_output=True,
-        text=True,
-    )
+    done = sphinx("-W", "-q", "-b", "html", str(project), str(project / "_build"))
     assert done.returncode != 0
     assert "Traceback" not in done.stderr and "report this" not in done.stderr, done.stderr
     assert f"index.rst:6: ERROR: {message}" in done.stderr, done.stderr
@@ -313,7 +307,7 @@ def test_explorer_assets_only_on_pages_with_an_explorer(tmp_path):
         "explore.rst": "Explore\n=======\n\n.. tcbviz-explorer::\n",
         "plain.rst": "Plain\n=====\n\nNo explorer here.\n",
     }
-    out = _build_site(tmp_path / "assets", pages)
+    out = build_site(tmp_path / "assets", pages)
     for name, wanted in (("explore", True), ("plain", False), ("index", False)):
         html = (out / f"{name}.html").read_text()
         assert ("explorer.js" in html) is wanted and ("tcb.js" in html) is wanted, name
@@ -334,7 +328,7 @@ def test_beads_sit_at_equal_arc_length_as_python_puts_them(browser, site):
     import numpy as np
 
     url = (site / "index.html").as_uri() + "#" + urllib.parse.quote('{"show":{"beads":true}}')
-    ctx, page, problems = _open(browser, url)
+    ctx, page, problems = open_page(browser, url)
     assert page.locator(".tx-bead").count() == 24
     times = page.evaluate("TCBExplorer.instances[0].beadTimes")
     spline = _note_spline()
@@ -348,7 +342,7 @@ def test_beads_sit_at_equal_arc_length_as_python_puts_them(browser, site):
 def test_constant_speed_play_follows_the_arc_length(browser, site):
     """With 'constant speed' the dot covers equal lengths in equal times: its curve time is
     Python's time_at_length of the played fraction of the length (on Playwright's clock)."""
-    ctx, page, problems = _open(browser, (site / "index.html").as_uri(), clock=True)
+    ctx, page, problems = open_page(browser, (site / "index.html").as_uri(), clock=True)
     page.check("input[aria-label='play at constant speed']")
     assert "played at constant speed" in page.inner_text(".tx-length")
     page.click("text=play")

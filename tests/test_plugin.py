@@ -10,8 +10,8 @@ import shutil
 from pathlib import Path
 
 import pytest
-from helpers import FIGURES, restamp
-from test_regression_sensitivity import IMAGE_ONLY_ON_A_DRIFTED_STACK, MUST_FAIL
+from cases import IMAGE_ONLY_ON_A_DRIFTED_STACK, MUST_FAIL
+from helpers import copy_figures, restamp
 
 from tcbviz import baseline
 from tcbviz.cli import main
@@ -33,7 +33,7 @@ _mutation.__enter__()
 def _setup(pytester: pytest.Pytester, baselines: str = "figures", mutation: str | None = None) -> Path:
     root = pytester.path / baselines
     if not root.exists():
-        shutil.copytree(FIGURES, root)
+        copy_figures(root)
         restamp(root)  # the baselines' own stack is the running one, whatever this machine has
     pytester.makeini(f"[pytest]\ntcbviz_baselines = {baselines}\n")
     (pytester.path / "test_figs.py").write_text((HERE / "test_figure_regression.py").read_text())
@@ -120,7 +120,7 @@ def test_a_drifted_stack_still_fails_every_real_change(pytester):
 
 def test_accept_refuses_on_another_stack_and_accept_stack_restamps(tmp_path, capsys):
     root = tmp_path / "figures"
-    shutil.copytree(FIGURES, root)
+    copy_figures(root)
     _fake_old_stack(root)
     before = {p: p.read_bytes() for p in root.rglob("*") if p.is_file()}
     assert main(["figures", "--accept", "--out", str(root)]) == 1
@@ -137,7 +137,7 @@ def test_accept_refuses_on_another_stack_and_accept_stack_restamps(tmp_path, cap
 def test_accept_is_not_refused_for_packages_that_write_no_file(tmp_path, capsys):
     """numpy and scipy draw no pixels: another version of them must not block --accept (D.1)."""
     root = tmp_path / "figures"
-    shutil.copytree(FIGURES, root)
+    copy_figures(root)
     restamp(root, numpy="1.26.0", scipy="1.11.0")
     assert main(["figures", "--accept", "note-3-catmull-rom", "--out", str(root), "-j", "1"]) == 0
     assert "refusing" not in capsys.readouterr().err

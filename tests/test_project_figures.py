@@ -16,6 +16,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from helpers import sphinx
 
 FIGURES = '''
 """myproj's figures."""
@@ -94,12 +95,7 @@ PAGE = """Figures
 
 
 def _sphinx(source: Path, out: Path, env: dict[str, str], *extra: str) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "sphinx", "-W", "-q", "-b", "html", *extra, str(source), str(out)],
-        capture_output=True,
-        text=True,
-        env=env,
-    )
+    return sphinx("-W", "-q", "-b", "html", *extra, str(source), str(out), env=env)
 
 
 @pytest.mark.parametrize("jobs", [[], ["-j", "2"]], ids=["serial", "parallel"])
