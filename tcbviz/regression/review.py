@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import base64
 import contextlib
-import html
 import json
 import shutil
 from pathlib import Path
@@ -96,77 +95,33 @@ def _numbers(outcome: Any) -> list[tuple[str, str]]:
     return rows
 
 
-_STYLE = """
-body{font-family:system-ui,sans-serif;margin:2em;color:#222}
-h2{border-top:1px solid #ccc;padding-top:1em}
-.row{display:flex;gap:1em;flex-wrap:wrap}
-figure{margin:0}figure img{max-width:32vw;border:1px solid #ddd}
-figcaption{font-size:.9em;color:#555}
-.slider{position:relative;display:inline-block}
-.slider img{display:block;max-width:60vw;border:1px solid #ddd}
-.slider .over{position:absolute;top:0;left:0}
-table{border-collapse:collapse}th,td{text-align:left;padding:.2em .8em;border-bottom:1px solid #eee}
-pre{background:#f6f6f6;padding:1em;overflow:auto;max-height:20em}
-"""
-
-_SCRIPT = """
-document.querySelectorAll('.slider').forEach(function (box) {
-  var over = box.querySelector('.over'), range = box.parentNode.querySelector('input[type=range]');
-  // the result covers the part right of the handle: baseline | result
-  function show() { over.style.clipPath = 'inset(0 0 0 ' + range.value + '%)'; }
-  range.addEventListener('input', show); show();
-});
-document.querySelectorAll('.blink').forEach(function (box) {
-  var img = box.querySelector('img'), toggle = box.querySelector('input'), a = img.dataset.a,
-      b = img.dataset.b, on = false, timer = null;
-  toggle.addEventListener('change', function () {
-    if (toggle.checked) { timer = setInterval(function () { on = !on; img.src = on ? b : a; }, 600); }
-    else { clearInterval(timer); img.src = a; }
-  });
-});
-"""
-
-
-def _section(folder: Path, summary: dict[str, Any]) -> str:
-    name = html.escape(summary["name"])
-    state = "fails" if summary["status"] == "failed" else "passes; its image drifted on another stack"
-    numbers = "".join(
-        f"<tr><th>{html.escape(str(k))}</th><td>{html.escape(str(v))}</td></tr>"
-        for k, v in summary["numbers"]
-    )
-    parts = [
-        f'<h2 id="{name}">{name} <small>({state})</small></h2>',
-        "<ul>"
-        + "".join(f"<li>{html.escape(r)}</li>" for r in [*summary["reasons"], *summary["drift"]])
-        + "</ul>",
-        f"<table>{numbers}</table>",
-    ]
+def _section(folder: Path, summary: dict[str, Any]) -> dict[str, Any]:
+    """What the page shows for one figure (the template escapes it)."""
     result, base, diff = folder / "result.png", folder / "baseline.png", folder / "diff.png"
-    images = [
-        (p, label) for p, label in ((base, "baseline"), (result, "result"), (diff, "diff")) if p.exists()
-    ]
-    parts.append(
-        '<div class="row">'
-        + "".join(
-            f'<figure><img alt="{label}" src="{_uri(p)}"><figcaption>{label}</figcaption></figure>'
-            for p, label in images
-        )
-        + "</div>"
-    )
-    if base.exists():
-        a, b = _uri(base), _uri(result)
-        parts.append(
-            '<h3>slider: baseline | result</h3><input type="range" min="0" max="100" value="50">'
-            f'<div class="slider"><img alt="baseline" src="{a}">'
-            f'<img class="over" alt="result" src="{b}"></div>'
-            f'<h3>blink</h3><div class="blink"><label><input type="checkbox"> blink between '
-            f'baseline and result</label><br><img alt="blink" src="{a}" data-a="{a}" data-b="{b}">'
-            "</div>"
-        )
     data_diff = folder / "data-diff.txt"
-    if data_diff.exists():
-        parts.append(f"<h3>data difference</h3><pre>{html.escape(data_diff.read_text())}</pre>")
-    return "\n".join(parts)
+    return {
+        "name": summary["name"],
+        "status": summary["status"],
+        "state": "fails" if summary["status"] == "failed" else "passes; its image drifted on another stack",
+        "reasons": [*summary["reasons"], *summary["drift"]],
+        "numbers": [(str(k), str(v)) for k, v in summary["numbers"]],
+        "images": [
+            (label, _uri(p))
+            for p, label in ((base, "baseline"), (result, "result"), (diff, "diff"))
+            if p.exists()
+        ],
+        "baseline_uri": _uri(base) if base.exists() else None,
+        "result_uri": _uri(result) if base.exists() else None,
+        "data_diff": data_diff.read_text() if data_diff.exists() else None,
+    }
+
+
+def _template() -> Any:
+    """The review page's Jinja2 template (Jinja2 comes with Sphinx), autoescaping HTML."""
+    import jinja2
+
+    source = (Path(__file__).parent / "review.html.jinja").read_text(encoding="utf-8")
+    return jinja2.Environment(autoescape=True, keep_trailing_newline=True).from_string(source)
 
 
 def write_review(results: Path, baselines: Path, names: list[str], header: str, approve: str) -> Path | None:
@@ -188,22 +143,14 @@ def write_review(results: Path, baselines: Path, names: list[str], header: str, 
         return None
     failed = [s["name"] for s in summaries if s["status"] == "failed"]
     drifted = [s["name"] for s in summaries if s["status"] != "failed"]
-    toc = "".join(
-        f'<li><a href="#{html.escape(s["name"])}">{html.escape(s["name"])}</a> ({s["status"]})</li>'
-        for s in summaries
-    )
-    body = "\n".join(_section(results / s["name"], s) for s in summaries)
     title = f"{len(failed)} figure(s) differ" + (f", {len(drifted)} drifted" if drifted else "")
-    page = (
-        "<!doctype html><html lang='en'><head><meta charset='utf-8'>"
-        f"<title>tcbviz: {html.escape(title)}</title><style>{_STYLE}</style></head>"
-        f"<body><h1>{html.escape(title)}</h1>"
-        f"<p id='stack'>{html.escape(header)}</p>"
-        f"<p>Baselines: <code>{html.escape(str(baselines))}</code>. {html.escape(approve)}</p>"
-        f"<ul>{toc}</ul>{body}"
-        f"<script>{_SCRIPT}</script>"
-        f"<script type='application/json' id='summary'>{html.escape(json.dumps(failed))}</script>"
-        "</body></html>"
+    page = _template().render(
+        title=title,
+        header=header,
+        baselines=str(baselines),
+        approve=approve,
+        sections=[_section(results / s["name"], s) for s in summaries],
+        failed_json=json.dumps(failed),
     )
     write_bytes_atomic(page_path, page.encode())
     return page_path
