@@ -539,3 +539,25 @@ def test_ten_thousand_keys_import_with_a_note_and_beyond_the_limit_are_refused(p
         "tcbviz plot and tcbviz export take any number"
     )
     assert page.evaluate("TCBExplorer.instances[0].state.points.length") == 10000  # the last curve stays
+
+
+def test_two_fingers_pinch_to_zoom_about_the_view_and_add_no_key(page):
+    """Touch: two pointers moving apart zoom in by the ratio of their spread (geometry)."""
+    before = page.evaluate(VIEWBOX)
+    centre = screen_of(page, [142, 170])
+    page.evaluate(
+        """([x, y]) => { const svg = TCBExplorer.instances[0].svg;
+          const send = (type, id, px) => svg.dispatchEvent(new PointerEvent(type,
+            {pointerId: id, pointerType: 'touch', clientX: px, clientY: y, bubbles: true,
+             isPrimary: id === 1}));
+          send('pointerdown', 1, x - 40); send('pointerdown', 2, x + 40);
+          for (let k = 1; k <= 10; k++) {
+            send('pointermove', 1, x - 40 - 4 * k); send('pointermove', 2, x + 40 + 4 * k); }
+          send('pointerup', 1, x - 80); send('pointerup', 2, x + 80); }""",
+        centre,
+    )
+    after = page.evaluate(VIEWBOX)
+    assert after[2] == pytest.approx(before[2] * 80 / 160) and after[3] == pytest.approx(before[3] * 80 / 160)
+    # about the view's centre
+    assert after[0] + after[2] / 2 == pytest.approx(before[0] + before[2] / 2)
+    assert len(page_state(page)["points"]) == 6
