@@ -126,7 +126,9 @@ def _patch(patch: Any) -> dict[str, Any]:
 
 
 def _image(image: Any) -> dict[str, Any]:
-    """An image's placement, colour mapping and values, block-averaged to at most 16 × 16."""
+    """An image's placement, colour mapping and values, block-averaged to at most 16 × 16,
+    and where it is drawn (``frame``: its box as fractions of the figure, origin bottom left;
+    left out when the figure is saved cropped, ``savefig.bbox: tight``)."""
     array = np.ma.filled(np.ma.asarray(image.get_array(), dtype=np.float64), np.nan)
     rows, cols = array.shape[:2]
     step_r, step_c = max(1, -(-rows // 16)), max(1, -(-cols // 16))
@@ -134,13 +136,44 @@ def _image(image: Any) -> dict[str, Any]:
         [np.nanmean(array[r : r + step_r, c : c + step_c], axis=(0, 1)) for c in range(0, cols, step_c)]
         for r in range(0, rows, step_r)
     ]
-    return {
+    entry = {
         "extent": _numbers(image.get_extent()),
         "shape": list(array.shape),
         "clim": _no_nan(_numbers([np.nan if v is None else v for v in image.get_clim()])),
         "cmap": image.get_cmap().name,
         "values": _no_nan(_numbers(blocks)),  # a fully masked block is None, not NaN (JSON)
     }
+    frame = _frame(image)
+    if frame is not None:
+        entry["frame"] = frame
+    return entry
+
+
+def _frame(image: Any) -> list[float] | None:
+    """Where an image is drawn, as fractions of its figure (x0, y0, x1, y1; origin bottom left)."""
+    import matplotlib
+
+    figure = image.get_figure()
+    if figure is None or matplotlib.rcParams["savefig.bbox"] == "tight":
+        return None  # a cropped PNG: fractions of the figure are not fractions of the file
+    box = image.get_window_extent()
+    if box is None or not np.all(np.isfinite(box.extents)):
+        return None
+    width, height = figure.bbox.width, figure.bbox.height
+    return _numbers([box.x0 / width, box.y0 / height, box.x1 / width, box.y1 / height])
+
+
+def _tick_labels(fig: Any) -> list[Any]:
+    """Every visible tick label of every axis: text the axis locator and formatter chose."""
+    found = []
+    for ax in fig.axes:
+        for axis in (getattr(ax, name, None) for name in ("xaxis", "yaxis", "zaxis")):
+            if axis is None:
+                continue
+            for text in [*axis.get_majorticklabels(), *axis.get_minorticklabels()]:
+                if text.get_visible() and text.get_text().strip():
+                    found.append(text)
+    return found
 
 
 def _no_nan(values: Any) -> Any:
@@ -168,7 +201,8 @@ def figure_data(fig: Any) -> dict[str, Any]:
     """The numbers and strings a figure draws, read back from its artists.
 
     Every axes' position and limits, every line's vertices, every collection's offsets and
-    paths, every patch's outline, every visible text with its position: what the data layer
+    paths, every patch's outline, every visible text with its position (and, under ``ticks``,
+    which of them are tick labels, chosen by the axis, not the figure's code): what the data layer
     of the regression tests compares. It is read from the finished figure, so it holds what
     is drawn, not what a builder meant to draw. Call it right after the figure was saved as
     PNG: drawing settles some positions (axes titles), and a later draw with other artists
@@ -191,12 +225,13 @@ def figure_data(fig: Any) -> dict[str, Any]:
         if ax.images:  # only where there are images: other figures' data stay as they were
             entry["images"] = [_image(image) for image in ax.images]
         axes.append(entry)
-    texts = [_text(t) for t in fig.findobj(Text) if t.get_visible() and t.get_text().strip()]
-    return {
-        "size": _numbers(fig.get_size_inches()),
-        "axes": axes,
-        "texts": texts,
-    }
+    shown = [t for t in fig.findobj(Text) if t.get_visible() and t.get_text().strip()]
+    chosen = {id(t) for t in _tick_labels(fig)}
+    data = {"size": _numbers(fig.get_size_inches()), "axes": axes, "texts": [_text(t) for t in shown]}
+    ticks = [i for i, t in enumerate(shown) if id(t) in chosen]
+    if ticks:  # which texts the axes chose: another matplotlib may choose others (see compare)
+        data["ticks"] = ticks
+    return data
 
 
 def embed_png(png: bytes, formats: list[str]) -> dict[str, bytes]:

@@ -389,14 +389,17 @@ def judge(
     if stored.missing:
         return verdict([f"no baseline {p}" for p in stored.missing], stored.missing)
     data, reasons = _judge_data(stored, rendered, ctx.tol)
+    drift_data = _library_choices_in_data(stored, rendered, ctx) if reasons and data is not None else []
+    if drift_data:
+        reasons = []
     if stored.png == rendered.files["png"]:  # the fast path of every clean run
         if _graphics_baseline_intact(stored.entry, stored.graphics, stored.png):
-            return verdict(reasons, data=data)
+            return verdict(reasons, data=data, drift=drift_data)
         results["graphics"] = rendered.graphics_layer()
         graphics, findings = _compare_graphics(
             stored.paths.graphics, stored.graphics, results["graphics"], ctx.tol
         )
-        return verdict(reasons + findings, data=data, graphics=graphics)
+        return verdict(reasons + findings, data=data, graphics=graphics, drift=drift_data)
     reasons += _tampered(stored)
     try:
         image = _remembered(
@@ -406,20 +409,93 @@ def judge(
         )
     except ImageComparisonError as exc:
         return verdict([*reasons, f"image: {exc}"], data=data)
-    graphics, drift = None, []
+    graphics, drift = None, list(drift_data)
     if not image.identical:
         # rasterised from the figure already drawn (Rendered.graphics_layer): no second build
         graphics, findings = _cached_graphics(cache, stored, rendered, results, ctx.tol)
-        found, drift = _judge_image(image, ctx)
+        if findings and not reasons and _only_inside_images(stored, rendered, results, ctx):
+            drift += [f"{f} (reported, not failed: only inside images, which {_RESAMPLED})" for f in findings]
+            findings = []
+        found, image_drift = _judge_image(image, ctx)
         reasons += findings + found
+        drift += image_drift
     return verdict(reasons, data=data, image=image, graphics=graphics, drift=drift)
 
 
+_RESAMPLED = "this matplotlib resamples otherwise than the baselines'; the images' values are equal"
+
+
+def _without_ticks(data: dict[str, Any], labels: bool = False) -> dict[str, Any]:
+    """The data without the record of which texts are tick labels, and with ``labels``
+    without those texts themselves."""
+    rest = {k: v for k, v in data.items() if k != "ticks"}
+    if labels:
+        ticks = set(data.get("ticks", []))
+        rest["texts"] = [t for i, t in enumerate(data.get("texts", [])) if i not in ticks]
+    return rest
+
+
+def _library_choices_in_data(stored: Any, rendered: Any, ctx: _Context) -> list[str]:
+    """When the data differ only in the axes' tick labels and the stack that draws them
+    differs from the baselines', that is the library's choice, not the figure's: drift.
+
+    Matplotlib's locators and formatters pick the ticks of an axis (3.9 and 3.11 label a log
+    axis differently); everything the figure's own code draws must still agree.
+    """
+    if not ctx.raster_drift or "ticks" not in stored.data or "ticks" not in rendered.data:
+        return []
+    expected, actual = _without_ticks(stored.data, labels=True), _without_ticks(rendered.data, labels=True)
+    rest = compare_data(expected, actual, ctx.tol.data_rtol, ctx.tol.data_atol)
+    if not rest.equal:
+        return []
+    from tcbviz.regression import stacks
+
+    before, after = len(stored.data["ticks"]), len(rendered.data["ticks"])
+    return [
+        f"data: only the axes' tick labels differ ({before} -> {after} labels); the axis chooses them "
+        f"(reported, not failed: {stacks.describe(ctx.stack)})"
+    ]
+
+
+def _image_frames(data: dict[str, Any]) -> list[list[float]]:
+    return [
+        image["frame"] for ax in data.get("axes", []) for image in ax.get("images", []) if "frame" in image
+    ]
+
+
+def _only_inside_images(stored: Any, rendered: Any, results: dict[str, Any], ctx: _Context) -> bool:
+    """Whether, on a stack whose rasteriser differs, the text-free layer differs only inside
+    the figure's images (within 2 px of their frames) while its data agree: then it is the
+    library resampling the same values otherwise (matplotlib 3.9 and 3.11 do), not a change."""
+    frames = _image_frames(rendered.data)
+    if not ctx.raster_drift or not frames or results.get("graphics") is None:
+        return False
+    try:
+        a = load_image(stored.graphics, "graphics baseline").astype(np.int16)
+        b = load_image(results["graphics"], "graphics layer").astype(np.int16)
+    except ImageComparisonError:
+        return False
+    if a.shape != b.shape:
+        return False
+    differing = np.abs(a - b).max(axis=2) > ctx.tol.channel
+    height, width = differing.shape
+    for x0, y0, x1, y1 in frames:  # fractions of the figure, origin bottom left; rows from the top
+        left, right = max(0, int(x0 * width) - 2), min(width, int(np.ceil(x1 * width)) + 2)
+        top, bottom = (
+            max(0, int(height - y1 * height) - 2),
+            min(height, int(np.ceil(height - y0 * height)) + 2),
+        )
+        differing[top:bottom, left:right] = False
+    return int(differing.sum()) <= ctx.tol.graphics_pixels
+
+
 def _judge_data(stored: Any, rendered: Any, tol: Tolerance) -> tuple[DataDiff | None, list[str]]:
-    """The data layer: its diff and what fails."""
+    """The data layer: its diff and what fails. A baseline recorded before tcbviz marked
+    the tick labels (no ``ticks``) is compared without that mark."""
     if stored.data_error is not None:
         return None, [f"data: {stored.data_error}"]
-    data = compare_data(stored.data, rendered.data, tol.data_rtol, tol.data_atol)
+    actual = rendered.data if "ticks" in stored.data else _without_ticks(rendered.data)
+    data = compare_data(stored.data, actual, tol.data_rtol, tol.data_atol)
     if data.equal:
         return data, []
     return data, [

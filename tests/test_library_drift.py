@@ -1,0 +1,112 @@
+"""What a library chooses on its own is drift, not a failure, where that library differs from
+the baselines' (issue 16's head-to-head found two such false alarms): the tick labels an
+axis picks, and how matplotlib resamples an image. Everything the figure's own code draws
+must still agree, and on the baselines' own stack every difference still fails.
+
+Oracle: the verdict rules, applied through :func:`tcbviz.regression.compare.judge` with the
+running stack given (``current_stack``), so that "another matplotlib" is exact and needs no
+second installation; the figures are real matplotlib figures saved by the real engine.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from matplotlib.figure import Figure
+
+from tcbviz.regression import stacks
+from tcbviz.regression.baseline import Baselines
+from tcbviz.regression.compare import judge
+from tcbviz.regression.user import rendered
+
+
+def _decay(minor_labels=False, label="decay") -> Figure:
+    fig = Figure(figsize=(4, 3), dpi=80)
+    ax = fig.add_subplot()
+    t = np.linspace(0, 5, 50)
+    ax.semilogy(t, np.exp(-t) + 1e-3, label=label)
+    ax.set_title(label)
+    if minor_labels:  # the same ticks, labelled otherwise (as 3.9 and 3.11 label a log axis)
+        from matplotlib.ticker import LogFormatterExponent
+
+        ax.yaxis.set_major_formatter(LogFormatterExponent())
+    return fig
+
+
+def _heatmap(interpolation="nearest", line=0.0) -> Figure:
+    fig = Figure(figsize=(4, 3), dpi=80)
+    ax = fig.add_subplot()
+    values = np.add.outer(np.arange(12.0), np.arange(9.0))
+    ax.imshow(values, interpolation=interpolation, vmin=0, vmax=20)
+    ax.axhline(2 + line, color="w")
+    ax.set_axis_off()
+    return fig
+
+
+def _store(tmp_path, figure, name):
+    store = Baselines(tmp_path / "figures")
+    store.write(rendered(figure, name))
+    return store.load(name)
+
+
+def _stacks(kind="2d"):
+    same = stacks.for_kind(kind)
+    other = {**same, "matplotlib": "3.9.4", "freetype": "2.6.1"}
+    return same, other
+
+
+def test_tick_labels_the_axis_chose_differently_are_drift_on_another_matplotlib(tmp_path):
+    stored = _store(tmp_path, _decay(), "decay")
+    assert "ticks" in stored.data
+    same, other = _stacks()
+    changed = rendered(_decay(minor_labels=True), "decay")
+    on_other = judge(stored, changed, current_stack=other)
+    assert on_other.passed and any("only the axes' tick labels differ" in d for d in on_other.drift)
+    assert not judge(stored, changed, current_stack=same).passed  # on the baselines' stack: a change
+    assert not judge(stored, changed, current_stack=other, strict=True).passed
+    # a text of the figure's own (its title) is no library choice, on any stack
+    retitled = rendered(_decay(label="decay!"), "decay")
+    assert not judge(stored, retitled, current_stack=other).passed
+
+
+def test_an_image_resampled_otherwise_is_drift_but_a_change_beside_it_fails(tmp_path):
+    stored = _store(tmp_path, _heatmap(), "heatmap")
+    assert "frame" in stored.data["axes"][0]["images"][0]
+    same, other = _stacks()
+    resampled = rendered(_heatmap(interpolation="bilinear"), "heatmap")  # same values, other pixels
+    on_other = judge(stored, resampled, current_stack=other)
+    assert on_other.passed, on_other.reasons
+    assert any("only inside images" in d for d in on_other.drift)
+    assert not judge(stored, resampled, current_stack=same).passed
+    # the line across the image moved: the data layer sees it on every stack
+    moved = rendered(_heatmap(line=0.3), "heatmap")
+    assert not judge(stored, moved, current_stack=other).passed
+
+
+def test_a_baseline_recorded_before_ticks_were_marked_still_passes(tmp_path):
+    """Old data baselines (no ``ticks`` key) keep passing: the mark is left out of the
+    comparison (and the drift rule needs it on both sides)."""
+    import json
+
+    stored = _store(tmp_path, _decay(), "decay")
+    path = stored.paths.data
+    old = json.loads(path.read_text())
+    del old["ticks"]
+    path.write_text(json.dumps(old))
+    again = Baselines(tmp_path / "figures").load("decay")
+    same, _ = _stacks()
+    assert judge(again, rendered(_decay(), "decay"), current_stack=same).passed
+
+
+@pytest.mark.parametrize("bbox", ["tight", "standard"])
+def test_an_image_frame_is_recorded_only_when_the_png_is_the_whole_figure(bbox):
+    import matplotlib
+
+    with matplotlib.rc_context({"savefig.bbox": None if bbox == "standard" else "tight"}):
+        data = rendered(_heatmap(), "heatmap").data
+    frames = [image.get("frame") for ax in data["axes"] for image in ax.get("images", [])]
+    if bbox == "tight":
+        assert frames == [None]
+    else:
+        ((x0, y0, x1, y1),) = frames
+        assert 0 <= x0 < x1 <= 1 and 0 <= y0 < y1 <= 1
