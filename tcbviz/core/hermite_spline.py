@@ -14,12 +14,6 @@ from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.interpolate import PPoly
-
-try:  # PPoly's compiled kernel, called directly by derivative() for large t
-    from scipy.interpolate._ppoly import evaluate as _evaluate
-except ImportError:  # pragma: no cover - another scipy layout: PPoly.__call__ does it all
-    _evaluate = None
 
 from tcbviz.core import _validate
 from tcbviz.core.along import AlongTheCurve
@@ -38,6 +32,26 @@ def _frozen(array: FloatArray) -> FloatArray:
 #: power coefficient (D/Δ³ with Δ up to 1e300 underflowed to 0, and gave NaN) leaves float64.
 _POINT_LIMIT = 256
 _STEP_LIMIT = 64
+
+
+def _ppoly_class() -> Any:
+    """scipy's PPoly, imported when the first spline is built: importing tcbviz (as every
+    pytest run with the plugin does) then costs no scipy."""
+    from scipy.interpolate import PPoly
+
+    return PPoly
+
+
+def _kernel() -> Any:
+    """PPoly's compiled kernel, called directly by derivative() for large t (None where
+    another scipy lays its modules out otherwise: PPoly.__call__ then does it all)."""
+    try:
+        from scipy.interpolate._ppoly import evaluate
+    except ImportError:  # pragma: no cover
+        return None
+    return evaluate
+
+
 #: From this many evaluation times on, PPoly's compiled kernel is called directly.
 _DIRECT = 256
 
@@ -215,7 +229,7 @@ class HermiteSpline(AlongTheCurve):
             )
         # Two real coordinates per point in one PPoly: scipy finds each time's segment once
         # and runs its compiled loop over the columns (measured faster than complex packing).
-        self._ppoly = PPoly(power, np.ldexp(times, -self._time_exponent), extrapolate=False)
+        self._ppoly = _ppoly_class()(power, np.ldexp(times, -self._time_exponent), extrapolate=False)
         self._arc_table: Any = None  # the arc-length table, built on first use
 
     def _scale(self, order: int) -> int:
@@ -286,13 +300,13 @@ class HermiteSpline(AlongTheCurve):
         t_ = _validate.as_query_times(t, start, stop)
         if self._time_exponent:
             values = self._ppoly(np.ldexp(t_, -self._time_exponent), nu=int(order))
-        elif _evaluate is not None and t_.size > _DIRECT:
+        elif t_.size > _DIRECT and _kernel() is not None:
             # PPoly's compiled kernel without PPoly.__call__'s copies and reshapes (t_ is a
             # checked float64 array: the range check above is the only pass over it)
             ppoly = self._ppoly
             coefficients = ppoly.c.reshape(ppoly.c.shape[0], ppoly.c.shape[1], -1)
             out = np.empty((t_.size, coefficients.shape[2]))
-            _evaluate(coefficients, ppoly.x, np.ascontiguousarray(t_).reshape(-1), int(order), False, out)
+            _kernel()(coefficients, ppoly.x, np.ascontiguousarray(t_).reshape(-1), int(order), False, out)
             values = out.reshape((*t_.shape, coefficients.shape[2]))
         else:
             values = self._ppoly(t_, nu=int(order))
