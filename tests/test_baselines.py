@@ -182,3 +182,21 @@ def test_a_valid_but_wrong_graphics_baseline_does_not_pass_on_the_fast_path(tmp_
     baseline.paths(root, NAME).graphics.write_bytes(other)
     outcome = check_figure(root, render(REGISTRY[NAME], graphics=False))
     assert not outcome.passed and outcome.reasons[0].startswith("graphics")
+
+
+def test_a_fifo_or_folder_in_a_baselines_place_is_refused_not_read(tmp_path):
+    """A FIFO would block the read forever and a folder would raise IsADirectoryError: each is
+    a failed verdict naming the file. Oracle: the verdict's reasons, in bounded time."""
+    import os
+
+    root = copy_figures(tmp_path / "figures")
+    where = baseline.paths(root, NAME)
+    where.png.unlink()
+    os.mkfifo(where.png)
+    outcome = check_figure(root, render(REGISTRY[NAME], graphics=False))
+    assert not outcome.passed and outcome.reasons == [f"baseline {where.png} is not a regular file"]
+    where.png.unlink()
+    where.graphics.unlink()
+    where.graphics.mkdir()
+    outcome = check_figure(root, render(REGISTRY[NAME], graphics=False))
+    assert not outcome.passed and outcome.reasons == [f"baseline {where.graphics} is not a regular file"]
