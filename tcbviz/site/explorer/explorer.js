@@ -89,6 +89,20 @@
     this.tablePage = 0;
     this.lastHash = null;
     this.presets = {};
+    // set by the drawing and the gestures; named here so that every field has one home
+    this.widths = null; // the canvas's and the speed plot's CSS px (measure)
+    this.keyNodes = null; // the key circles (null entries: keys drawn in the path)
+    this.curveLayers = []; // per layer: its segments' samples and polylines
+    this.mainSegments = []; // the chosen rule's curve: the samples the speed plot reads
+    this.speedF = null; // the speed plot's frame
+    this.pointers = {}; // touches down on the canvas (a pinch is two)
+    this.pinching = false;
+    this.sliding = null; // the dial whose slider is being dragged (one undo step)
+    this.editing = null; // the table cell being committed
+    this.importing = false; // a big file is being read
+    this.exportsStale = true;
+    this.lastCopied = "";
+    this.unit = 1; // data units per CSS px of the canvas (pixel)
     var problems = [], start = S.defaultState();
     try {
       start = S.normalise(JSON.parse(root.getAttribute("data-config") || "{}"), start);
@@ -1457,7 +1471,6 @@
       var near = this.nearestKey(this.toData(e), HIT * this.unit);
       if (near >= 0) { this.startDrag(e, near); return; }
     }
-    this.pointers = this.pointers || {};
     this.pointers[e.pointerId] = [e.clientX, e.clientY];
     var ids = Object.keys(this.pointers);
     if (ids.length === 2) { this.startPinch(); return; }
