@@ -1,12 +1,13 @@
 """What a failed figure check leaves behind: result files, diffs and an offline review page.
 
 For each figure that failed, or whose image drifted on another software stack, the results
-folder gets ``NAME/result.png``, ``NAME/baseline.png``, ``NAME/diff.png`` (and the same three
-for the text-free graphics layer), ``NAME/data-diff.txt``, ``NAME/result-data.json`` and
-``NAME/summary.json`` (the verdict as data); ``index.html`` shows them all, side by side,
-with a slider and a blink view. The page embeds its images and scripts, so it works offline
-and can be mailed around as one file. It is built from the folders' summaries, so the
-controller of a parallel (pytest-xdist) run can write it from its workers' results.
+folder gets ``NAME/result.png``, ``NAME/baseline.png``, ``NAME/diff.png`` (and the same
+three for the text-free graphics layer of a figure that failed), ``NAME/data-diff.txt``,
+``NAME/result-data.json`` and ``NAME/summary.json`` (the verdict as data); ``index.html``
+shows them all, side by side, with a slider and a blink view. The page embeds its images
+and scripts, so it works offline and can be mailed around as one file. It is built from the
+folders' summaries, so the controller of a parallel (pytest-xdist) run can write it from its
+workers' results.
 """
 
 from __future__ import annotations
@@ -56,7 +57,7 @@ def write_failure(results: Path, baselines: Path, outcome: Any) -> Path:
         "graphics-": (where.graphics, outcome.results.get("graphics")),
     }
     for prefix, (expected_path, result) in layers.items():
-        if result is None:
+        if result is None or (prefix and outcome.passed):  # a drifted figure's text-free layer agreed
             continue
         write_bytes_atomic(folder / f"{prefix}result.png", result)
         if expected_path.exists():
