@@ -253,14 +253,21 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _non_negative(text: str) -> int:
+def _whole_number(text: str, least: int) -> int:
+    """An argument that must be a whole number of at least ``least``."""
     try:
         value = int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"expected 0 or more, got {value}")
+    if value < least:
+        raise argparse.ArgumentTypeError(
+            f"expected 0 or more, got {value}" if least == 0 else f"expected at least {least}, got {value}"
+        )
     return value
+
+
+def _non_negative(text: str) -> int:
+    return _whole_number(text, 0)
 
 
 def _times_list(text: str) -> list[float]:
@@ -276,13 +283,7 @@ def _times_list(text: str) -> list[float]:
 
 
 def _positive(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected at least 1, got {value}")
-    return value
+    return _whole_number(text, 1)
 
 
 def _at_least_two(text: str) -> int:

@@ -225,6 +225,9 @@ def test_3d_keys_show_in_the_table_and_the_side_view_and_z_drags(page):
     assert len(state["points"][0]) == 3
     _assert_same_curve(page)
     assert page.is_visible(".tx-side")
+    # its label is 12 CSS px like the others (review: it was 12 of the view's data units, 29 px)
+    label = page.evaluate("() => document.querySelector('.tx-side text').getBoundingClientRect().height")
+    assert 10 <= label <= 20, label
     side_keys = page.locator(".tx-keydot-side")
     assert side_keys.count() == 8
     box = side_keys.nth(4).bounding_box()

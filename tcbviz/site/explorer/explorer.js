@@ -79,6 +79,7 @@
     this.history = new S.History();
     this.spline = null;
     this.compareSpline = null;
+    this.comparedState = null; // the state compareSpline was built from
     this.playTime = null;
     this.playFraction = 0;
     this.playing = false;
@@ -493,7 +494,10 @@
     try {
       // a drag moves a few keys: their neighbourhood is computed again, the same bits as a build
       this.spline = (moved ? TCB.rebuild(previous, S.options(this.state), moved) : this.build(this.state)).adoptLengths(previous);
-      this.compareSpline = this.state.compare ? this.build(this.state.compare) : null;
+      if (this.state.compare !== this.comparedState) { // A changes only by keep, swap, clear: not in a drag
+        this.compareSpline = this.state.compare ? this.build(this.state.compare) : null;
+        this.comparedState = this.state.compare;
+      }
     } catch (e) {
       this.message.textContent = (e.name || "Error") + ": " + e.message;
       this.markCell(e.message);
@@ -656,7 +660,8 @@
     });
     this.combNode = el("svg:path", { "class": "tx-comb", fill: "none", "stroke-width": this.unit }, scene);
     this.drawComb();
-    if (st.show.phantoms) this.drawPhantoms();
+    this.phantomGroup = el("svg:g", { "class": "tx-phantoms" }, scene);
+    this.drawPhantoms();
     this.handleNodes = [];
     if (st.show.handles) {
       for (var i = 0; i < st.points.length; i++) {
@@ -669,7 +674,8 @@
         this.placeHandles(i);
       }
     }
-    if (Array.isArray(st.ends)) this.drawEndTips();
+    this.tipGroup = el("svg:g", { "class": "tx-tips" }, scene);
+    this.drawEndTips();
     this.beadGroup = el("svg:g", { "class": "tx-beads" }, scene);
     this.drawBeads();
     this.drawKeys(focused);
@@ -758,9 +764,10 @@
   /* The phantom keys that "duplicate" and "reflect" invent beyond the ends (ends.neighbours):
    * duplicate repeats the end key, reflect mirrors the next key in through it, 2 P₀ − P₁. */
   Explorer.prototype.drawPhantoms = function () {
-    var st = this.state, n = st.points.length, u = this.unit;
-    if (st.ends !== "duplicate" && st.ends !== "reflect") return;
-    var g = el("svg:g", { "class": "tx-phantoms", "stroke-width": u }, this.scene);
+    var st = this.state, n = st.points.length, u = this.unit, g = this.phantomGroup;
+    g.innerHTML = "";
+    if (!st.show.phantoms || (st.ends !== "duplicate" && st.ends !== "reflect")) return;
+    g.setAttribute("stroke-width", u);
     [[0, 1, "P₋₁"], [n - 1, n - 2, "Pₙ"]].forEach(function (spec) {
       var end = st.points[spec[0]], inner = st.points[spec[1]];
       var ph = st.ends === "duplicate" ? end.slice() : end.map(function (x, k) { return 2 * x - inner[k]; });
@@ -817,11 +824,13 @@
   /* Given end tangents: the tips of the two end handles, draggable; the tip is P ± Δ/3 · T. */
   Explorer.prototype.drawEndTips = function () {
     var self = this, st = this.state, n = st.points.length, t = this.spline.times;
+    this.tipGroup.innerHTML = "";
+    if (!Array.isArray(st.ends)) return;
     [[0, t[1] - t[0], 1], [n - 1, t[n - 1] - t[n - 2], -1]].forEach(function (spec, which) {
       var i = spec[0], delta = spec[1], sign = spec[2], p = st.points[i], T = st.ends[which];
       var tip = [p[0] + sign * delta / 3 * T[0], (p[1] || 0) + sign * delta / 3 * (T[1] || 0)];
       var c = el("svg:circle", { cx: tip[0], cy: tip[1], r: HIT * self.unit, tabindex: "-1", role: "button", fill: "url(#" + self.uid("tip") + ")",
-        "class": "tx-tip", "aria-label": (which ? "end" : "start") + " tangent handle" }, self.scene);
+        "class": "tx-tip", "aria-label": (which ? "end" : "start") + " tangent handle" }, self.tipGroup);
       c.addEventListener("pointerdown", function (e) {
         self.commitPending();
         e.preventDefault();
@@ -898,7 +907,10 @@
     if (!this.updateSpeed(segs)) this.rescaleSpeed();
     if (this.state.show.beads) this.drawBeads();
     if (this.state.show.comb) this.drawComb();
-    if (this.state.show.phantoms || Array.isArray(st.ends)) { this.draw(); return; }
+    if (keys.indexOf(0) >= 0 || keys.indexOf(1) >= 0 || keys.indexOf(n - 2) >= 0 || keys.indexOf(n - 1) >= 0) {
+      this.drawPhantoms(); // they follow the two keys at each end
+      this.drawEndTips();
+    }
     this.placeDot();
     if (st.points[0].length === 3) this.drawSide();
     this.refreshLength();
@@ -925,7 +937,8 @@
     this.mainSegments.forEach(function (seg) {
       el("svg:polyline", { points: seg.samples.map(function (q) { return q.p[0] + "," + Z(q.p[2]); }).join(" ") }, g);
     });
-    el("svg:text", { x: f.x + 6 * su, y: 16 * su, "font-size": 12 * su, "class": "tx-label", text: "side view: z against x" }, svg);
+    // the size inline: .tx-label's 12px would be 12 of this view's data units
+    el("svg:text", { x: f.x + 6 * su, y: 16 * su, style: "font-size:" + 12 * su + "px", "class": "tx-label", text: "side view: z against x" }, svg);
     st.points.forEach(function (p, i) {
       var c = el("svg:circle", { cx: p[0], cy: Z(p[2]), r: 5 * su, "stroke-width": 2 * (HIT - 5) * su,
         "class": "tx-keydot-side" + (self.selection.indexOf(i) >= 0 ? " tx-selected" : "") }, svg);
@@ -972,6 +985,7 @@
     this.speedF = F;
     this.speedX = function (t) { return F.left + (F.W - F.left - F.right) * (t - F.t0) / (F.t1 - F.t0); };
     this.speedY = function (v) { return F.H - F.bottom - (F.H - F.top - F.bottom) * v / self.vmax; };
+    this.speedT = function (x) { return F.t0 + (F.t1 - F.t0) * (x - F.left) / (F.W - F.left - F.right); }; // speedX's inverse
     this.axisGroup = el("svg:g", { "class": "tx-axes" }, svg);
     this.drawSpeedAxes();
     if (compare.length) {
@@ -1101,7 +1115,7 @@
   Explorer.prototype.readSpeed = function (e) {
     if (!this.readout) return;
     var F = this.speedF, box = this.speed.getBoundingClientRect(), x = (e.clientX - box.left) * (F.W / box.width);
-    var t = F.t0 + (x - F.left) / (F.W - F.left - F.right) * (F.t1 - F.t0), s = this.spline;
+    var t = this.speedT(x), s = this.spline;
     if (!(t >= s.times[0] && t <= s.times[s.times.length - 1])) { this.readout.textContent = ""; this.pointerLine.style.display = "none"; return; }
     var text = "t = " + fmt(t) + ", speed " + fmt(speedOf(s.derivative(t, 1)));
     var c = this.compareSpline;
@@ -1143,14 +1157,13 @@
   /* ---- the timeline: every key time a slider (role, min, max, text), one tab stop ---- */
 
   Explorer.prototype.drawTimeline = function () {
-    var self = this, s = this.spline, svg = this.timeline, st = this.state, F = this.speedF || this.speedFrame();
+    // the speed plot's own time axis, so that a tick stands under its time in the plot
+    var self = this, svg = this.timeline, st = this.state, F = this.speedF, X = this.speedX;
     var W = F.W, H = 44;
     svg.setAttribute("viewBox", "0 0 " + W + " " + H);
     svg.innerHTML = "";
     addPaints(svg, this.uid("paint").replace(/-paint$/, ""));
-    var times = S.fullTimes(st), t0 = times[0], t1 = times[times.length - 1], n = st.points.length;
-    var X = function (t) { return F.left + (W - F.left - F.right) * (t - t0) / (t1 - t0); };
-    this.timelineX = X;
+    var times = S.fullTimes(st), t0 = times[0], t1 = times[times.length - 1];
     el("svg:line", { x1: X(t0), x2: X(t1), y1: 22, y2: 22, "class": "tx-axis" }, svg);
     if (times.length <= 60) { // the durations between the ticks, where they fit
       for (var k = 0; k + 1 < times.length; k++) {
@@ -1169,14 +1182,14 @@
 
   /* Drag tick i (the timeline stays; the tick is redrawn on every move). */
   Explorer.prototype.dragTick = function (e, i) {
-    var self = this, svg = this.timeline, F = this.speedF, times = S.fullTimes(this.state), t0 = times[0], t1 = times[times.length - 1];
+    var self = this, svg = this.timeline, F = this.speedF;
     this.commitPending();
     e.preventDefault();
     if (i < this.state.points.length) { this.select([i]); this.refresh(); }
     var box = svg.getBoundingClientRect(), first = true, W = F.W;
     this.dragging = -2;
     track(svg, e, function (ev) {
-      var at = t0 + (t1 - t0) * ((ev.clientX - box.left) * (W / box.width) - F.left) / (W - F.left - F.right);
+      var at = self.speedT((ev.clientX - box.left) * (W / box.width));
       self.change(function (next) { next.times[i] = Math.round(at * 100) / 100; }, { merge: !first });
       first = false;
     }, function () { self.endDrag(); });
@@ -1187,12 +1200,12 @@
     if (e.target.getAttribute("role") === "slider") return;
     var box = this.timeline.getBoundingClientRect(), F = this.speedF, x = (e.clientX - box.left) * (F.W / box.width);
     var times = S.fullTimes(this.state), best = -1, dist = Infinity, self = this;
-    times.forEach(function (t, i) { var d = Math.abs(self.timelineX(t) - x); if (d < dist) { dist = d; best = i; } });
+    times.forEach(function (t, i) { var d = Math.abs(self.speedX(t) - x); if (d < dist) { dist = d; best = i; } });
     if (best >= 0 && dist <= HIT * F.W / box.width) this.dragTick(e, best);
   };
 
   Explorer.prototype.tickSlider = function (svg, times, i, tabbable) {
-    var self = this, X = this.timelineX, n = this.state.points.length, t = times[i], closing = i >= n;
+    var self = this, X = this.speedX, n = this.state.points.length, t = times[i], closing = i >= n;
     var lo = i > 0 ? times[i - 1] : times[0] - 1e6, hi = i + 1 < times.length ? times[i + 1] : times[times.length - 1] + 1e6;
     var chosen = this.selection.indexOf(i) >= 0;
     var tick = el("svg:rect", { x: X(t) - 12, y: 8, width: 24, height: 24, tabindex: tabbable ? "0" : "-1", role: "slider",
@@ -1207,7 +1220,7 @@
 
   /* Arrow keys on a focused tick: ±0.01 (Shift ±0.1); Ctrl+arrows go to the next tick. */
   Explorer.prototype.onTickKey = function (e, i) {
-    var self = this, count = this.tickNodes.length;
+    var count = this.tickNodes.length;
     var step = { ArrowLeft: -1, ArrowDown: -1, ArrowRight: 1, ArrowUp: 1, PageDown: -10, PageUp: 10 }[e.key];
     if (!step) return;
     e.preventDefault();
@@ -1222,7 +1235,6 @@
     this.change(function (st) { st.times[i] = Math.round((st.times[i] + by) * 1e6) / 1e6; },
       { say: (i < this.state.points.length ? "key " + i : "closing") + " time " + fmt(this.state.times[i] + by) });
     this.focusTick(i);
-    void self;
   };
 
   Explorer.prototype.focusTick = function (i) {
@@ -1476,7 +1488,7 @@
     if (ids.length === 2) { this.startPinch(); return; }
     e.preventDefault();
     var pan = e.altKey || e.ctrlKey || e.metaKey || e.button === 1, startX = e.clientX, startY = e.clientY, moved = false;
-    var f0 = Object.assign({}, this.camera || this.frame), box = this.svg.getBoundingClientRect(), start = this.toData(e), band = null;
+    var f0 = Object.assign({}, this.camera || this.frame), start = this.toData(e), band = null;
     var ctm = this.svg.getScreenCTM(), perPx = ctm && ctm.a ? 1 / ctm.a : this.pixel(f0); // the drawn scale, exactly
     track(this.svg, e, function (ev) {
       if (self.pinching) return;
@@ -1509,7 +1521,6 @@
       }
       if (!moved) self.clickAt(ev);
     });
-    void box;
   };
 
   /* The key nearest to data point ``at`` within ``reach``, or -1. */
@@ -1529,8 +1540,7 @@
       if (d < nearest) { nearest = d; near = k; }
     });
     if (nearest <= reach) { this.select([near]); this.refreshSelection(); return; } // a near miss chooses, never adds
-    if (this.selection.length && !e.shiftKey) { this.select([]); this.refreshSelection(); if (this.state.points.length > 1) { this.addKeyAt(at); } return; }
-    this.addKeyAt(at);
+    this.addKeyAt(at); // the new key becomes the choice
   };
 
   /* A key on the nearest segment, halfway in time, where the click was. */
@@ -1654,22 +1664,16 @@
     if (dot) { this.keyNodes.forEach(function (c, k) { if (c) c.setAttribute("tabindex", k === i ? "0" : "-1"); }); dot.focus(); }
   };
 
-  Explorer.prototype.undo = function () {
-    var back = this.history.undo(this.state);
-    if (!back) return;
-    this.state = back;
-    this.select(this.selection.filter(function (k) { return k < back.points.length; }));
-    this.update(true);
-    this.say("undone");
-  };
+  Explorer.prototype.undo = function () { this.travel(this.history.undo(this.state), "undone"); };
+  Explorer.prototype.redo = function () { this.travel(this.history.redo(this.state), "redone"); };
 
-  Explorer.prototype.redo = function () {
-    var again = this.history.redo(this.state);
-    if (!again) return;
-    this.state = again;
-    this.select(this.selection.filter(function (k) { return k < again.points.length; }));
+  /* Go to a state from the history (null: there was none), keeping the choice that still exists. */
+  Explorer.prototype.travel = function (state, say) {
+    if (!state) return;
+    this.state = state;
+    this.select(this.selection.filter(function (k) { return k < state.points.length; }));
     this.update(true);
-    this.say("redone");
+    this.say(say);
   };
 
   /* ---------------------------------------------------------------- compare ---- */
