@@ -105,3 +105,25 @@ def pytester(pytester):
     assert hasattr(pytester, "_sys_modules_snapshot"), "pytest changed pytester's internals"
     pytester._sys_modules_snapshot = SysModulesSnapshot(preserve=lambda name: True)
     return pytester
+
+
+@pytest.fixture(scope="session")
+def render_folder(tmp_path_factory) -> Path:
+    """Where the ``pytest -m figures`` subprocesses of this test run keep their renders
+    (render_cache.py); under xdist one folder for all workers."""
+    base = tmp_path_factory.getbasetemp()
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        base = base.parent  # the run's folder, above the workers' own
+    folder = base / "renders"
+    folder.mkdir(exist_ok=True)
+    return folder
+
+
+@pytest.fixture
+def figure_run(pytester, monkeypatch, render_folder):
+    """A :class:`helpers.FigureRun` that shares this test run's renders."""
+    from helpers import FigureRun
+    from render_cache import FOLDER
+
+    monkeypatch.setenv(FOLDER, str(render_folder))
+    return FigureRun(pytester)

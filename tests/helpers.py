@@ -25,6 +25,7 @@ from tcbviz.stacks import for_kind
 
 ROOT = Path(__file__).resolve().parent.parent
 FIGURES = ROOT / "figures"
+TESTS = ROOT / "tests"
 
 
 def copy_baselines(target: Path, kinds: tuple[str, ...] = ("2d", "3d"), **overrides: Any) -> Path:
@@ -53,6 +54,49 @@ def copy_figures(target: Path) -> Path:
     """A plain copy of the committed baselines (manifest as committed) at ``target``."""
     shutil.copytree(FIGURES, target)
     return target
+
+
+# ---- pytest -m figures in a subprocess ---------------------------------------------------
+
+
+class FigureRun:
+    """A pytester project whose ``pytest -m figures`` checks the repository's figures against a
+    copy of its baselines, optionally under a mutation of tcbviz (a name in tcbviz.testing).
+
+    Its conftest installs render_cache.py: every such run of one test run shares the renders
+    made under the same mutation, so each figure is drawn once per mutation per test run
+    (the ``render_folder`` fixture names the folder).
+    """
+
+    def __init__(self, pytester: Any) -> None:
+        self.pytester = pytester
+        self.path: Path = pytester.path
+
+    def setup(self, baselines: str = "figures", mutation: str | None = None) -> Path:
+        """Baselines at ``baselines`` (stamped with the running stack), the checks, the ini."""
+        root = self.path / baselines
+        if not root.exists():
+            copy_baselines(root)  # the baselines' own stack is the running one
+        self.pytester.makeini(f"[pytest]\ntcbviz_baselines = {baselines}\n")
+        shutil.copyfile(TESTS / "test_figure_regression.py", self.path / "test_figs.py")
+        shutil.copyfile(TESTS / "render_cache.py", self.path / "render_cache.py")
+        self.mutate(mutation)
+        return root
+
+    def mutate(self, mutation: str | None) -> None:
+        """Run the next checks under ``mutation``, or unchanged (None)."""
+        from render_cache import conftest
+
+        self.pytester.makeconftest(conftest(mutation))
+
+    def run(self, *args: str, cache: bool = False) -> Any:
+        """``pytest -m figures ARGS`` in a subprocess; ``cache=False`` adds ``-p no:cacheprovider``.
+
+        Hypothesis's plugin is left out: these runs have no property test, and its summary
+        would import hypothesis (1.6 s) in every one of them.
+        """
+        options = ("-p", "no:hypothesispytest", *(() if cache else ("-p", "no:cacheprovider")))
+        return self.pytester.runpytest_subprocess("-m", "figures", *options, *args)
 
 
 # ---- Sphinx -------------------------------------------------------------------------------

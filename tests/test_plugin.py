@@ -9,7 +9,6 @@ from __future__ import annotations
 import shutil
 from pathlib import Path
 
-import pytest
 from cases import IMAGE_ONLY_ON_A_DRIFTED_STACK, MUST_FAIL
 from helpers import copy_figures, restamp
 
@@ -18,28 +17,9 @@ from tcbviz.cli import main
 from tcbviz.figures import REGISTRY
 from tcbviz.stacks import for_kind
 
-HERE = Path(__file__).parent
 IMAGE_ONLY = IMAGE_ONLY_ON_A_DRIFTED_STACK
 SWAPPED = MUST_FAIL["incoming and outgoing swapped"]  # what swapped tangents fail
 CHECKS = len(REGISTRY) + 1  # every figure, and the orphan-baseline check
-
-MUTATED = """
-import tcbviz.testing
-_mutation = tcbviz.testing.{mutation}()
-_mutation.__enter__()
-"""
-
-
-def _setup(pytester: pytest.Pytester, baselines: str = "figures", mutation: str | None = None) -> Path:
-    root = pytester.path / baselines
-    if not root.exists():
-        copy_figures(root)
-        restamp(root)  # the baselines' own stack is the running one, whatever this machine has
-    pytester.makeini(f"[pytest]\ntcbviz_baselines = {baselines}\n")
-    (pytester.path / "test_figs.py").write_text((HERE / "test_figure_regression.py").read_text())
-    if mutation:
-        pytester.makeconftest(MUTATED.format(mutation=mutation))
-    return root
 
 
 def _fake_old_stack(root: Path) -> None:
@@ -47,44 +27,42 @@ def _fake_old_stack(root: Path) -> None:
     restamp(root, kinds=("2d",), matplotlib="3.10.9", freetype="2.6.1")
 
 
-def test_xdist_workers_results_are_merged_in_the_controller(pytester):
+def test_xdist_workers_results_are_merged_in_the_controller(figure_run):
     """Under -n 2 each worker overwrote index.html and the summary was missing."""
-    _setup(pytester, mutation="swapped_tangents")
-    result = pytester.runpytest_subprocess("-m", "figures", "-p", "no:cacheprovider", "-n", "2")
+    figure_run.setup(mutation="swapped_tangents")
+    result = figure_run.run("-n", "2")
     result.assert_outcomes(failed=len(SWAPPED), passed=CHECKS - len(SWAPPED))
     result.stdout.fnmatch_lines(
         ["*tcbviz figure regression*", f"*{len(REGISTRY)} figures checked against*, {len(SWAPPED)} failed*"]
     )
-    page = (pytester.path / ".tcbviz-results" / "index.html").read_text()
+    page = (figure_run.path / ".tcbviz-results" / "index.html").read_text()
     assert f"{len(SWAPPED)} figure(s) differ" in page
     for name in SWAPPED:
         assert f'id="{name}"' in page
 
 
-def test_a_green_run_retires_the_previous_review_page(pytester):
-    _setup(pytester, mutation="swapped_tangents")
-    pytester.runpytest_subprocess("-m", "figures", "-p", "no:cacheprovider", "-k", "note-5 or note-3")
-    results = pytester.path / ".tcbviz-results"
+def test_a_green_run_retires_the_previous_review_page(figure_run):
+    figure_run.setup(mutation="swapped_tangents")
+    figure_run.run("-k", "note-5 or note-3")
+    results = figure_run.path / ".tcbviz-results"
     assert (results / "index.html").exists() and (results / "note-5-continuity").exists()
-    (pytester.path / "conftest.py").unlink()
-    result = pytester.runpytest_subprocess(
-        "-m", "figures", "-p", "no:cacheprovider", "-k", "note-5 or note-3"
-    )
+    figure_run.mutate(None)
+    result = figure_run.run("-k", "note-5 or note-3")
     result.assert_outcomes(passed=2)
     assert not results.exists(), sorted(p.name for p in results.rglob("*"))
 
 
-def test_the_approve_command_names_baselines_kept_elsewhere(pytester):
-    _setup(pytester, baselines="elsewhere/baselines", mutation="swapped_tangents")
-    result = pytester.runpytest_subprocess("-m", "figures", "-p", "no:cacheprovider", "-k", "note-5")
+def test_the_approve_command_names_baselines_kept_elsewhere(figure_run):
+    figure_run.setup(baselines="elsewhere/baselines", mutation="swapped_tangents")
+    result = figure_run.run("-k", "note-5")
     result.stdout.fnmatch_lines(["*tcbviz figures --accept --out elsewhere/baselines note-5-continuity*"])
 
 
-def test_a_drifted_stack_reports_the_image_layer_and_fails_only_real_changes(pytester):
+def test_a_drifted_stack_reports_the_image_layer_and_fails_only_real_changes(figure_run):
     """An image-only change (another math font) on a stack whose rasteriser differs from the
     baselines' is reported, not failed; the summary says what differs."""
-    _fake_old_stack(_setup(pytester, mutation="math_font_changed"))
-    result = pytester.runpytest_subprocess("-m", "figures", "-p", "no:cacheprovider")
+    _fake_old_stack(figure_run.setup(mutation="math_font_changed"))
+    result = figure_run.run()
     result.assert_outcomes(passed=CHECKS)
     result.stdout.fnmatch_lines(
         [
@@ -94,26 +72,24 @@ def test_a_drifted_stack_reports_the_image_layer_and_fails_only_real_changes(pyt
             "*drift  note-4-tension: image: * pixels differ beyond anti-aliasing*(reported, not failed*",
         ]
     )
-    page = (pytester.path / ".tcbviz-results" / "index.html").read_text()
+    page = (figure_run.path / ".tcbviz-results" / "index.html").read_text()
     assert "drifted" in page and "matplotlib 3.10.9 -&gt;" in page
     # strict: the image-only figures now fail, and one the mutation leaves alone still passes
     # (a subset: the non-strict run above covered every figure)
     chosen = [*IMAGE_ONLY, "note-3-catmull-rom"]
-    strict = pytester.runpytest_subprocess(
-        "-m", "figures", "-p", "no:cacheprovider", "--tcbviz-strict", "-k", " or ".join(chosen)
-    )
+    strict = figure_run.run("--tcbviz-strict", "-k", " or ".join(chosen))
     strict.assert_outcomes(failed=len(IMAGE_ONLY), passed=1)
     strict.stdout.fnmatch_lines(["*stack differs from the baselines': matplotlib 3.10.9 -> *"])
 
 
-def test_a_drifted_stack_still_fails_every_real_change(pytester):
+def test_a_drifted_stack_still_fails_every_real_change(figure_run):
     """Also after a drifted run has filled pytest's cache of image verdicts: the cache is
     keyed by the PNG just rendered, so a real change can never hit a remembered pass."""
-    _fake_old_stack(_setup(pytester, mutation="math_font_changed"))
-    pytester.runpytest_subprocess("-m", "figures").assert_outcomes(passed=CHECKS)
-    assert list((pytester.path / ".pytest_cache").rglob("*imagediff*")), "the cache was filled"
-    pytester.makeconftest(MUTATED.format(mutation="swapped_tangents"))
-    result = pytester.runpytest_subprocess("-m", "figures")
+    _fake_old_stack(figure_run.setup(mutation="math_font_changed"))
+    figure_run.run(cache=True).assert_outcomes(passed=CHECKS)
+    assert list((figure_run.path / ".pytest_cache").rglob("*imagediff*")), "the cache was filled"
+    figure_run.mutate("swapped_tangents")
+    result = figure_run.run(cache=True)
     result.assert_outcomes(failed=len(SWAPPED), passed=CHECKS - len(SWAPPED))
     result.stdout.fnmatch_lines(["*approve: the stack differs from the baselines'*--accept-stack*"])
 
@@ -131,7 +107,8 @@ def test_accept_refuses_on_another_stack_and_accept_stack_restamps(tmp_path, cap
     assert main(["figures", "--accept-stack", "--out", str(root)]) == 0
     for name, entry in baseline.read_manifest(root)["figures"].items():
         assert entry["stack"] == for_kind(entry["kind"]), name
-    assert main(["figures", "--accept", "--out", str(root)]) == 0  # the stacks agree again
+    # the stacks agree again, for a figure of each kind (the loop above read every entry)
+    assert main(["figures", "--accept", "note-3-catmull-rom", "space-curve", "--out", str(root)]) == 0
 
 
 def test_accept_is_not_refused_for_packages_that_write_no_file(tmp_path, capsys):
@@ -147,11 +124,11 @@ def test_accept_is_not_refused_for_packages_that_write_no_file(tmp_path, capsys)
     assert "pillow 9.0.0 -> " in err and "pip install pillow==9.0.0" in err and "--accept-stack" in err
 
 
-def test_a_failure_shows_the_test_not_the_plugin_and_a_command_that_runs(pytester):
+def test_a_failure_shows_the_test_not_the_plugin_and_a_command_that_runs(figure_run):
     """No plugin source in the traceback (C.12), the approve command is one that exists here,
     and one figure is 'figure', not 'figures'."""
-    _setup(pytester, mutation="swapped_tangents")
-    result = pytester.runpytest_subprocess("-m", "figures", "-p", "no:cacheprovider", "-k", "note-5")
+    figure_run.setup(mutation="swapped_tangents")
+    result = figure_run.run("-k", "note-5")
     result.assert_outcomes(failed=1)
     text = result.stdout.str()
     assert "def check(self" not in text and "__tracebackhide__" not in text
@@ -159,3 +136,27 @@ def test_a_failure_shows_the_test_not_the_plugin_and_a_command_that_runs(pyteste
     command = next(line for line in text.splitlines() if "approve the changes" in line).split(": ", 1)[1]
     executable = command.split(" figures --accept")[0]
     assert Path(executable).exists() or shutil.which(executable), command
+
+
+def test_each_figure_is_drawn_once_per_mutation_and_never_reused_across_mutations(
+    figure_run, tmp_path, monkeypatch
+):
+    """The plugin tests' runs share renders (render_cache.py): a second run under the same
+    mutation draws nothing, and a run under another mutation, or none, draws its own."""
+    from render_cache import DRAWS, FOLDER
+
+    monkeypatch.setenv(FOLDER, str(tmp_path))  # this test's own folder: no other test's draws
+    figure_run.setup(mutation="swapped_tangents")
+    pick = ("-k", "note-5 or note-3")
+    figure_run.run(*pick).assert_outcomes(failed=1, passed=1)
+    figure_run.run(*pick).assert_outcomes(failed=1, passed=1)  # the same verdicts from reused renders
+    figure_run.mutate(None)
+    figure_run.run(*pick).assert_outcomes(passed=2)
+    draws = sorted((tmp_path / DRAWS).read_text().splitlines())
+    assert draws == [
+        "graphics note-5-continuity swapped_tangents",  # its PNG differs: the check needs the layer
+        "render note-3-catmull-rom None",
+        "render note-3-catmull-rom swapped_tangents",
+        "render note-5-continuity None",
+        "render note-5-continuity swapped_tangents",
+    ]

@@ -93,24 +93,9 @@ def test_fresh_process_rerender_passes_every_figure():
     assert done.returncode == 0, done.stdout + done.stderr[-3000:]
 
 
-CONFTEST_MUTATED = """
-import tcbviz.testing
-_mutation = tcbviz.testing.swapped_tangents()
-_mutation.__enter__()
-"""
-
-
-def _run_figures(pytester, *args):
-    pytester.makeini(f"[pytest]\ntcbviz_baselines = {pytester.path / 'figures'}\n")
-    here = Path(__file__).parent
-    (pytester.path / "test_figs.py").write_text((here / "test_figure_regression.py").read_text())
-    copy_baselines(pytester.path / "figures")
-    return pytester.runpytest_subprocess("-m", "figures", "-p", "no:cacheprovider", *args)
-
-
-def test_pytest_m_figures_fails_under_a_mutation_and_writes_the_review_page(pytester):
-    pytester.makeconftest(CONFTEST_MUTATED)
-    result = _run_figures(pytester, "-k", "note-5 or note-3")
+def test_pytest_m_figures_fails_under_a_mutation_and_writes_the_review_page(figure_run):
+    figure_run.setup(mutation="swapped_tangents")
+    result = figure_run.run("-k", "note-5 or note-3")
     result.assert_outcomes(failed=1, passed=1)
     result.stdout.fnmatch_lines(
         [
@@ -119,17 +104,18 @@ def test_pytest_m_figures_fails_under_a_mutation_and_writes_the_review_page(pyte
             "*tcbviz figures --accept note-5-continuity*",
         ]
     )
-    page = pytester.path / ".tcbviz-results" / "index.html"
+    page = figure_run.path / ".tcbviz-results" / "index.html"
     assert "note-5-continuity" in page.read_text()
-    assert (pytester.path / ".tcbviz-results" / "note-5-continuity" / "diff.png").exists()
+    assert (figure_run.path / ".tcbviz-results" / "note-5-continuity" / "diff.png").exists()
 
 
-def test_pytest_m_figures_passes_untouched_and_flags_missing_and_orphan_baselines(pytester):
-    result = _run_figures(pytester, "-k", "note-3")
+def test_pytest_m_figures_passes_untouched_and_flags_missing_and_orphan_baselines(figure_run):
+    figure_run.setup()
+    result = figure_run.run("-k", "note-3")
     result.assert_outcomes(passed=1)
-    (pytester.path / "figures" / "note-3-catmull-rom.png").unlink()
-    (pytester.path / "figures" / "retired-figure.png").write_bytes(b"x")
-    result = _run_figures(pytester, "-k", "note-3 or every_baseline")
+    (figure_run.path / "figures" / "note-3-catmull-rom.png").unlink()
+    (figure_run.path / "figures" / "retired-figure.png").write_bytes(b"x")
+    result = figure_run.run("-k", "note-3 or every_baseline")
     result.assert_outcomes(failed=2)
     result.stdout.fnmatch_lines(
         [
