@@ -20,7 +20,7 @@ from tcbviz import END_CONDITIONS, RULES, __version__
 from tcbviz.advice import DEFAULT_BASELINES
 from tcbviz.export import FORMATS as _EXPORT_FORMATS
 from tcbviz.export import SUFFIXES as _EXPORT_SUFFIXES
-from tcbviz.render import FORMATS as _RENDER_FORMATS
+from tcbviz.rendering.mpl import FORMATS as _RENDER_FORMATS
 
 FORMATS = tuple(_RENDER_FORMATS)
 EXPORT_FORMATS = _EXPORT_FORMATS
@@ -619,8 +619,8 @@ def _curve(args: argparse.Namespace) -> Any:
 
 
 def _plot(args: argparse.Namespace) -> int:
-    from tcbviz import render
     from tcbviz.plot import plot_spline
+    from tcbviz.rendering import mpl as render
 
     fmt = args.out.suffix.lower().lstrip(".")
     if fmt not in FORMATS:

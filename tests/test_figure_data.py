@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.figure import Figure
 
-from tcbviz.render import figure_data
+from tcbviz.rendering.data import figure_data
 
 
 def _axes():

@@ -210,7 +210,7 @@ def _style_of(spec: FigureSpec) -> Any:
     """The style context a 2-D figure is drawn in (see :attr:`FigureSpec.style`)."""
     from contextlib import nullcontext
 
-    from tcbviz import render as r2d
+    from tcbviz.rendering import mpl as r2d
 
     if spec.style == "tcbviz":
         return r2d.style()
@@ -232,14 +232,15 @@ def render(spec: FigureSpec, formats: tuple[str, ...] = ("png",), *, graphics: b
     is kept, and :meth:`Rendered.graphics_layer` rasterises it on demand without drawing it
     again.
     """
-    from tcbviz import render as r2d
+    from tcbviz.rendering import data as drawn
+    from tcbviz.rendering import mpl as r2d
 
     wanted = ("png", *(f for f in formats if f != "png"))
     if spec.kind == "2d":
         with _style_of(spec):
             fig = spec.builder(**spec.params)
             files = {"png": r2d.save(fig, "png")}
-            data = r2d.figure_data(fig)  # read as the PNG was drawn, before any other draw
+            data = drawn.figure_data(fig)  # read as the PNG was drawn, before any other draw
             files.update({fmt: r2d.save(fig, fmt) for fmt in wanted[1:]})
             if graphics:
                 return Rendered(spec, files, r2d.graphics_png(fig), data)
@@ -249,12 +250,12 @@ def render(spec: FigureSpec, formats: tuple[str, ...] = ("png",), *, graphics: b
                 return r2d.graphics_png(fig)
 
         return Rendered(spec, files, None, data, draw_graphics)
-    from tcbviz import render3d
+    from tcbviz.rendering import vtk as render3d
 
     plotter = spec.builder(**spec.params)
     try:
         png = render3d.screenshot_png(plotter)
-        data = render3d.mesh_data(plotter)
+        data = drawn.mesh_data(plotter)
         layer = render3d.graphics_png(plotter)  # text, legends and scalar bars hidden
     finally:
         plotter.close()

@@ -17,7 +17,7 @@ from tcbviz.figures.style import (  # noqa: F401  (the figure families import th
     SAMPLES_PER_SEGMENT,
     sample_times,
 )
-from tcbviz.render import new_figure
+from tcbviz.rendering.mpl import new_figure
 
 #: The six keys of the note's Figures 3–6 (those of Geometric Tools' unit test of its TCB
 #: curve), on a 300×300 canvas drawn with y pointing up, as that test draws its images.

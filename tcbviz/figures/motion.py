@@ -9,7 +9,7 @@ import numpy as np
 from tcbviz.core.spline import TCBSpline
 from tcbviz.figures import FigureSpec, explorer_state
 from tcbviz.figures._draw import CURVE, INK, NOTE_KEYS, RED_KEY, canvas, draw_curve, draw_keys, fixed_legend
-from tcbviz.render import new_figure
+from tcbviz.rendering.mpl import new_figure
 
 TIME_COLOR, LENGTH_COLOR = "#d62728", "#2ca02c"
 

@@ -9,7 +9,7 @@ import numpy as np
 from tcbviz.core.spline import TCBSpline
 from tcbviz.figures import FigureSpec, explorer_state
 from tcbviz.figures._draw import INK, draw_keys, fixed_legend
-from tcbviz.render import new_figure
+from tcbviz.rendering.mpl import new_figure
 
 #: Five keys whose time steps differ: 1, 3, 1, 2, so every interior key sees Δᵢ₋₁ ≠ Δᵢ. The
 #: path doubles back (x falls from key 1 to key 2), so it cannot be read as a graph y(t).

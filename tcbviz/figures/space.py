@@ -9,7 +9,7 @@ import numpy as np
 from tcbviz.core.spline import TCBSpline
 from tcbviz.figures import FigureSpec
 from tcbviz.figures._draw import sample
-from tcbviz.render3d import new_plotter
+from tcbviz.rendering.vtk import new_plotter
 
 #: Seven keys of a space curve, and the key the figures vary.
 KEYS = (

@@ -1,7 +1,7 @@
 """Comparing the data behind two renderings of a figure: numbers to a tolerance, the rest exactly.
 
-The data are JSON-like trees (dicts, lists, numbers, strings) as :func:`tcbviz.render.figure_data`
-and :func:`tcbviz.render3d.mesh_data` produce them. Lists of numbers are compared as arrays.
+The data are JSON-like trees (dicts, lists, numbers, strings) as :func:`tcbviz.rendering.data.figure_data`
+and :func:`tcbviz.rendering.data.mesh_data` produce them. Lists of numbers are compared as arrays.
 """
 
 from __future__ import annotations

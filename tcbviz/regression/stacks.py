@@ -70,7 +70,7 @@ def stack(with_3d: bool = True) -> dict[str, str]:
         "machine": platform.machine(),
     }
     if with_3d:
-        from tcbviz.render3d import renderer_info
+        from tcbviz.rendering.vtk import renderer_info
 
         info["vtk"] = _version("vtk")
         info["pyvista"] = _version("pyvista")

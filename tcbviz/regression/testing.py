@@ -84,7 +84,7 @@ def shifted_drawing(pixels: int = 1) -> Iterator[None]:
 @contextlib.contextmanager
 def _styled(**rc: Any) -> Iterator[None]:
     """Draw inside the tcbviz style with some rcParams changed."""
-    from tcbviz import render
+    from tcbviz.rendering import mpl as render
 
     original = render.style
 

@@ -136,11 +136,12 @@ def rendered(
     kind = kind_of(figure)
     spec = user_spec(name, kind, tolerance, source)
     if kind == "2d":
-        from tcbviz import render as r2d
+        from tcbviz.rendering import mpl as r2d
+        from tcbviz.rendering.data import figure_data
 
         with _style(style):
             png = r2d.save(figure, "png")
-            data = r2d.figure_data(figure)
+            data = figure_data(figure)
 
         def draw_graphics() -> bytes:
             with _style(style):
@@ -149,7 +150,8 @@ def rendered(
         return Rendered(spec, {"png": png}, None, data, draw_graphics)
     import pyvista as pv
 
-    from tcbviz import render3d
+    from tcbviz.rendering import vtk as render3d
+    from tcbviz.rendering.data import mesh_data
 
     plotter = figure
     if isinstance(figure, pv.DataSet):
@@ -158,7 +160,7 @@ def rendered(
     else:
         render3d.ensure_headless()
     png = render3d.screenshot_png(plotter)
-    data = render3d.mesh_data(plotter)
+    data = mesh_data(plotter)
     layer = render3d.graphics_png(plotter)
     if plotter is not figure:
         plotter.close()
