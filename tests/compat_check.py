@@ -7,7 +7,6 @@ there is no drift to report. Each test first checks that the stack really differ
 
 from __future__ import annotations
 
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -20,10 +19,9 @@ from tcbviz.figures import REGISTRY, render
 from tcbviz.testing import MUTATIONS
 
 HERE = Path(__file__).parent
-ROOT = HERE.parent
-FIGURES = ROOT / "figures"
 sys.path.insert(0, str(HERE))
 from cases import IMAGE_ONLY_ON_A_DRIFTED_STACK, MUST_FAIL  # noqa: E402  (one list of what must fail)
+from helpers import FIGURES, TESTS, copy_figures  # noqa: E402
 
 pytest_plugins = ["pytester"]
 
@@ -40,8 +38,8 @@ def _drifted_stack():
 
 
 def test_pytest_m_figures_has_no_hard_failure_and_reports_the_drift(pytester):
-    shutil.copytree(FIGURES, pytester.path / "figures")
-    (pytester.path / "test_figs.py").write_text((HERE / "test_figure_regression.py").read_text())
+    copy_figures(pytester.path / "figures")  # as committed: their stack is not this one
+    (pytester.path / "test_figs.py").write_text((TESTS / "test_figure_regression.py").read_text())
     pytester.makeini("[pytest]\ntcbviz_baselines = figures\n")
     result = pytester.runpytest_subprocess("-m", "figures", "-p", "no:cacheprovider", "-n", "2")
     print(result.stdout.str()[-6000:])
@@ -66,8 +64,7 @@ def test_every_real_change_still_fails_or_is_reported(mutation):
 
 
 def test_accept_refuses_on_this_stack(tmp_path):
-    root = tmp_path / "figures"
-    shutil.copytree(FIGURES, root)
+    root = copy_figures(tmp_path / "figures")
     done = subprocess.run(
         [sys.executable, "-m", "tcbviz", "figures", "--accept", "--out", str(root)],
         capture_output=True,

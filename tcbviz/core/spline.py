@@ -29,12 +29,12 @@ class TCBSpline(HermiteSpline):
         τ, γ and β, one value for all keys or one per key, each in [-1, 1]. Default 0
         (Catmull–Rom).
     rule : {"eberly", "kochanek-bartels", "span", "barry-goldman"}
-        How tangents account for non-uniform key times (see :mod:`tcbviz.tangents`). All
+        How tangents account for non-uniform key times (see :mod:`tcbviz.core.tangents`). All
         four give the note's eqs (6)–(7) when the times are uniform.
     match_speed : bool
         Rescale each key's incoming and outgoing tangents to a common length, eqs (12)–(13).
     ends : {"natural", "duplicate", "reflect", "closed"} or (start_tangent, end_tangent)
-        End condition (see :mod:`tcbviz.ends`), or the outgoing tangent at the first key and
+        End condition (see :mod:`tcbviz.core.ends`), or the outgoing tangent at the first key and
         the incoming tangent at the last key, each of shape ``(d,)``, in time units.
 
     Attributes
@@ -42,6 +42,14 @@ class TCBSpline(HermiteSpline):
     points : ndarray, shape (n, d)
     times : ndarray, shape (n,) or (n + 1,)
     tension, continuity, bias : ndarray, shape (n,)
+        Read-only, one value per key.
+    rule : str
+        The rule the tangents were computed with (a key of :data:`tcbviz.core.tangents.RULES`).
+    ends : str
+        The end condition: ``"natural"``, ``"duplicate"``, ``"reflect"``, ``"closed"``, or
+        ``"tangents"`` where the end tangents were given.
+    match_speed : bool
+        Whether eqs (12)–(13) rescaled the tangents.
     incoming, outgoing : ndarray, shape (n, d)
         :math:`T^I_i` and :math:`T^O_i` in time units (dX/dt), exactly as they enter eq (1).
         On an open curve ``incoming[0]`` and ``outgoing[-1]`` are not used.
@@ -59,7 +67,7 @@ class TCBSpline(HermiteSpline):
 
     See Also
     --------
-    tcbviz.tangents : the four rules and eqs (12)–(13).
+    tcbviz.core.tangents : the four rules and eqs (12)–(13).
     scipy.interpolate.CubicHermiteSpline : a Hermite spline with one tangent per key.
 
     Notes
