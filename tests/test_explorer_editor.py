@@ -216,6 +216,27 @@ def test_the_grid_snaps_a_dragged_key(page):
     assert all(abs(c / step - round(c / step)) < 1e-9 for c in moved), (moved, step)
 
 
+def test_the_handles_follow_a_dragged_key_as_tcbviz_plot_draws_them(page):
+    """Oracle: tcbviz.plot.handle_segments of the page's keys, after a drag has moved a key
+    (and so its neighbours' tangents: every key's handles are read)."""
+    from tcbviz.plot import handle_segments
+
+    start = screen_of(page, NOTE_KEYS[2])
+    page.mouse.move(*start)
+    page.mouse.down()
+    page.mouse.move(start[0] + 41, start[1] + 17, steps=4)
+    page.mouse.up()
+    state = page_state(page)
+    assert state["points"][2] != NOTE_KEYS[2]
+    drawn = page.evaluate(
+        """() => ["tx-in", "tx-out"].map(c => Array.from(document.querySelectorAll("polyline." + c),
+             l => l.getAttribute("points").split(" ").map(p => p.split(",").map(Number))))"""
+    )
+    incoming, outgoing = handle_segments(_spline(state))
+    np.testing.assert_allclose(drawn[0], incoming, rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(drawn[1], outgoing, rtol=1e-12, atol=1e-9)
+
+
 # ---- 4. 3-D keys ------------------------------------------------------------------------------
 
 

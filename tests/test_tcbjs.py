@@ -342,3 +342,51 @@ def test_rebuild_after_a_drag_is_the_same_bits_as_build():
     result = json.loads(done.stdout)
     assert result["differ"] == [] and result["same"] == len(cases)
     assert result["local"] == []
+
+
+HANDLES = r"""
+const TCB = require(process.argv[1]);
+const cases = JSON.parse(require("fs").readFileSync(0, "utf8"));
+process.stdout.write(JSON.stringify(cases.map(function (c) {
+  const s = TCB.build(c);
+  return s.points.map(function (_, i) { return s.handles(i); });
+})));
+"""
+
+
+def test_the_handles_the_explorer_draws_are_plots_to_the_last_bit():
+    """Oracle: tcbviz.plot.handle_segments (what ``tcbviz plot`` and the figures draw), on 300
+    random curves of every end condition, 1 to 3 coordinates and uneven times; exact equality
+    of every coordinate. The explorer draws tcb.js's ``handles`` (review: the geometry was
+    written twice, once in explorer.js)."""
+    from tcbviz.plot import handle_segments
+
+    rng = np.random.default_rng(20)
+    cases = []
+    for _ in range(300):
+        n, dim = int(rng.integers(2, 9)), int(rng.integers(1, 4))
+        ends = ["natural", "duplicate", "reflect", "closed", "tangents"][int(rng.integers(5))]
+        steps = rng.uniform(0.1, 3, n if ends == "closed" else n - 1)
+        cases.append(
+            {
+                "points": rng.uniform(-100, 100, (n, dim)).tolist(),
+                "times": np.concatenate([[0], np.cumsum(steps)]).tolist(),
+                "tension": rng.uniform(-1, 1, n).round(2).tolist(),
+                "rule": ["eberly", "kochanek-bartels", "span", "barry-goldman"][int(rng.integers(4))],
+                "ends": rng.uniform(-5, 5, (2, dim)).tolist() if ends == "tangents" else ends,
+            }
+        )
+    if NODE is None:
+        pytest.fail("node is needed to test tcb.js")
+    done = subprocess.run(
+        [NODE, "-e", HANDLES, TCB_JS], input=json.dumps(cases), capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 0, done.stderr
+    for case, drawn in zip(cases, json.loads(done.stdout), strict=True):
+        ends = tuple(case["ends"]) if isinstance(case["ends"], list) else case["ends"]
+        spline = TCBSpline(
+            case["points"], case["times"], tension=case["tension"], rule=case["rule"], ends=ends
+        )
+        incoming, outgoing = handle_segments(spline)
+        assert np.array_equal([h["incoming"] for h in drawn], incoming), case
+        assert np.array_equal([h["outgoing"] for h in drawn], outgoing), case

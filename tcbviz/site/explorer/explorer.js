@@ -850,14 +850,12 @@
   };
 
   Explorer.prototype.placeHandles = function (i) {
-    var s = this.spline, st = this.state, n = st.points.length, times = s.times;
-    var before = i > 0 ? times[i] - times[i - 1] : (st.ends === "closed" ? times[n] - times[n - 1] : times[1] - times[0]);
-    var after = i < times.length - 1 ? times[i + 1] - times[i] : before;
-    var p = st.points[i], tin = s.incoming[i], tout = s.outgoing[i];
     var nodes = this.handleNodes[i];
     if (!nodes) return;
-    nodes[0].setAttribute("points", (p[0] - before / 3 * tin[0]) + "," + ((p[1] || 0) - before / 3 * (tin[1] || 0)) + " " + p[0] + "," + (p[1] || 0));
-    nodes[1].setAttribute("points", p[0] + "," + (p[1] || 0) + " " + (p[0] + after / 3 * tout[0]) + "," + ((p[1] || 0) + after / 3 * (tout[1] || 0)));
+    var h = this.spline.handles(i);  // tcb.js: the geometry of tcbviz.plot.handle_segments
+    function xy(p) { return p[0] + "," + (p[1] || 0); }
+    nodes[0].setAttribute("points", xy(h.incoming[0]) + " " + xy(h.incoming[1]));
+    nodes[1].setAttribute("points", xy(h.outgoing[0]) + " " + xy(h.outgoing[1]));
   };
 
   /* The play dot, and at it the velocity and acceleration (drawn as a handle would be: v·Δ/3,

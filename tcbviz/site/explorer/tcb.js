@@ -634,6 +634,21 @@
     return lo;
   };
 
+  /* The Bézier handles of key i, as tcbviz.plot.handle_segments: P - Δin/3 · T^I to P and
+   * P to P + Δout/3 · T^O, Δin and Δout the steps of the segments arriving and leaving. On a
+   * closed curve key 0's arriving segment is the closing one; an end key of an open curve
+   * has its only segment's step on both sides. The same operations in the same order. */
+  Spline.prototype.handles = function (i) {
+    var t = this.times, n = this.points.length;
+    var before = i > 0 ? t[i] - t[i - 1] : (this.ends === "closed" ? t[n] - t[n - 1] : t[1] - t[0]);
+    var after = i < t.length - 1 ? t[i + 1] - t[i] : before;
+    var p = this.points[i], tin = this.incoming[i], tout = this.outgoing[i];
+    return {
+      incoming: [p.map(function (x, k) { return x - before / 3 * tin[k]; }), p.slice()],
+      outgoing: [p.slice(), p.map(function (x, k) { return x + after / 3 * tout[k]; })],
+    };
+  };
+
   var ORDER_NAMES = ["position", "velocity", "acceleration", "jerk"];
 
   /* Derivative of the given order (0-3) at time t, as TCBSpline.derivative.
