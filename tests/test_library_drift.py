@@ -98,15 +98,76 @@ def test_a_baseline_recorded_before_ticks_were_marked_still_passes(tmp_path):
     assert judge(again, rendered(_decay(), "decay"), current_stack=same).passed
 
 
-@pytest.mark.parametrize("bbox", ["tight", "standard"])
-def test_an_image_frame_is_recorded_only_when_the_png_is_the_whole_figure(bbox):
+def _red_block(title: str = "a title") -> Figure:
+    """A solid red image under a title and a two-line label: text that a tight crop follows."""
+    fig = Figure(figsize=(4, 3), dpi=80)
+    ax = fig.add_subplot()
+    ax.imshow(np.zeros((12, 9)), cmap="Reds", vmin=-1, vmax=0, interpolation="nearest")
+    ax.set_title(title)
+    ax.set_ylabel("a long label\nover two lines")
+    return fig
+
+
+@pytest.mark.parametrize(
+    ("bbox", "dpi"), [(None, "figure"), ("tight", "figure"), ("tight", 150), ("tight", 72)]
+)
+def test_an_image_frame_is_where_the_png_shows_the_image(bbox, dpi):
+    """Oracle: the text-free layer's PNG itself, which the drift rule reads. The frame, as
+    fractions of that PNG, is within 2 px (the rule's margin) of the red pixels, whether the
+    PNG is the whole figure or cropped to its tight box (savefig.bbox: tight, at any
+    savefig.dpi)."""
+    import io
+
+    import matplotlib
+    from PIL import Image
+
+    with matplotlib.rc_context({"savefig.bbox": bbox, "savefig.dpi": dpi}):
+        drawn = rendered(_red_block(), "red")
+        layer = drawn.graphics_layer()
+    png = np.asarray(Image.open(io.BytesIO(layer)).convert("RGB")).astype(int)
+    height, width = png.shape[:2]
+    rows, cols = np.nonzero((png[..., 0] > 80) & (png[..., 1] < 40) & (png[..., 2] < 40))
+    shown = [cols.min(), height - rows.max() - 1, cols.max() + 1, height - rows.min()]  # x0, y0, x1, y1
+    ((x0, y0, x1, y1),) = [image["frame"] for ax in drawn.data["axes"] for image in ax.get("images", [])]
+    np.testing.assert_allclose([x0 * width, y0 * height, x1 * width, y1 * height], shown, atol=2)
+
+
+def test_in_a_tight_png_a_resampled_image_is_drift_and_a_longer_title_is_not(tmp_path):
+    """A tight crop follows the text: the frames move with it, and they are not data. On a
+    stack that resamples otherwise the image is drift; a real text change still fails."""
     import matplotlib
 
-    with matplotlib.rc_context({"savefig.bbox": None if bbox == "standard" else "tight"}):
-        data = rendered(_heatmap(), "heatmap").data
-    frames = [image.get("frame") for ax in data["axes"] for image in ax.get("images", [])]
-    if bbox == "tight":
-        assert frames == [None]
-    else:
-        ((x0, y0, x1, y1),) = frames
-        assert 0 <= x0 < x1 <= 1 and 0 <= y0 < y1 <= 1
+    def red(interpolation="nearest", title="a title"):
+        fig = _red_block(title)
+        fig.axes[0].images[0].set_data(np.add.outer(np.arange(12.0), np.arange(9.0)) / -20)
+        fig.axes[0].images[0].set_interpolation(interpolation)
+        return fig
+
+    same, other = _stacks()
+    with matplotlib.rc_context({"savefig.bbox": "tight"}):  # the layers are drawn as judged
+        stored = _store(tmp_path, red(), "red")
+        on_other = judge(stored, rendered(red(interpolation="bilinear"), "red"), current_stack=other)
+        assert on_other.passed, on_other.reasons
+        assert any("only inside images" in d for d in on_other.drift)
+        assert not judge(stored, rendered(red(interpolation="bilinear"), "red"), current_stack=same).passed
+        assert not judge(stored, rendered(red(title="a title, longer"), "red"), current_stack=other).passed
+
+
+def test_frames_are_not_data_so_old_tight_baselines_still_pass(tmp_path):
+    """A baseline recorded when a tight PNG got no frame passes against a render that has
+    one: frames are never compared as data."""
+    import json
+
+    import matplotlib
+
+    same, _ = _stacks()
+    with matplotlib.rc_context({"savefig.bbox": "tight"}):
+        stored = _store(tmp_path, _red_block(), "red")
+        path = stored.paths.data
+        old = json.loads(path.read_text())
+        for ax in old["axes"]:
+            for image in ax.get("images", []):
+                del image["frame"]
+        path.write_text(json.dumps(old))
+        again = rendered(_red_block(), "red")
+        assert judge(Baselines(tmp_path / "figures").load("red"), again, current_stack=same).passed

@@ -425,14 +425,32 @@ def judge(
 _RESAMPLED = "this matplotlib resamples otherwise than the baselines'; the images' values are equal"
 
 
-def _without_ticks(data: dict[str, Any], labels: bool = False) -> dict[str, Any]:
-    """The data without the record of which texts are tick labels, and with ``labels``
-    without those texts themselves."""
-    rest = {k: v for k, v in data.items() if k != "ticks"}
+def _comparable(data: dict[str, Any], ticks: bool = True, labels: bool = False) -> dict[str, Any]:
+    """The data as the data layer compares them.
+
+    Never the images' frames: a frame marks where the PNG holds an image, for the drift rule
+    of :func:`_only_inside_images`; it follows from the axes recorded beside it and, in a PNG
+    cropped to ``savefig.bbox: tight``, from the extent of the text, which is the font's
+    choice. With ``ticks=False`` also without the record of which texts are tick labels (a
+    baseline recorded before tcbviz marked them), and with ``labels`` without those texts.
+    """
+    rest = {k: v for k, v in data.items() if k != "ticks" or ticks}
+    if isinstance(data.get("axes"), list):
+        rest["axes"] = [_frameless(ax) for ax in data["axes"]]
     if labels:
-        ticks = set(data.get("ticks", []))
-        rest["texts"] = [t for i, t in enumerate(data.get("texts", [])) if i not in ticks]
+        chosen = set(data.get("ticks", []))
+        rest.pop("ticks", None)
+        rest["texts"] = [t for i, t in enumerate(data.get("texts", [])) if i not in chosen]
     return rest
+
+
+def _frameless(ax: Any) -> Any:
+    if not isinstance(ax, dict) or not isinstance(ax.get("images"), list):
+        return ax
+    images = [
+        {k: v for k, v in im.items() if k != "frame"} if isinstance(im, dict) else im for im in ax["images"]
+    ]
+    return {**ax, "images": images}
 
 
 def _library_choices_in_data(stored: Any, rendered: Any, ctx: _Context) -> list[str]:
@@ -444,7 +462,7 @@ def _library_choices_in_data(stored: Any, rendered: Any, ctx: _Context) -> list[
     """
     if not ctx.raster_drift or "ticks" not in stored.data or "ticks" not in rendered.data:
         return []
-    expected, actual = _without_ticks(stored.data, labels=True), _without_ticks(rendered.data, labels=True)
+    expected, actual = _comparable(stored.data, labels=True), _comparable(rendered.data, labels=True)
     rest = compare_data(expected, actual, ctx.tol.data_rtol, ctx.tol.data_atol)
     if not rest.equal:
         return []
@@ -479,7 +497,7 @@ def _only_inside_images(stored: Any, rendered: Any, results: dict[str, Any], ctx
         return False
     differing = np.abs(a - b).max(axis=2) > ctx.tol.channel
     height, width = differing.shape
-    for x0, y0, x1, y1 in frames:  # fractions of the figure, origin bottom left; rows from the top
+    for x0, y0, x1, y1 in frames:  # fractions of the PNG, origin bottom left; rows from the top
         left, right = max(0, int(x0 * width) - 2), min(width, int(np.ceil(x1 * width)) + 2)
         top, bottom = (
             max(0, int(height - y1 * height) - 2),
@@ -490,12 +508,14 @@ def _only_inside_images(stored: Any, rendered: Any, results: dict[str, Any], ctx
 
 
 def _judge_data(stored: Any, rendered: Any, tol: Tolerance) -> tuple[DataDiff | None, list[str]]:
-    """The data layer: its diff and what fails. A baseline recorded before tcbviz marked
-    the tick labels (no ``ticks``) is compared without that mark."""
+    """The data layer: its diff and what fails. The images' frames are not compared, and a
+    baseline recorded before tcbviz marked the tick labels (no ``ticks``) is compared
+    without that mark (see :func:`_comparable`)."""
     if stored.data_error is not None:
         return None, [f"data: {stored.data_error}"]
-    actual = rendered.data if "ticks" in stored.data else _without_ticks(rendered.data)
-    data = compare_data(stored.data, actual, tol.data_rtol, tol.data_atol)
+    marked = "ticks" in stored.data
+    expected, actual = _comparable(stored.data), _comparable(rendered.data, ticks=marked)
+    data = compare_data(expected, actual, tol.data_rtol, tol.data_atol)
     if data.equal:
         return data, []
     return data, [

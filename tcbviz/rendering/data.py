@@ -97,17 +97,41 @@ def _image(image: Any) -> dict[str, Any]:
 
 
 def _frame(image: Any) -> list[float] | None:
-    """Where an image is drawn, as fractions of its figure (x0, y0, x1, y1; origin bottom left)."""
+    """Where an image is drawn, as fractions of the text-free layer's PNG (x0, y0, x1, y1;
+    origin bottom left), the layer the drift rule reads: the whole figure, or with
+    ``savefig.bbox: tight`` the box matplotlib crops that PNG to (the tight box of the figure
+    without its text, padded by ``savefig.pad_inches``)."""
     import matplotlib
 
     figure = image.get_figure()
-    if figure is None or matplotlib.rcParams["savefig.bbox"] == "tight":
-        return None  # a cropped PNG: fractions of the figure are not fractions of the file
+    if figure is None:
+        return None
     box = image.get_window_extent()
     if box is None or not np.all(np.isfinite(box.extents)):
         return None
-    width, height = figure.bbox.width, figure.bbox.height
-    return _numbers([box.x0 / width, box.y0 / height, box.x1 / width, box.y1 / height])
+    x0, y0, x1, y1 = (value / figure.dpi for value in box.extents)  # inches, as the crop box
+    saved = _saved_box(figure, matplotlib.rcParams["savefig.bbox"], matplotlib.rcParams["savefig.pad_inches"])
+    if saved is None:
+        return None
+    left, bottom, width, height = saved
+    return _numbers(
+        [(x0 - left) / width, (y0 - bottom) / height, (x1 - left) / width, (y1 - bottom) / height]
+    )
+
+
+def _saved_box(figure: Any, bbox: Any, pad: Any) -> tuple[float, float, float, float] | None:
+    """The part of the figure its text-free PNG holds, in inches (left, bottom, width,
+    height), as ``savefig`` chooses it from the rcParams; None for an empty figure."""
+    from tcbviz.rendering.mpl import texts_hidden
+
+    if bbox != "tight":
+        width, height = figure.get_size_inches()
+        return 0.0, 0.0, float(width), float(height)
+    with texts_hidden(figure):
+        tight = figure.get_tightbbox().padded(pad)  # as savefig crops (text measured at figure dpi)
+    if tight.width <= 0 or tight.height <= 0:
+        return None
+    return float(tight.x0), float(tight.y0), float(tight.width), float(tight.height)
 
 
 def _tick_labels(fig: Any) -> list[Any]:

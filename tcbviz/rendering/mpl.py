@@ -52,18 +52,25 @@ def save(fig: Any, fmt: str) -> bytes:
     return buffer.getvalue()
 
 
-def graphics_png(fig: Any) -> bytes:
-    """The figure as PNG with every text hidden: the layer font drift cannot touch."""
+@contextmanager
+def texts_hidden(fig: Any) -> Iterator[None]:
+    """Every visible text of the figure hidden for as long as the context lasts."""
     from matplotlib.text import Text
 
     texts = [t for t in fig.findobj(Text) if t.get_visible()]
     for text in texts:
         text.set_visible(False)
     try:
-        return save(fig, "png")
+        yield
     finally:
         for text in texts:
             text.set_visible(True)
+
+
+def graphics_png(fig: Any) -> bytes:
+    """The figure as PNG with every text hidden: the layer font drift cannot touch."""
+    with texts_hidden(fig):
+        return save(fig, "png")
 
 
 def embed_png(png: bytes, formats: list[str]) -> dict[str, bytes]:
