@@ -5,7 +5,7 @@ the mutations of :data:`tcbviz.testing.MUTATIONS`. Columns: data values that dif
 of the text-free layer that differ, the full image's RMS and unexplained fraction, and the
 verdict under each policy: on the baselines' own stack (any image difference fails: the
 same figure there is the same bytes) and on a stack whose rasteriser differs (the
-anti-aliasing-aware tolerance applies). The tolerances in tcbviz.compare.DEFAULT_TOLERANCE
+anti-aliasing-aware tolerance applies). The tolerances in tcbviz.regression.compare.DEFAULT_TOLERANCE
 and the registry are chosen from this table.
 
 With ``--write`` it also writes the files the docs' regression guide includes, so that the
@@ -24,9 +24,9 @@ from dataclasses import replace
 from pathlib import Path
 
 from tcbviz import baseline
-from tcbviz.atomic import write_bytes_atomic
-from tcbviz.compare import DEFAULT_TOLERANCE, compare_data, compare_images
 from tcbviz.figures import REGISTRY, render
+from tcbviz.regression.atomic import write_bytes_atomic
+from tcbviz.regression.compare import DEFAULT_TOLERANCE, compare_data, compare_images
 from tcbviz.testing import MUTATIONS, font_drift
 
 DOCS = Path(__file__).resolve().parent.parent / "docs"

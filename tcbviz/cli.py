@@ -534,7 +534,7 @@ def _stack_refusal(root: Path, specs: list[Any]) -> str:
     """Why ``--accept`` must not write here, or "" when no package that writes the files differs.
 
     Only a difference that can change the bytes of the files it would rewrite refuses
-    (:data:`tcbviz.stacks.FILE_WRITERS`): another numpy or scipy changes no baseline file.
+    (:data:`tcbviz.regression.stacks.FILE_WRITERS`): another numpy or scipy changes no baseline file.
     """
     from tcbviz import advice
     from tcbviz.regression import baseline, stacks

@@ -8,8 +8,8 @@ the true values of the mathematics rounded once to the nearest float64. They do 
 on the CPU, on numpy or on the order of any float operation, and regenerating the vectors
 on any machine gives the same bytes.
 
-The conventions are those of :class:`tcbviz.TCBSpline` (see :mod:`tcbviz.tangents` and
-:mod:`tcbviz.ends`); tests hold the two implementations to each other through the vectors.
+The conventions are those of :class:`tcbviz.TCBSpline` (see :mod:`tcbviz.core.tangents` and
+:mod:`tcbviz.core.ends`); tests hold the two implementations to each other through the vectors.
 """
 
 from __future__ import annotations

@@ -1,5 +1,5 @@
 """Speed, arc length and motion along a TCB spline: the methods :class:`~tcbviz.TCBSpline`
-inherits from :class:`AlongTheCurve` (the numerics are in :mod:`tcbviz.arclength`)."""
+inherits from :class:`AlongTheCurve` (the numerics are in :mod:`tcbviz.core.arclength`)."""
 
 from __future__ import annotations
 
@@ -59,7 +59,7 @@ class AlongTheCurve:
         r"""Arc length :math:`s(t) = \int_{t_0}^{t} |d\mathbf{X}/dt|\,dt` from the start.
 
         Computed per segment by Gauss–Legendre quadrature on pieces cut at the minima and
-        maxima of the speed and graded towards near-zeros of it (see :mod:`tcbviz.arclength`),
+        maxima of the speed and graded towards near-zeros of it (see :mod:`tcbviz.core.arclength`),
         to float64 rounding. ``arc_length(spline.times)`` is the cumulative table at the keys.
 
         Parameters
@@ -173,7 +173,7 @@ class AlongTheCurve:
         return self.time_at_length(np.linspace(0.0, self.length, int(n)))
 
     def motion(self, speed: Any = None, *, duration: float | None = None) -> Any:
-        """Travel the curve at a chosen speed: a :class:`~tcbviz.motion.Motion`.
+        """Travel the curve at a chosen speed: a :class:`~tcbviz.core.motion.Motion`.
 
         Parameters
         ----------
@@ -187,7 +187,7 @@ class AlongTheCurve:
 
         Returns
         -------
-        tcbviz.motion.Motion
+        tcbviz.core.motion.Motion
         """
         from tcbviz.core.motion import Motion
 

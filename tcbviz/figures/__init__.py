@@ -47,7 +47,7 @@ class FigureSpec:
     params : mapping
         Keyword arguments of the builder: the figure's configuration.
     tolerance : mapping
-        Image-comparison tolerances for the regression tests (see :mod:`tcbviz.compare`).
+        Image-comparison tolerances for the regression tests (see :mod:`tcbviz.regression.compare`).
     explore : mapping or None
         The explorer's starting state for this figure (its main curve: ``points``,
         ``times``, per-key ``tension``/``continuity``/``bias``, ``rule``, ``ends``,

@@ -11,7 +11,7 @@ The public surface:
   :func:`compare_data`.
 
 In pytest the ``figure_regression`` fixture and the ``tcbviz_figure`` marker do all of this
-(:mod:`tcbviz.pytest_plugin`); see the docs' "Image regression tests" and "Coming from
+(:mod:`tcbviz.regression.pytest_plugin`); see the docs' "Image regression tests" and "Coming from
 pytest-mpl or pytest-pyvista".
 """
 

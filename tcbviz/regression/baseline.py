@@ -15,7 +15,7 @@ reading a figure's files once (:meth:`Baselines.load`, the comparison's input: s
 :func:`tcbviz.regression.compare.judge`), writing, and the files nobody owns. The module
 functions below are the same operations on a folder given by path.
 
-Every file is written atomically (:func:`tcbviz.atomic.write_bytes_atomic`). The manifest is
+Every file is written atomically (:func:`tcbviz.regression.atomic.write_bytes_atomic`). The manifest is
 changed under a lock on the folder, so that two runs into one folder merge their entries,
 and a figure's entry is removed before its files are rewritten and restored after: however
 a run is interrupted, every entry describes the files present.
@@ -198,7 +198,7 @@ def orphans(root: Path | str) -> list[Path]:
 
 
 def data_bytes(data: dict[str, Any]) -> bytes:
-    """Canonical JSON of a figure's data: rounded (:func:`tcbviz.datadiff.canonical`), sorted
+    """Canonical JSON of a figure's data: rounded (:func:`tcbviz.regression.datadiff.canonical`), sorted
     keys, compact, one line."""
     text = json.dumps(canonical(data), sort_keys=True, separators=(",", ":"), allow_nan=False)
     return (text + "\n").encode()

@@ -2,7 +2,7 @@
 
 Both are drawn on the running stack, where the same figure is the same bytes, so the layers
 are held strictly: the data within the data layer's float tolerance, the text-free layer and
-the image within the pixel allowances of :class:`~tcbviz.compare.Tolerance`.
+the image within the pixel allowances of :class:`~tcbviz.regression.compare.Tolerance`.
 """
 
 from __future__ import annotations
@@ -30,7 +30,7 @@ def check_figures_equal(
     test, reference : matplotlib Figure, pyvista Plotter or pyvista mesh
         Of the same kind.
     tolerance : mapping, optional
-        Fields of :class:`tcbviz.compare.Tolerance`.
+        Fields of :class:`tcbviz.regression.compare.Tolerance`.
 
     Returns
     -------

@@ -207,20 +207,20 @@ class FigureRegression:
             digits, ``.``, ``_``, ``-``; the files are ``NAME.png``, ``graphics/NAME.png``
             and ``data/NAME.json`` under the baseline folder.
         tolerance : mapping, optional
-            Fields of :class:`tcbviz.compare.Tolerance` for this check.
+            Fields of :class:`tcbviz.regression.compare.Tolerance` for this check.
         style : optional
             A matplotlib style for saving the figure; none by default (no style is forced
             on a project's figure).
 
         Returns
         -------
-        tcbviz.compare.FigureCheck
+        tcbviz.regression.compare.FigureCheck
             When the figure passes (its ``drift`` lists image differences that were
             reported, not failed, because the rasterising stack differs from the baselines').
 
         Raises
         ------
-        tcbviz.compare.FigureMismatch
+        tcbviz.regression.compare.FigureMismatch
             When it does not, or its baseline is missing (unless ``--tcbviz-accept``):
             the message gives the numbers, the stack comparison, where the results and the
             review page are, and the command that approves it.
@@ -351,7 +351,7 @@ class FigureRegression:
 
         Raises
         ------
-        tcbviz.compare.FigureMismatch
+        tcbviz.regression.compare.FigureMismatch
             When a layer differs.
         """
         __tracebackhide__ = True

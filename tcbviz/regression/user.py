@@ -123,7 +123,7 @@ def rendered(
     name : str
         The baseline's name (see :func:`check_name`).
     tolerance : mapping, optional
-        Fields of :class:`tcbviz.compare.Tolerance` to change for this figure.
+        Fields of :class:`tcbviz.regression.compare.Tolerance` to change for this figure.
     style : str, dict or path, optional
         A matplotlib style for the saving; none by default (the figure as drawn).
 
