@@ -105,7 +105,10 @@ def install(mutation: str | None) -> None:
     def render(spec: Any, formats: tuple[str, ...] = ("png",), *, graphics: bool = True) -> Any:
         if figures.REGISTRY.get(spec.name) is not spec:
             return draw(spec, formats, graphics=graphics)
-        key = _key("render", spec.name, tuple(formats), mutation)
+        key, layer_key = (
+            _key("render", spec.name, tuple(formats), mutation),
+            _key("graphics", spec.name, mutation),
+        )
         kept = _load(folder, key)
         if kept is None:
             _drawn(folder, "render", spec.name, mutation)
@@ -113,14 +116,14 @@ def install(mutation: str | None) -> None:
             kept = {"files": rendered.files, "data": rendered.data}
             _store(folder, key, kept)
             if rendered.graphics is not None:  # a 3-D figure's layer comes with its render
-                _store(folder, _key("graphics", spec.name, mutation), rendered.graphics)
+                _store(folder, layer_key, rendered.graphics)
             elif rendered._draw_graphics is not None:
                 lazy = rendered._draw_graphics
 
                 def draw_and_keep() -> bytes:
                     _drawn(folder, "graphics", spec.name, mutation)
                     layer = lazy()
-                    _store(folder, _key("graphics", spec.name, mutation), layer)
+                    _store(folder, layer_key, layer)
                     return layer
 
                 rendered._draw_graphics = draw_and_keep

@@ -11,6 +11,7 @@ import json
 import shutil
 import subprocess
 from importlib.resources import files
+from typing import Any
 
 import numpy as np
 import pytest
@@ -45,27 +46,57 @@ process.stdout.write(JSON.stringify(out));
 """
 
 
-def run_node(cases: list[dict]) -> list[dict]:
+def node(script: str, payload: Any) -> Any:
+    """Run ``script`` under node with tcb.js's path as its argument and ``payload`` as JSON
+    on its standard input; its standard output, parsed."""
     if NODE is None:
         pytest.fail("node is needed to test tcb.js (it is on every machine of this project's kind)")
     done = subprocess.run(
-        [NODE, "-e", HARNESS, TCB_JS], input=json.dumps(cases), capture_output=True, text=True, timeout=120
+        [NODE, "-e", script, TCB_JS], input=json.dumps(payload), capture_output=True, text=True, timeout=120
     )
     assert done.returncode == 0, done.stderr
     return json.loads(done.stdout)
 
 
-def python_outcome(options: dict) -> tuple[str, str]:
+def run_node(cases: list[dict]) -> list[dict]:
+    return node(HARNESS, cases)
+
+
+def python_spline(options: dict) -> TCBSpline:
+    """TCBSpline of the options TCB.build takes (``matchSpeed``, ends as lists)."""
     kwargs = {k: v for k, v in options.items() if k not in ("points", "times", "matchSpeed")}
     if "matchSpeed" in options:
         kwargs["match_speed"] = options["matchSpeed"]
     if isinstance(kwargs.get("ends"), list):
         kwargs["ends"] = tuple(kwargs["ends"])
+    return TCBSpline(options.get("points"), options.get("times"), **kwargs)
+
+
+def python_outcome(options: dict) -> tuple[str, str]:
     try:
-        TCBSpline(options.get("points"), options.get("times"), **kwargs)
+        python_spline(options)
     except (TypeError, ValueError) as exc:
         return type(exc).__name__, str(exc)
     return "ok", ""
+
+
+def random_options(rng: np.random.Generator, max_keys: int) -> dict:
+    """TCB.build's options for a random curve: 2 to ``max_keys - 1`` keys of 1 to 3
+    coordinates at uneven times, random dials, any rule, end condition and speed matching."""
+    n, dim = int(rng.integers(2, max_keys)), int(rng.integers(1, 4))
+    ends = ["natural", "duplicate", "reflect", "closed", "tangents"][int(rng.integers(5))]
+    steps = rng.uniform(0.1, 3, n if ends == "closed" else n - 1)
+    points = rng.uniform(-100, 100, (n, dim))
+    return {
+        "points": points.tolist(),
+        "times": np.concatenate([[0], np.cumsum(steps)]).tolist(),
+        "tension": rng.uniform(-1, 1, n).round(2).tolist(),
+        "continuity": rng.uniform(-1, 1, n).round(2).tolist(),
+        "bias": rng.uniform(-1, 1, n).round(2).tolist(),
+        "rule": ["eberly", "kochanek-bartels", "span", "barry-goldman"][int(rng.integers(4))],
+        "matchSpeed": bool(rng.random() < 0.3),
+        "ends": rng.uniform(-5, 5, (2, dim)).tolist() if ends == "tangents" else ends,
+    }
 
 
 P3 = [[0, 0], [1, 1], [2, 0]]
@@ -315,31 +346,14 @@ def test_rebuild_after_a_drag_is_the_same_bits_as_build():
     rng = np.random.default_rng(18)
     cases = []
     for _ in range(1500):
-        n, dim = int(rng.integers(2, 12)), int(rng.integers(1, 4))
-        ends = ["natural", "duplicate", "reflect", "closed", "tangents"][int(rng.integers(5))]
-        steps = rng.uniform(0.1, 3, n if ends == "closed" else n - 1)
-        points = rng.uniform(-100, 100, (n, dim))
-        before = {
-            "points": points.tolist(),
-            "times": np.concatenate([[0], np.cumsum(steps)]).tolist(),
-            "tension": rng.uniform(-1, 1, n).round(2).tolist(),
-            "continuity": rng.uniform(-1, 1, n).round(2).tolist(),
-            "bias": rng.uniform(-1, 1, n).round(2).tolist(),
-            "rule": ["eberly", "kochanek-bartels", "span", "barry-goldman"][int(rng.integers(4))],
-            "matchSpeed": bool(rng.random() < 0.3),
-            "ends": rng.uniform(-5, 5, (2, dim)).tolist() if ends == "tangents" else ends,
-        }
+        before = random_options(rng, max_keys=12)
+        points = np.asarray(before["points"])
+        n, dim = points.shape
         moved = sorted({int(rng.integers(n)) for _ in range(int(rng.integers(1, 3)))})
         after = points.copy()
         after[moved] += rng.uniform(-40, 40, (len(moved), dim))
         cases.append({"before": before, "points": after.tolist(), "moved": moved})
-    if NODE is None:
-        pytest.fail("node is needed to test tcb.js")
-    done = subprocess.run(
-        [NODE, "-e", REBUILD, TCB_JS], input=json.dumps(cases), capture_output=True, text=True, timeout=120
-    )
-    assert done.returncode == 0, done.stderr
-    result = json.loads(done.stdout)
+    result = node(REBUILD, cases)
     assert result["differ"] == [] and result["same"] == len(cases)
     assert result["local"] == []
 
@@ -356,37 +370,15 @@ process.stdout.write(JSON.stringify(cases.map(function (c) {
 
 def test_the_handles_the_explorer_draws_are_plots_to_the_last_bit():
     """Oracle: tcbviz.plot.handle_segments (what ``tcbviz plot`` and the figures draw), on 300
-    random curves of every end condition, 1 to 3 coordinates and uneven times; exact equality
+    random curves of every rule and end condition, 1 to 3 coordinates and uneven times; exact equality
     of every coordinate. The explorer draws tcb.js's ``handles`` (review: the geometry was
     written twice, once in explorer.js)."""
     from tcbviz.plot import handle_segments
 
     rng = np.random.default_rng(20)
-    cases = []
-    for _ in range(300):
-        n, dim = int(rng.integers(2, 9)), int(rng.integers(1, 4))
-        ends = ["natural", "duplicate", "reflect", "closed", "tangents"][int(rng.integers(5))]
-        steps = rng.uniform(0.1, 3, n if ends == "closed" else n - 1)
-        cases.append(
-            {
-                "points": rng.uniform(-100, 100, (n, dim)).tolist(),
-                "times": np.concatenate([[0], np.cumsum(steps)]).tolist(),
-                "tension": rng.uniform(-1, 1, n).round(2).tolist(),
-                "rule": ["eberly", "kochanek-bartels", "span", "barry-goldman"][int(rng.integers(4))],
-                "ends": rng.uniform(-5, 5, (2, dim)).tolist() if ends == "tangents" else ends,
-            }
-        )
-    if NODE is None:
-        pytest.fail("node is needed to test tcb.js")
-    done = subprocess.run(
-        [NODE, "-e", HANDLES, TCB_JS], input=json.dumps(cases), capture_output=True, text=True, timeout=120
-    )
-    assert done.returncode == 0, done.stderr
-    for case, drawn in zip(cases, json.loads(done.stdout), strict=True):
-        ends = tuple(case["ends"]) if isinstance(case["ends"], list) else case["ends"]
-        spline = TCBSpline(
-            case["points"], case["times"], tension=case["tension"], rule=case["rule"], ends=ends
-        )
+    cases = [random_options(rng, max_keys=9) for _ in range(300)]
+    for case, drawn in zip(cases, node(HANDLES, cases), strict=True):
+        spline = python_spline(case)
         incoming, outgoing = handle_segments(spline)
         assert np.array_equal([h["incoming"] for h in drawn], incoming), case
         assert np.array_equal([h["outgoing"] for h in drawn], outgoing), case

@@ -72,10 +72,9 @@ def _patch(patch: Any) -> dict[str, Any]:
     }
 
 
-def _image(image: Any) -> dict[str, Any]:
+def _image(image: Any, saved: tuple[float, float, float, float] | None) -> dict[str, Any]:
     """An image's placement, colour mapping and values, block-averaged to at most 16 × 16,
-    and where it is drawn (``frame``: its box as fractions of the figure, origin bottom left;
-    left out when the figure is saved cropped, ``savefig.bbox: tight``)."""
+    and where it is drawn (``frame``, see :func:`_frame`; ``saved`` is :func:`_saved_box`)."""
     array = np.ma.filled(np.ma.asarray(image.get_array(), dtype=np.float64), np.nan)
     rows, cols = array.shape[:2]
     step_r, step_c = max(1, -(-rows // 16)), max(1, -(-cols // 16))
@@ -90,45 +89,44 @@ def _image(image: Any) -> dict[str, Any]:
         "cmap": image.get_cmap().name,
         "values": _no_nan(_numbers(blocks)),  # a fully masked block is None, not NaN (JSON)
     }
-    frame = _frame(image)
+    frame = _frame(image, saved)
     if frame is not None:
         entry["frame"] = frame
     return entry
 
 
-def _frame(image: Any) -> list[float] | None:
+def _frame(image: Any, saved: tuple[float, float, float, float] | None) -> list[float] | None:
     """Where an image is drawn, as fractions of the text-free layer's PNG (x0, y0, x1, y1;
     origin bottom left), the layer the drift rule reads: the whole figure, or with
     ``savefig.bbox: tight`` the box matplotlib crops that PNG to (the tight box of the figure
-    without its text, padded by ``savefig.pad_inches``)."""
-    import matplotlib
-
+    without its text, padded by ``savefig.pad_inches``): ``saved``, in inches."""
     figure = image.get_figure()
-    if figure is None:
+    if figure is None or saved is None:
         return None
     box = image.get_window_extent()
     if box is None or not np.all(np.isfinite(box.extents)):
         return None
     x0, y0, x1, y1 = (value / figure.dpi for value in box.extents)  # inches, as the crop box
-    saved = _saved_box(figure, matplotlib.rcParams["savefig.bbox"], matplotlib.rcParams["savefig.pad_inches"])
-    if saved is None:
-        return None
     left, bottom, width, height = saved
     return _numbers(
         [(x0 - left) / width, (y0 - bottom) / height, (x1 - left) / width, (y1 - bottom) / height]
     )
 
 
-def _saved_box(figure: Any, bbox: Any, pad: Any) -> tuple[float, float, float, float] | None:
+def _saved_box(figure: Any) -> tuple[float, float, float, float] | None:
     """The part of the figure its text-free PNG holds, in inches (left, bottom, width,
     height), as ``savefig`` chooses it from the rcParams; None for an empty figure."""
+    import matplotlib
+
     from tcbviz.rendering.mpl import texts_hidden
 
-    if bbox != "tight":
+    if matplotlib.rcParams["savefig.bbox"] != "tight":
         width, height = figure.get_size_inches()
         return 0.0, 0.0, float(width), float(height)
     with texts_hidden(figure):
-        tight = figure.get_tightbbox().padded(pad)  # as savefig crops (text measured at figure dpi)
+        tight = figure.get_tightbbox().padded(
+            matplotlib.rcParams["savefig.pad_inches"]
+        )  # as savefig crops (text measured at figure dpi)
     if tight.width <= 0 or tight.height <= 0:
         return None
     return float(tight.x0), float(tight.y0), float(tight.width), float(tight.height)
@@ -181,6 +179,8 @@ def figure_data(fig: Any) -> dict[str, Any]:
     """
     from matplotlib.text import Text
 
+    # where the PNG's crop lies, once for the figure (a tight box costs a layout of its artists)
+    saved = _saved_box(fig) if any(ax.images for ax in fig.axes) else None
     axes = []
     for ax in fig.axes:
         entry: dict[str, Any] = {
@@ -194,7 +194,7 @@ def figure_data(fig: Any) -> dict[str, Any]:
         if hasattr(ax, "get_zlim"):
             entry["zlim"] = _numbers(ax.get_zlim())
         if ax.images:  # only where there are images: other figures' data stay as they were
-            entry["images"] = [_image(image) for image in ax.images]
+            entry["images"] = [_image(image, saved) for image in ax.images]
         axes.append(entry)
     shown = [t for t in fig.findobj(Text) if t.get_visible() and t.get_text().strip()]
     chosen = {id(t) for t in _tick_labels(fig)}
