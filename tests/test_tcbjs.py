@@ -289,15 +289,31 @@ def test_the_arc_length_of_tcb_js_equals_pythons():
     assert worst < 1e-12
 
 
-def test_subnormal_points_with_given_end_tangents_give_pythons_numbers():
-    """Hypothesis found it: points near 1e-313 with end tangents of 1 overflowed the points'
-    scale (2**1038) in both evaluators; now the tangents' reach chooses it, the same in both."""
-    options = {"points": [[0.0, 0.0], [2.2e-313, 1e-313], [4.4e-313, 0.0]], "times": [0, 1, 2],
-               "ends": [[1.0, -2.0], [0.5, 3.0]]}  # fmt: skip
-    spline = TCBSpline(options["points"], options["times"], ends=tuple(options["ends"]))
+#: Hypothesis found both. Points near 1e-313 with end tangents of 1 overflowed the points'
+#: scale (2**1038) in both evaluators. Points near 1e-308 with an end tangent of -3 fitted
+#: that scale (3 * 2**1022 is finite) but overflowed eq (1)'s coefficients: "overflow
+#: float64" for a representable curve. The tangents' reach now bounds the scale, in both.
+SUBNORMAL_WITH_TANGENTS = [
+    {"points": [[0.0, 0.0], [2.2e-313, 1e-313], [4.4e-313, 0.0]], "times": [0, 1, 2],
+     "ends": [[1.0, -2.0], [0.5, 3.0]]},
+    {"points": [[-2.225e-308, 1e-310], [-2.225e-308, 5e-324]], "times": [0, 0.25],
+     "ends": [[-3.0, -3.0], [-2.225e-308, 1e-310]], "tension": [-1, 0.5], "continuity": [1, 1]},
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("options", SUBNORMAL_WITH_TANGENTS, ids=["1e-313", "1e-308"])
+def test_subnormal_points_with_given_end_tangents_give_pythons_numbers(options):
+    """Oracles: the keys are interpolated (to rounding of the curve's scale) and the start
+    tangent is the one given (eq 1), and tcb.js gives TCBSpline's numbers to the last bit."""
+    spline = python_spline(options)
     assert np.isfinite(spline.coefficients).all()
-    assert spline.outgoing[0].tolist() == [1.0, -2.0]
-    t = [0.0, 0.25, 1.0, 1.5, 2.0]
+    assert spline.outgoing[0].tolist() == options["ends"][0]
+    # to float64 rounding of the curve's own scale, which the tangents set here
+    reach = np.abs(options["ends"]).max() * np.diff(spline.times).max()
+    np.testing.assert_allclose(
+        spline(spline.times), options["points"], rtol=0, atol=8 * np.finfo(float).eps * reach
+    )
+    t = np.linspace(spline.times[0], spline.times[-1], 5).tolist()
     (js,) = run_node([{"options": json.dumps(options), "t": t}])
     assert js["ok"], js
     assert js["outgoing"] == spline.outgoing.tolist() and js["incoming"] == spline.incoming.tolist()

@@ -168,19 +168,19 @@ class HermiteSpline(AlongTheCurve):
         Points and time steps far beyond 2**±256 and 2**±64 are scaled by a power of two
         (exact), so that nothing overflows or underflows where the curve itself is
         representable; the tangents and coefficients reported are scaled back. Given
-        ``tangents`` (end tangents, or a Hermite curve's) that the points' scale would
-        overflow (points near 1e-313 with tangents of 1) choose the scale too, through their
-        reach over the longest step.
+        ``tangents`` (end tangents, or a Hermite curve's) bound the scale too: their reach
+        over the longest step, scaled, stays within ``2**_POINT_LIMIT`` like the points, so
+        that no coefficient of eq (1) overflows (points near 1e-308 with a tangent of 3 did).
+        The scale moves only as far as that needs; it is unchanged for ordinary keys.
         """
         self._exponent = _binary_exponent(points, _POINT_LIMIT)
         if tangents is not None:
             with np.errstate(over="ignore", invalid="ignore"):
-                scaled_ok = all(np.isfinite(np.ldexp(np.asarray(v), -self._exponent)).all() for v in tangents)
                 reach = max(float(np.abs(np.asarray(v)).max()) for v in tangents) * float(
                     np.diff(times).max()
                 )
-            if not scaled_ok and np.isfinite(reach):
-                self._exponent = _binary_exponent(np.append(np.abs(points).ravel(), reach), _POINT_LIMIT)
+            if np.isfinite(reach) and reach > 0.0:  # the scale that keeps the reach within 2**limit
+                self._exponent = max(self._exponent, int(np.frexp(reach)[1]) - _POINT_LIMIT)
         self._time_exponent = _binary_exponent(np.diff(times), _STEP_LIMIT)
         return np.ldexp(points, -self._exponent)
 

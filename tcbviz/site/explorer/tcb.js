@@ -417,16 +417,12 @@
     var delta = [];
     for (var i = 0; i < times.length - 1; i++) delta.push(times[i + 1] - times[i]);
     var e = binaryExponent([].concat.apply([], given), POINT_LIMIT);
-    if (endTangents) { // HermiteSpline._prepare: given tangents the points' scale would overflow
-      var flat = endTangents[0].concat(endTangents[1]);
-      var scaledOk = flat.every(function (x) { return Number.isFinite(ldexp(x, -e)); });
+    if (endTangents) { // HermiteSpline._prepare: the given tangents' reach, scaled, within 2**POINT_LIMIT
       var reach = 0, step = 0;
-      flat.forEach(function (x) { reach = Math.max(reach, Math.abs(x)); });
+      endTangents[0].concat(endTangents[1]).forEach(function (x) { reach = Math.max(reach, Math.abs(x)); });
       for (var q = 0; q < times.length - 1; q++) step = Math.max(step, times[q + 1] - times[q]);
       reach *= step;
-      if (!scaledOk && Number.isFinite(reach)) {
-        e = binaryExponent([].concat.apply([], given).map(Math.abs).concat([reach]), POINT_LIMIT);
-      }
+      if (Number.isFinite(reach) && reach > 0) e = Math.max(e, frexpExponent(reach) - POINT_LIMIT);
     }
     var te = binaryExponent(delta, STEP_LIMIT);
     var points = scaled(given, -e);
