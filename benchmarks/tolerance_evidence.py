@@ -1,7 +1,7 @@
 """Measure, for every figure, what each comparison layer sees under noise, drift and change.
 
 Rows: a fresh re-render (noise), a text-hinting change (a stand-in for FreeType drift), and
-the mutations of :data:`tcbviz.regression.testing.MUTATIONS`. Columns: data values that differ, pixels
+the mutations of ``tests/mutations.py``. Columns: data values that differ, pixels
 of the text-free layer that differ, the full image's RMS and unexplained fraction, and the
 verdict under each policy: on the baselines' own stack (any image difference fails: the
 same figure there is the same bytes) and on a stack whose rasteriser differs (the
@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import sys
 from dataclasses import replace
 from pathlib import Path
 
@@ -28,7 +29,9 @@ from tcbviz.regression import baseline
 from tcbviz.regression.atomic import write_bytes_atomic
 from tcbviz.regression.compare import DEFAULT_TOLERANCE, compare_data
 from tcbviz.regression.images import compare_images
-from tcbviz.regression.testing import MUTATIONS, font_drift
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))  # the suite's mutations
+from mutations import MUTATIONS, font_drift
 
 DOCS = Path(__file__).resolve().parent.parent / "docs"
 NOISE, DRIFT = "re-render (noise)", "hinting change (drift)"

@@ -48,8 +48,15 @@ def tcbviz_command() -> str:
     return f"{_shown(Path(sys.executable))} -m tcbviz"
 
 
-def approve_command(names: Iterable[str], baselines: Path | str | None = None) -> str:
-    """The command that approves figures ``names`` (all of them when empty) into ``baselines``."""
+def approve_command(names: Iterable[str], baselines: Path | str | None = None, *, stack: bool = False) -> str:
+    """The command that approves figures ``names`` (all of them when empty) into ``baselines``;
+    with ``stack``, the one that re-renders every baseline on this stack.
+
+    The ``approve_with`` of tcbviz's own figures for the regression engine
+    (:class:`tcbviz.regression.Subject`).
+    """
+    if stack:
+        return accept_stack_command(baselines)
     out = ""
     if baselines is not None and Path(baselines).absolute() != DEFAULT_BASELINES.absolute():
         out = f" --out {_shown(Path(baselines).absolute())}"

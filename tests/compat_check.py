@@ -12,11 +12,11 @@ import sys
 from pathlib import Path
 
 import pytest
+from mutations import MUTATIONS
 
 from tcbviz.figures import REGISTRY, render
 from tcbviz.regression import baseline, stacks
 from tcbviz.regression.compare import check_figure
-from tcbviz.regression.testing import MUTATIONS
 
 HERE = Path(__file__).parent
 sys.path.insert(0, str(HERE))

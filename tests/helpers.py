@@ -62,7 +62,7 @@ def copy_figures(target: Path) -> Path:
 
 class FigureRun:
     """A pytester project whose ``pytest -m figures`` checks the repository's figures against a
-    copy of its baselines, optionally under a mutation of tcbviz (a name in tcbviz.regression.testing).
+    copy of its baselines, optionally under a mutation of tcbviz (a name in tests/mutations.py).
 
     Its conftest installs render_cache.py: every such run of one test run shares the renders
     made under the same mutation, so each figure is drawn once per mutation per test run
@@ -83,6 +83,7 @@ class FigureRun:
         )
         shutil.copyfile(TESTS / "figures" / "test_figure_regression.py", self.path / "test_figs.py")
         shutil.copyfile(TESTS / "render_cache.py", self.path / "render_cache.py")
+        shutil.copyfile(TESTS / "mutations.py", self.path / "mutations.py")
         self.mutate(mutation)
         return root
 

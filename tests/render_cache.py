@@ -80,12 +80,14 @@ def _store(folder: Path, key: str, value: Any) -> None:
 
 
 def install(mutation: str | None) -> None:
-    """Activate ``mutation`` (a name in tcbviz.regression.testing) and reuse renders made under it."""
+    """Activate ``mutation`` (a name in tests/mutations.py) and reuse renders made under it."""
+    import mutations
+
     import tcbviz.figures as figures
-    import tcbviz.regression.testing
+    from tcbviz.regression.rendered import Rendered
 
     if mutation is not None:  # for the whole subprocess
-        _ACTIVE.append(getattr(tcbviz.regression.testing, mutation)())
+        _ACTIVE.append(getattr(mutations, mutation)())
         _ACTIVE[-1].__enter__()
     where = os.environ.get(FOLDER)
     if not where:
@@ -117,8 +119,8 @@ def install(mutation: str | None) -> None:
             _store(folder, key, kept)
             if rendered.graphics is not None:  # a 3-D figure's layer comes with its render
                 _store(folder, layer_key, rendered.graphics)
-            elif rendered._draw_graphics is not None:
-                lazy = rendered._draw_graphics
+            elif rendered.draw_graphics is not None:
+                lazy = rendered.draw_graphics
 
                 def draw_and_keep() -> bytes:
                     _drawn(folder, "graphics", spec.name, mutation)
@@ -126,11 +128,12 @@ def install(mutation: str | None) -> None:
                     _store(folder, layer_key, layer)
                     return layer
 
-                rendered._draw_graphics = draw_and_keep
+                rendered.draw_graphics = draw_and_keep
             if graphics:
                 rendered.graphics_layer()
             return rendered
-        result = figures.Rendered(spec, kept["files"], None, kept["data"], lambda: graphics_of(spec))
+        subject = figures.subject_of(spec)
+        result = Rendered(subject, kept["files"], None, kept["data"], lambda: graphics_of(spec))
         if graphics:
             result.graphics_layer()
         return result

@@ -65,3 +65,32 @@ def test_nothing_in_the_repository_imports_an_old_flat_name():
                     if pattern.search(line):
                         found.append(f"{path.relative_to(ROOT)}:{number}: {line.strip()}")
     assert found == []
+
+
+#: What the regression engine (and the rendering it shares) may import from tcbviz: its own
+#: modules and the shared helpers, never the evaluator, the figures or any other client.
+ENGINE_MAY_IMPORT = ("tcbviz.regression", "tcbviz.rendering", "tcbviz._files", "tcbviz.advice", "tcbviz.errors")
+
+
+def _tcbviz_imports(path) -> set[str]:
+    import ast
+
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.Import):
+            found.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.module:
+            found.update(f"{node.module}.{alias.name}" for alias in node.names)
+    return {name for name in found if name == "tcbviz" or name.startswith("tcbviz.")}
+
+
+@pytest.mark.parametrize("folder", ["regression", "rendering"])
+def test_the_regression_engine_knows_nothing_of_tcb(folder):
+    """The engine stands on its own: tcbviz's figures are one client of it, as a project's are."""
+    strays = {
+        f"{path.name}: {name}"
+        for path in sorted((PACKAGE / folder).glob("*.py"))
+        for name in _tcbviz_imports(path)
+        if not name.startswith(ENGINE_MAY_IMPORT)
+    }
+    assert strays == set()

@@ -178,7 +178,7 @@ def _store(args: argparse.Namespace, result: Any, progress: _Progress, counts: d
             if state != "unchanged" and not args.quiet:
                 progress.close()
                 print(f"{state:>9}  {path}")
-        progress.step(result.spec.name)
+        progress.step(result.subject.name)
         return
     statuses = baseline.Baselines(args.out).write(result, restamp=args.accept_stack)
     # a figure is new if its PNG is, changed if any of its files is
@@ -188,7 +188,7 @@ def _store(args: argparse.Namespace, result: Any, progress: _Progress, counts: d
         touched = [str(path) for path, state in statuses.items() if state != "unchanged"]
         progress.close()
         print(f"{status:>9}  {', '.join(touched)}")
-    progress.step(result.spec.name)
+    progress.step(result.subject.name)
 
 
 def _render_all(

@@ -14,16 +14,17 @@ from types import MappingProxyType
 from typing import Any, Literal
 
 from tcbviz.errors import TCBVizError
+from tcbviz.regression.rendered import Rendered, Subject
 
 __all__ = [
     "REGISTRY",
     "FigureSpec",
-    "Rendered",
     "UnknownFigureError",
     "explorer_state",
     "get",
     "render",
     "select",
+    "subject_of",
 ]
 
 
@@ -99,31 +100,6 @@ def explorer_state(
         value = per_key.get(name, 0.0)
         state[name] = [float(v) for v in value] if hasattr(value, "__len__") else [float(value)] * n
     return state
-
-
-@dataclass
-class Rendered:
-    """A rendered figure: its files by format, its text-free PNG layer and its data.
-
-    ``graphics`` is None until :meth:`graphics_layer` is asked for it, when the figure was
-    rendered with ``graphics=False`` (see :func:`render`).
-    """
-
-    spec: FigureSpec
-    files: dict[str, bytes]
-    graphics: bytes | None
-    data: dict[str, Any]
-    _draw_graphics: Callable[[], bytes] | None = field(default=None, repr=False, compare=False)
-
-    def graphics_layer(self) -> bytes:
-        """The text-free PNG layer, rasterised from the same figure the first time it is asked for."""
-        if self.graphics is None:
-            if self._draw_graphics is None:
-                self.graphics = render(self.spec).graphics  # type: ignore[assignment]
-            else:
-                self.graphics = self._draw_graphics()
-                self._draw_graphics = None  # the figure can go
-        return self.graphics  # type: ignore[return-value]
 
 
 class UnknownFigureError(TCBVizError):
@@ -221,6 +197,12 @@ def _style_of(spec: FigureSpec) -> Any:
     return matplotlib.style.context(spec.style)
 
 
+def subject_of(spec: FigureSpec) -> Subject:
+    """What the regression engine knows of ``spec``: its name, kind, tolerance and source, and
+    that ``tcbviz figures --accept`` re-records it."""
+    return Subject(spec.name, spec.kind, spec.tolerance, spec.source, "tcbviz.advice:approve_command")
+
+
 def render(spec: FigureSpec, formats: tuple[str, ...] = ("png",), *, graphics: bool = True) -> Rendered:
     """Draw a figure and encode it in ``formats``, with its data and graphics layer.
 
@@ -229,13 +211,14 @@ def render(spec: FigureSpec, formats: tuple[str, ...] = ("png",), *, graphics: b
     (labels, legends, scalar bars).
     ``graphics=False`` defers the text-free PNG of a 2-D figure (one more rasterisation),
     which a regression check needs only when the PNG differs from its baseline: the figure
-    is kept, and :meth:`tcbviz.figures.Rendered.graphics_layer` rasterises it on demand without drawing it
+    is kept, and :meth:`tcbviz.regression.Rendered.graphics_layer` rasterises it on demand without drawing it
     again.
     """
     from tcbviz.rendering import data as drawn
     from tcbviz.rendering import mpl as r2d
 
     wanted = ("png", *(f for f in formats if f != "png"))
+    subject = subject_of(spec)
     if spec.kind == "2d":
         with _style_of(spec):
             fig = spec.builder(**spec.params)
@@ -243,13 +226,13 @@ def render(spec: FigureSpec, formats: tuple[str, ...] = ("png",), *, graphics: b
             data = drawn.figure_data(fig)  # read as the PNG was drawn, before any other draw
             files.update({fmt: r2d.save(fig, fmt) for fmt in wanted[1:]})
             if graphics:
-                return Rendered(spec, files, r2d.graphics_png(fig), data)
+                return Rendered(subject, files, r2d.graphics_png(fig), data)
 
         def draw_graphics() -> bytes:
             with _style_of(spec):
                 return r2d.graphics_png(fig)
 
-        return Rendered(spec, files, None, data, draw_graphics)
+        return Rendered(subject, files, None, data, draw_graphics)
     from tcbviz.rendering import vtk as render3d
 
     plotter = spec.builder(**spec.params)
@@ -262,4 +245,4 @@ def render(spec: FigureSpec, formats: tuple[str, ...] = ("png",), *, graphics: b
     files = {"png": png}
     if len(wanted) > 1:
         files.update(r2d.embed_png(png, [f for f in wanted if f != "png"]))
-    return Rendered(spec, files, layer, data)
+    return Rendered(subject, files, layer, data)

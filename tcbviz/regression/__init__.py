@@ -7,6 +7,9 @@ The public surface:
 - :func:`~tcbviz.regression.rendered`: anyone's matplotlib Figure, pyvista Plotter or mesh,
   as the engine's rendered figure (its PNG, data layer and text-free layer), with no style
   forced on it;
+- :class:`~tcbviz.regression.Rendered` and :class:`~tcbviz.regression.Subject`: what the
+  engine compares, for a client that renders its figures itself (tcbviz's own figures are
+  one such client: the engine knows nothing of splines or of their registry);
 - :func:`~tcbviz.regression.check_figures_equal`: two figures against each other, no baseline;
 - :class:`~tcbviz.regression.baseline.Baselines`: the baseline folder, the one API to it
   (``Baselines(root).write(rendered)`` approves a rendered figure: its files and manifest
@@ -40,6 +43,8 @@ _LAZY = {
     "FigureNameError": "tcbviz.regression.user",
     "rendered": "tcbviz.regression.user",
     "Baselines": "tcbviz.regression.baseline",
+    "Rendered": "tcbviz.regression.rendered",
+    "Subject": "tcbviz.regression.rendered",
 }
 _RENAMED: dict[str, str] = {}
 

@@ -37,9 +37,9 @@ from typing import Any
 from tcbviz._files import FileRefused, confined, read_regular
 from tcbviz.advice import DEFAULT_BASELINES
 from tcbviz.errors import TCBVizError
-from tcbviz.figures import REGISTRY, Rendered
 from tcbviz.regression.atomic import check_inside, ensure_folder, write_inside
 from tcbviz.regression.datadiff import canonical, compare_data, to_json
+from tcbviz.regression.rendered import Rendered
 from tcbviz.regression.stacks import for_kind
 
 DEFAULT_ROOT = DEFAULT_BASELINES  # the one default, in tcbviz.advice
@@ -201,11 +201,11 @@ class Baselines:
         return _write_formats(self.root, rendered)
 
     def orphans(self, checked: Iterable[str] = ()) -> list[Path]:
-        """Baseline files that no figure owns: neither a registry figure, nor a figure of
-        the manifest (a project's own), nor one of ``checked`` (the figures a run checked,
-        whose record may be missing)."""
+        """Baseline files that no figure owns: neither a figure of the manifest nor one of
+        ``checked`` (the figures a run checked, or a client's list of its figures, whose
+        record may be missing)."""
         root = self.root
-        names = set(REGISTRY) | set(self.read_manifest()["figures"]) | set(checked)
+        names = set(self.read_manifest()["figures"]) | set(checked)
         owned = {p for name in names for p in self.paths(name).all()}
         found = [*root.glob("*.png"), *root.glob("graphics/*.png"), *root.glob("data/*.json")]
         return sorted(p for p in found if p not in owned)
@@ -333,11 +333,8 @@ def _update_manifest(root: Path, name: str, entry: dict[str, Any] | None) -> Non
             figures.pop(name, None)
         else:
             figures[name] = entry
-        # the registry's figures in its order, then a project's own in name order
-        order = list(REGISTRY)
-        kept = sorted((n for n in figures if n in REGISTRY), key=order.index)
-        kept += sorted(n for n in figures if n not in REGISTRY)
-        blob = (json.dumps({"figures": {n: figures[n] for n in kept}}, indent=1) + "\n").encode()
+        # in name order: the same figures give the same file, whoever wrote them first
+        blob = (json.dumps({"figures": {n: figures[n] for n in sorted(figures)}}, indent=1) + "\n").encode()
         write_inside(root, root / MANIFEST, blob)
 
 
@@ -372,7 +369,7 @@ def _write_formats(root: Path | str, rendered: Rendered) -> dict[Path, str]:
     for fmt, blob in rendered.files.items():
         if fmt == "png":
             continue
-        path = root / f"{rendered.spec.name}.{fmt}"
+        path = root / f"{rendered.subject.name}.{fmt}"
         existing = _existing(root, path)
         if existing == blob:
             status[path] = "unchanged"
@@ -396,7 +393,7 @@ def _write(root: Path | str, rendered: Rendered, *, restamp: bool = False) -> di
         Each path, mapped to ``"new"``, ``"changed"`` or ``"unchanged"``.
     """
     root = Path(root)
-    name = rendered.spec.name
+    name = rendered.subject.name
     where = Baselines(root).paths(name)
     contents = _contents(root, where, rendered)
     status = dict.fromkeys((where.data, *contents), "unchanged")
@@ -418,9 +415,9 @@ def _write(root: Path | str, rendered: Rendered, *, restamp: bool = False) -> di
     if pending or restamp or recorded != digests or not isinstance(known, dict):
         # the stack that rendered these files: the running one, unless no file changed
         keep = isinstance(known, dict) and not pending and not restamp
-        rendered_by = known if keep else for_kind(rendered.spec.kind)
-        spec = rendered.spec
-        entry = {"source": spec.source, "kind": spec.kind, "stack": rendered_by, "sha256": digests}
+        rendered_by = known if keep else for_kind(rendered.subject.kind)
+        subject = rendered.subject
+        entry = {"source": subject.source, "kind": subject.kind, "stack": rendered_by, "sha256": digests}
         _update_manifest(root, name, entry)
     return status
 
@@ -433,5 +430,5 @@ def _contents(root: Path, where: BaselinePaths, rendered: Rendered) -> dict[Path
         contents[where.data] = data_bytes(rendered.data)
     for fmt, blob in rendered.files.items():
         if fmt != "png":
-            contents[root / f"{rendered.spec.name}.{fmt}"] = blob
+            contents[root / f"{rendered.subject.name}.{fmt}"] = blob
     return contents

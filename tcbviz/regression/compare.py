@@ -179,7 +179,7 @@ def check_figure(
     ----------
     root : path
         The baseline folder (``figures/``).
-    rendered : tcbviz.figures.Rendered
+    rendered : tcbviz.regression.Rendered
     tolerance, strict, cache
         As for :func:`~tcbviz.regression.compare.judge`.
 
@@ -190,10 +190,10 @@ def check_figure(
     from tcbviz.regression.baseline import BaselineError, Baselines
 
     try:
-        stored = Baselines(root).load(rendered.spec.name)
+        stored = Baselines(root).load(rendered.subject.name)
     except BaselineError as exc:
         results = {"png": rendered.files["png"], "graphics": rendered.graphics, "data": rendered.data}
-        return FigureCheck(rendered.spec.name, False, [str(exc)], [], None, None, None, results)
+        return FigureCheck(rendered.subject.name, False, [str(exc)], [], None, None, None, results)
     return judge(stored, rendered, tolerance, strict=strict, cache=cache)
 
 
@@ -212,18 +212,18 @@ def _context(stored: Any, rendered: Any, tolerance: Tolerance | None, strict: bo
 
     from tcbviz.regression import stacks
 
-    spec = rendered.spec
-    tol = tolerance or replace(DEFAULT_TOLERANCE, **dict(spec.tolerance))
+    subject = rendered.subject
+    tol = tolerance or replace(DEFAULT_TOLERANCE, **dict(subject.tolerance))
     recorded = stored.stack or {}
-    running = current if current is not None else stacks.for_kind(spec.kind)
+    running = current if current is not None else stacks.for_kind(subject.kind)
     stack = stacks.differences(recorded, running) if recorded else {}
     # On the stack that wrote the baselines the same figure is the same bytes, so there any
     # image difference is a real change (a hand edit, a change of the code): no tolerance.
     return _Context(
         tol,
         stack,
-        any(key in stack for key in stacks.RASTERISERS[spec.kind]) and not strict,
-        bool(recorded) and not any(key in stack for key in stacks.FILE_WRITERS[spec.kind]),
+        any(key in stack for key in stacks.RASTERISERS[subject.kind]) and not strict,
+        bool(recorded) and not any(key in stack for key in stacks.FILE_WRITERS[subject.kind]),
     )
 
 
@@ -245,7 +245,7 @@ def judge(
     stored : tcbviz.regression.baseline.StoredBaseline
         The figure's baseline files and manifest entry, as
         :meth:`~tcbviz.regression.baseline.Baselines.load` reads them.
-    rendered : tcbviz.figures.Rendered
+    rendered : tcbviz.regression.Rendered
     tolerance : Tolerance, optional
         Default: the figure's own (its registry entry's ``tolerance``) over
         ``DEFAULT_TOLERANCE``.
@@ -526,7 +526,7 @@ def _cached_graphics(
         _digest(rendered.files["png"]),
         _digest(stored.graphics),
         stacks.code_digest(),
-        json.dumps(stacks.for_kind(rendered.spec.kind), sort_keys=True),
+        json.dumps(stacks.for_kind(rendered.subject.kind), sort_keys=True),
         repr(tol),
     ]
     findings: list[str] = []

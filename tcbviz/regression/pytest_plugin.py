@@ -122,11 +122,12 @@ def pytest_configure(config: pytest.Config) -> None:
         config.pluginmanager.register(_Report(state), "tcbviz-figure-report")
 
 
-def _approve_command(state: _Session, names: list[str]) -> str:
-    """The command that approves ``names``, as it runs here, with ``--out`` when needed."""
-    from tcbviz.advice import approve_command
+def _client_command(approve_with: str, names: list[str], baselines: Path, *, stack: bool = False) -> str:
+    """The command a figure's client gives for re-recording ``names`` (see ``Subject.approve_with``)."""
+    import importlib
 
-    return approve_command(names, state.baselines)
+    module, _, function = approve_with.partition(":")
+    return getattr(importlib.import_module(module), function)(names, baselines, stack=stack)
 
 
 def _file_writers(differences: dict[str, Any], kinds: set[str]) -> dict[str, Any]:
@@ -137,27 +138,25 @@ def _file_writers(differences: dict[str, Any], kinds: set[str]) -> dict[str, Any
     return {k: v for k, v in differences.items() if k in keys}
 
 
-def _stack_approval(state: _Session, names: list[str], writers: dict[str, Any]) -> str:
-    """What to do to approve when the stack that writes the files differs from the baselines'."""
+def _stack_approval(state: _Session, failed: list[dict[str, Any]], writers: dict[str, Any]) -> str:
+    """What to do to approve ``failed`` (records) when the stack that writes the files differs."""
     from tcbviz import advice
     from tcbviz.regression import stacks
 
     return (
         f"the stack differs from the baselines' ({stacks.describe(writers)}), so approve on "
-        f"their stack ({advice.stack_advice(writers)}; then {_approve_command(state, names)}), "
-        f"or re-render every baseline on this stack with: {advice.accept_stack_command(state.baselines)}"
+        f"their stack ({advice.stack_advice(writers)}; then {_approve_all(state, failed)}), "
+        f"or re-record them on this stack with: {_approve_all(state, failed, stack=True)}"
     )
 
 
 def _stack_line(state: _Session, kinds: set[str], differences: dict[str, Any]) -> str:
     """'baselines rendered with ...; this run ...; differences: ...' for the compared entries."""
-    from tcbviz.figures import REGISTRY
     from tcbviz.regression import baseline, stacks
 
     recorded: dict[str, set[str]] = {}
-    for name, entry in baseline.Baselines(state.baselines).read_manifest()["figures"].items():
-        kind = REGISTRY[name].kind if name in REGISTRY else entry.get("kind")
-        if kind in kinds and isinstance(entry.get("stack"), dict):
+    for entry in baseline.Baselines(state.baselines).read_manifest()["figures"].values():
+        if entry.get("kind") in kinds and isinstance(entry.get("stack"), dict):
             for key in stacks.COMPARED:
                 if key in entry["stack"]:
                     recorded.setdefault(key, set()).add(str(entry["stack"][key]))
@@ -172,9 +171,10 @@ def _stack_line(state: _Session, kinds: set[str], differences: dict[str, Any]) -
 class FigureRegression:
     """What the ``figure_regression`` fixture returns: checks figures against their baselines.
 
-    ``check("note-4-tension")`` re-renders a registry figure; ``check(fig, name="damped")``
-    checks a project's own figure (a matplotlib Figure, a pyvista Plotter or a pyvista mesh)
-    as it was drawn; ``check_equal(a, b)`` compares two figures with no baseline.
+    ``check(fig, name="damped")`` checks a figure as the test drew it (a matplotlib Figure, a
+    pyvista Plotter or a pyvista mesh); ``check(rendered)`` one a client rendered itself (a
+    :class:`tcbviz.regression.Rendered`); ``check_equal(a, b)`` compares two figures with
+    no baseline.
     """
 
     def __init__(self, session: _Session, node: pytest.Item, cache: Any = None) -> None:
@@ -199,8 +199,11 @@ class FigureRegression:
 
         Parameters
         ----------
-        figure : str, matplotlib Figure, pyvista Plotter or pyvista mesh
-            A registry figure's name (it is re-rendered), or a figure drawn by the test.
+        figure : matplotlib Figure, pyvista Plotter, pyvista mesh or Rendered
+            A figure drawn by the test, or one a client rendered
+            (:class:`tcbviz.regression.Rendered`, with the name and tolerance of its
+            :class:`~tcbviz.regression.Subject`; tcbviz's own figures come so, from
+            ``tcbviz.figures.render``).
         name : str, optional
             The baseline's name for a figure drawn by the test (required then): letters,
             digits, ``.``, ``_``, ``-``; the files are ``NAME.png``, ``graphics/NAME.png``
@@ -228,17 +231,17 @@ class FigureRegression:
             one test.
         """
         __tracebackhide__ = True  # a failure shows the test's line, not the plugin's source
-        from tcbviz.figures import get, render
         from tcbviz.regression.compare import DEFAULT_TOLERANCE, check_figure
+        from tcbviz.regression.rendered import Rendered
 
-        if isinstance(figure, str):
+        if isinstance(figure, Rendered):
             if name is not None or style is not None:
                 raise TypeError(
-                    "check(NAME) re-renders a registry figure: name= and style= are for your own figures"
+                    "check(rendered) takes a figure its client rendered, under its own name and "
+                    "style: name= and style= are for a figure drawn by the test"
                 )
-            spec = get(figure)
-            rendered = render(spec, graphics=False)
-            own = False
+            rendered = figure
+            own = figure.subject.approve_with is None  # else its client re-records it
         else:
             from tcbviz.regression.user import rendered as user_rendered
 
@@ -247,22 +250,23 @@ class FigureRegression:
                     "check(figure, name=...) needs the baseline's name for a figure drawn by the test"
                 )
             rendered = user_rendered(figure, name, tolerance=tolerance, style=style)
-            spec = rendered.spec
+            tolerance = None  # in the subject now
             own = True
-        if spec.name in self._names:
+        subject = rendered.subject
+        if subject.name in self._names:
             raise ValueError(
-                f"figure {spec.name!r} is checked twice in this test: give each check its own name"
+                f"figure {subject.name!r} is checked twice in this test: give each check its own name"
             )
-        self._names.add(spec.name)
+        self._names.add(subject.name)
         if own:
-            owner = self._session.owners.setdefault(spec.name, self._node.nodeid)
+            owner = self._session.owners.setdefault(subject.name, self._node.nodeid)
             if owner != self._node.nodeid:
-                raise ValueError(_shared_name(spec.name, owner, self._node.nodeid))
-        chosen = None  # check_figure applies the spec's tolerance (a user's is in user_spec's)
-        if tolerance is not None and not own:
+                raise ValueError(_shared_name(subject.name, owner, self._node.nodeid))
+        chosen = None  # check_figure applies the subject's tolerance
+        if tolerance is not None:
             from dataclasses import replace
 
-            chosen = replace(DEFAULT_TOLERANCE, **{**dict(spec.tolerance), **dict(tolerance)})
+            chosen = replace(DEFAULT_TOLERANCE, **{**dict(subject.tolerance), **dict(tolerance)})
         outcome = check_figure(
             self.baselines, rendered, chosen, strict=self._session.strict, cache=self._cache
         )
@@ -274,10 +278,11 @@ class FigureRegression:
         from tcbviz.regression.compare import FigureMismatch
         from tcbviz.regression.review import record, remove_results, write_failure
 
-        name, kind = rendered.spec.name, rendered.spec.kind
+        name, kind, client = rendered.subject.name, rendered.subject.kind, rendered.subject.approve_with
         if self._session.accept and not outcome.passed:
             return self._accept(outcome, rendered)
         verdict = {**record(outcome), "kind": kind, "test": self._node.nodeid if own else None}
+        verdict["approve_with"] = client
         self._node.user_properties.append((_RECORD, verdict))
         if outcome.passed and not outcome.drift:
             remove_results(self._session.results, name)
@@ -293,21 +298,15 @@ class FigureRegression:
             if outcome.stack
             else "stack: the baselines' own"
         )
-        approve = self._pytest_accept([self._node.nodeid]) if own else _approve_command(self._session, [name])
+        approve = _approve_all(self._session, [verdict])
         if outcome.missing:
             raise FigureMismatch(
                 f"figure {name!r} has no baseline ({', '.join(map(str, outcome.missing))}); "
                 f"create it with: {approve}"
             )
         writers = _file_writers(outcome.stack, {kind})
-        if writers and own:
-            advice = (
-                f"the stack differs from the baselines' ({stacks.describe(writers)}): approve on their "
-                "stack, or re-record on this one with: "
-                + self._pytest_accept([self._node.nodeid], stack=True)
-            )
-        elif writers:
-            advice = _stack_approval(self._session, [name], writers)
+        if writers:
+            advice = _stack_approval(self._session, [verdict], writers)
         else:
             advice = f"if the change is intended, approve it with: {approve}"
         raise FigureMismatch(
@@ -317,18 +316,13 @@ class FigureRegression:
             + f"\n{advice}"
         )
 
-    def _pytest_accept(self, nodeids: list[str], stack: bool = False) -> str:
-        from tcbviz.advice import pytest_accept_command
-
-        return pytest_accept_command(nodeids, self.baselines, stack=stack)
-
     def _accept(self, outcome: Any, rendered: Any) -> Any:
         """``--tcbviz-accept``: write a failing or new figure's baselines (stack permitting)."""
         __tracebackhide__ = True
         from tcbviz.regression import baseline, stacks
         from tcbviz.regression.compare import FigureMismatch
 
-        name, kind = rendered.spec.name, rendered.spec.kind
+        name, kind = rendered.subject.name, rendered.subject.kind
         writers = _file_writers(outcome.stack, {kind})
         if writers and not self._session.accept_stack:
             raise FigureMismatch(
@@ -346,6 +340,7 @@ class FigureRegression:
         verdict = {
             "name": name, "kind": kind, "status": "approved", "reasons": list(outcome.reasons),
             "drift": [], "stack": {}, "numbers": [], "test": self._node.nodeid,
+            "approve_with": rendered.subject.approve_with,
         }  # fmt: skip
         self._node.user_properties.append((_RECORD, verdict))
         return outcome
@@ -433,31 +428,29 @@ class _PytestCache:
         self._cache.set(key, value)
 
 
-def _approve_all(state: _Session) -> str:
-    """The commands that approve every failed figure: tcbviz's for registry figures, pytest's
-    (the tests re-draw them) for a project's own."""
+def _approve_all(state: _Session, failed: list[dict[str, Any]], *, stack: bool = False) -> str:
+    """The commands that approve the figures of records ``failed``: pytest's for figures that
+    tests draw (they re-draw them), and each client's own for the figures it rendered."""
     from tcbviz.advice import pytest_accept_command
 
-    failed = [r for r in state.records if r["status"] == "failed"]
-    registry = [r["name"] for r in failed if not r.get("test")]
-    own = list(dict.fromkeys(r["test"] for r in failed if r.get("test")))
-    commands = ([_approve_command(state, registry)] if registry else []) + (
-        [pytest_accept_command(own, state.baselines)] if own else []
-    )
+    clients: dict[str, list[str]] = {}
+    for r in failed:
+        if r.get("approve_with"):
+            clients.setdefault(r["approve_with"], []).append(r["name"])
+    tests = list(dict.fromkeys(r["test"] for r in failed if r.get("test") and not r.get("approve_with")))
+    commands = [_client_command(c, names, state.baselines, stack=stack) for c, names in clients.items()]
+    if tests:
+        commands.append(pytest_accept_command(tests, state.baselines, stack=stack))
     return " and ".join(commands)
 
 
-def _summary(state: _Session) -> tuple[list[str], list[str], dict[str, Any], set[str]]:
-    from tcbviz.figures import REGISTRY
-
-    failed = [r["name"] for r in state.records if r["status"] == "failed"]
+def _summary(state: _Session) -> tuple[list[dict[str, Any]], list[str], dict[str, Any], set[str]]:
+    failed = [r for r in state.records if r["status"] == "failed"]
     drifted = [r["name"] for r in state.records if r["status"] == "drift"]
     differences: dict[str, Any] = {}
     for r in state.records:
         differences.update(r["stack"])
-    kinds = {
-        r.get("kind") or (REGISTRY[r["name"]].kind if r["name"] in REGISTRY else "2d") for r in state.records
-    }
+    kinds = {r.get("kind") or "2d" for r in state.records}
     return failed, drifted, differences, kinds
 
 
@@ -497,13 +490,13 @@ class _Report:
         approve = (
             "To approve: " + _stack_approval(state, failed, writers) + "."
             if writers
-            else f"To approve (rewrites only the failing baselines): {_approve_all(state)}"
+            else f"To approve (rewrites only the failing baselines): {_approve_all(state, failed)}"
         )
         try:
             write_review(
                 state.results,
                 state.baselines,
-                failed + drifted,
+                [r["name"] for r in failed] + drifted,
                 _stack_line(state, kinds, differences),
                 approve,
             )
@@ -538,7 +531,7 @@ class _Report:
         if failed and writers:
             write("approve: " + _stack_approval(state, failed, writers))
         elif failed:
-            write(f"approve the changes (only these baselines are rewritten): {_approve_all(state)}")
+            write(f"approve the changes (only these baselines are rewritten): {_approve_all(state, failed)}")
         approved = [r["name"] for r in state.records if r["status"] == "approved"]
         if approved:
             plural = "s" * (len(approved) != 1)

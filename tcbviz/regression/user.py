@@ -1,4 +1,4 @@
-"""Anyone's figure as a :class:`~tcbviz.figures.Rendered`: the three layers of a matplotlib
+"""Anyone's figure as a :class:`~tcbviz.regression.Rendered`: the three layers of a matplotlib
 Figure, a pyvista Plotter or a pyvista mesh, drawn as the user drew it.
 
 No style is forced on the figure: it is saved as it is, with only the metadata that would
@@ -15,6 +15,7 @@ from contextlib import nullcontext
 from typing import Any
 
 from tcbviz.errors import TCBVizError
+from tcbviz.regression.rendered import Rendered, Subject
 
 _NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9._-]*")
 #: The longest figure name: NAME.png and the temporary files beside it must fit 255 bytes.
@@ -86,15 +87,19 @@ def close(figure: Any) -> None:
         method()
 
 
-def _not_rebuilt(**_: Any) -> Any:
-    raise RuntimeError("a user's figure is drawn by its test, not by tcbviz's registry")
-
-
-def user_spec(
+def subject(
     name: str, kind: str, tolerance: Mapping[str, float] | None = None, source: str = "user figure"
-) -> Any:
-    """The :class:`~tcbviz.figures.FigureSpec` that stands for a user's figure in the engine."""
-    from tcbviz.figures import FigureSpec
+) -> Subject:
+    """The :class:`~tcbviz.regression.Subject` of a user's figure, every field checked.
+
+    Raises
+    ------
+    FigureNameError
+        For a name that cannot name a baseline file.
+    TypeError, ValueError
+        For a tolerance that is not a mapping of :class:`~tcbviz.regression.Tolerance`
+        fields with valid values.
+    """
     from tcbviz.regression.compare import Tolerance
 
     if tolerance is not None and not isinstance(tolerance, Mapping):
@@ -107,7 +112,7 @@ def user_spec(
     if unknown:
         raise ValueError(f"tolerance has no field {unknown[0]!r}; the fields are {', '.join(sorted(known))}")
     Tolerance(**tolerance)  # every value checked here, at the door
-    return FigureSpec(check_name(name), "", source, kind, _not_rebuilt, {}, tolerance)  # type: ignore[arg-type]
+    return Subject(check_name(name), kind, tolerance, source)  # type: ignore[arg-type]
 
 
 def _style(style: Any) -> Any:
@@ -125,7 +130,7 @@ def rendered(
     tolerance: Mapping[str, float] | None = None,
     style: Any = None,
     source: str = "user figure",
-) -> Any:
+) -> Rendered:
     """The PNG, the data layer and (deferred) the text-free layer of a user's figure.
 
     Parameters
@@ -141,12 +146,10 @@ def rendered(
 
     Returns
     -------
-    tcbviz.figures.Rendered
+    tcbviz.regression.Rendered
     """
-    from tcbviz.figures import Rendered
-
     kind = kind_of(figure)
-    spec = user_spec(name, kind, tolerance, source)
+    identity = subject(name, kind, tolerance, source)
     if kind == "2d":
         from tcbviz.rendering import mpl as r2d
         from tcbviz.rendering.data import figure_data
@@ -159,7 +162,7 @@ def rendered(
             with _style(style):
                 return r2d.graphics_png(figure)
 
-        return Rendered(spec, {"png": png}, None, data, draw_graphics)
+        return Rendered(identity, {"png": png}, None, data, draw_graphics)
     import pyvista as pv
 
     from tcbviz.rendering import vtk as render3d
@@ -176,4 +179,4 @@ def rendered(
     layer = render3d.graphics_png(plotter)
     if plotter is not figure:
         plotter.close()
-    return Rendered(spec, {"png": png}, layer, data)
+    return Rendered(identity, {"png": png}, layer, data)

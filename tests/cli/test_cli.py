@@ -151,7 +151,7 @@ def test_killed_run_leaves_every_existing_file_whole(tmp_path):
 
 def test_accept_rewrites_only_failing_or_new_baselines(tmp_path, capsys):
     """`tcbviz figures --accept` leaves passing baselines alone and rewrites the rest."""
-    import tcbviz.regression.testing
+    import mutations
 
     assert (
         main(["figures", "note-3-catmull-rom", "note-5-continuity", "--out", str(tmp_path), "-q", "-j", "1"])
@@ -160,7 +160,7 @@ def test_accept_rewrites_only_failing_or_new_baselines(tmp_path, capsys):
     capsys.readouterr()
     before = {p: p.stat().st_mtime_ns for p in tmp_path.rglob("*") if p.is_file()}
     # the sign error changes only figures with continuity != 0: note-5, not note-3
-    with tcbviz.regression.testing.weight_sign_error():
+    with mutations.weight_sign_error():
         assert (
             main(
                 [

@@ -133,10 +133,10 @@ def test_a_cache_of_verdicts_gives_the_same_verdicts_and_never_hides_a_change(tm
     """check_figure with a cache: the same verdict from the cache, and a different render
     (a real change) is a different key."""
     from helpers import copy_baselines
+    from mutations import font_drift, swapped_tangents
 
     from tcbviz.figures import REGISTRY, render
     from tcbviz.regression.compare import check_figure
-    from tcbviz.regression.testing import font_drift, swapped_tangents
 
     # hinting drift is tolerated only where FreeType differs from the baselines'
     root = copy_baselines(tmp_path / "figures", kinds=("2d",), freetype="2.6.1")

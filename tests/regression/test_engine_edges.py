@@ -106,17 +106,17 @@ def test_one_name_for_two_tests_fails_naming_both(pytester, workers):
 def test_tolerances_are_checked_at_the_door(fields, error, match):
     with pytest.raises(error, match=match):
         Tolerance(**fields)
-    from tcbviz.regression.user import user_spec
+    from tcbviz.regression.user import subject
 
     with pytest.raises(error, match=match):  # what a check's tolerance= meets first
-        user_spec("fig", "2d", fields)
+        subject("fig", "2d", fields)
 
 
 def test_tolerance_that_is_not_a_mapping_is_a_type_error():
-    from tcbviz.regression.user import user_spec
+    from tcbviz.regression.user import subject
 
     with pytest.raises(TypeError, match="tolerance must be a mapping of Tolerance fields; got str"):
-        user_spec("fig", "2d", "tight")  # type: ignore[arg-type]
+        subject("fig", "2d", "tight")  # type: ignore[arg-type]
 
 
 def test_largest_by_counts_scalars_and_texts_say_so():

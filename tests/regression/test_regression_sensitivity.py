@@ -1,6 +1,6 @@
 """The figure checks themselves: they fail on real changes and pass on re-render noise.
 
-Every change here is a mutation of a real code path (tcbviz.regression.testing), never an edited image.
+Every change here is a mutation of a real code path (tests/mutations.py), never an edited image.
 """
 
 from __future__ import annotations
@@ -15,11 +15,11 @@ import numpy as np
 import pytest
 from cases import MUST_FAIL, TWO_D
 from helpers import FIGURES, ROOT, copy_baselines
+from mutations import MUTATIONS, font_drift
 from PIL import Image
 
 from tcbviz.figures import REGISTRY, render
 from tcbviz.regression.compare import check_figure
-from tcbviz.regression.testing import MUTATIONS, font_drift
 
 BASELINES = FIGURES  # the repository's, wherever pytest runs from
 
@@ -128,8 +128,9 @@ def test_pytest_m_figures_passes_untouched_and_flags_missing_and_orphan_baseline
 
 def test_review_page_works_offline_in_a_real_browser(tmp_path, browser):
     """The review page loads with no network and no console error, and its slider moves."""
+    from mutations import weight_sign_error
+
     from tcbviz.regression.review import write_failure, write_review
-    from tcbviz.regression.testing import weight_sign_error
 
     with weight_sign_error():
         outcome = check_figure(BASELINES, render(REGISTRY["note-5-continuity"], graphics=False))

@@ -130,7 +130,7 @@ def test_the_manifest_keeps_a_projects_entries_when_tcbviz_writes_its_own(pytest
     assert main(["figures", "note-3-catmull-rom", "--out", str(root), "--quiet"]) == 0
     manifest = json.loads((root / "MANIFEST.json").read_text())["figures"]
     assert {"damped", "returned", "note-3-catmull-rom"} <= set(manifest)
-    assert next(iter(manifest)) == "note-3-catmull-rom"  # the registry's first, then the project's
+    assert list(manifest) == sorted(manifest)  # by name: the engine knows no registry order
 
 
 def test_baselines_and_results_from_the_command_line(pytester):

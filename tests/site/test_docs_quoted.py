@@ -18,12 +18,14 @@ from tcbviz import TCBSpline
 
 QUOTED = ROOT / "docs" / "usage" / "regression.rst"
 CHECK = """
-from tcbviz.regression.testing import weight_sign_error
+from mutations import weight_sign_error
+
+from tcbviz import figures
 
 
 def test_note5(figure_regression):
     with weight_sign_error():
-        figure_regression.check("note-5-continuity")
+        figure_regression.check(figures.render(figures.get("note-5-continuity"), graphics=False))
 """
 
 
@@ -41,6 +43,7 @@ def _quoted_failure() -> list[str]:
 def test_the_regression_pages_failure_message_is_the_real_one(pytester):
     shutil.copytree(FIGURES, pytester.path / "figures")
     pytester.makepyfile(test_note5=CHECK)
+    shutil.copyfile(ROOT / "tests" / "mutations.py", pytester.path / "mutations.py")
     pytester.makeini("[pytest]\n")
     run = pytester.runpytest_subprocess("-p", "no:cacheprovider")
     run.assert_outcomes(failed=1)
