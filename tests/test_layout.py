@@ -69,7 +69,13 @@ def test_nothing_in_the_repository_imports_an_old_flat_name():
 
 #: What the regression engine (and the rendering it shares) may import from tcbviz: its own
 #: modules and the shared helpers, never the evaluator, the figures or any other client.
-ENGINE_MAY_IMPORT = ("tcbviz.regression", "tcbviz.rendering", "tcbviz._files", "tcbviz.advice", "tcbviz.errors")
+ENGINE_MAY_IMPORT = (
+    "tcbviz.regression",
+    "tcbviz.rendering",
+    "tcbviz._files",
+    "tcbviz.advice",
+    "tcbviz.errors",
+)
 
 
 def _tcbviz_imports(path) -> set[str]:
