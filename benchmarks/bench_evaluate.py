@@ -22,7 +22,7 @@ from scipy.interpolate import PPoly
 
 import tcbviz
 from tcbviz import TCBSpline
-from tcbviz.core.hermite import power_coefficients
+from tcbviz.core._hermite import power_coefficients
 
 
 def best_of(function: Callable[[], object], repeat: int) -> float:

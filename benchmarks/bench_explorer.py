@@ -34,14 +34,14 @@ KEYS = """(n) => {
 }"""
 
 LOAD = """async ([n, text]) => {
-  const ex = TCBExplorer.instances[0];
+  const ex = tcbviz.explorer.instances[0];
   ex.importText('keys.json', text);
   while (ex.importing) await new Promise(r => setTimeout(r, 5));
   return ex.state.points.length;
 }"""
 
 DRAG = """async ([n, moves]) => {
-  const ex = TCBExplorer.instances[0];
+  const ex = tcbviz.explorer.instances[0];
   const k = Math.floor(n / 2);
   if (!ex.keyNodes[k]) { ex.select([k]); ex.draw(); } // above 2,000 keys only chosen keys are nodes
   const dot = ex.keyNodes[k];
@@ -63,7 +63,7 @@ DRAG = """async ([n, moves]) => {
 }"""
 
 PLAY = """async (frames) => {
-  const ex = TCBExplorer.instances[0];
+  const ex = tcbviz.explorer.instances[0];
   ex.state.show.vectors = true;
   ex.draw();
   const spent = [];
@@ -78,7 +78,7 @@ PLAY = """async (frames) => {
 }"""
 
 IMPORT = """async (text) => {
-  const ex = TCBExplorer.instances[0];
+  const ex = tcbviz.explorer.instances[0];
   const start = performance.now();
   ex.importText('big.json', text);
   const note = ex.message.textContent;
@@ -108,14 +108,16 @@ def main(argv: list[str] | None = None) -> int:
             browser = pw.chromium.launch(executable_path=chromium, args=["--no-sandbox", "--disable-gpu"])
             page = browser.new_page(viewport={"width": 1280, "height": 1000})
             page.goto((project / "out" / "index.html").as_uri())
-            page.wait_for_function("window.TCBExplorer && TCBExplorer.instances.length")
+            page.wait_for_function(
+                "window.tcbviz && window.tcbviz.explorer && tcbviz.explorer.instances.length"
+            )
             print(f"{'keys':>6}{'drag median':>13}{'p95':>8}{'play median':>13}{'p95':>8}   ms")
             for n in args.keys:
                 assert page.evaluate(LOAD, [n, page.evaluate(KEYS, n)]) == n
                 drag = page.evaluate(DRAG, [n, args.moves])
                 play = page.evaluate(PLAY, args.moves)
                 print(f"{n:>6}{drag[0]:13.2f}{drag[1]:8.2f}{play[0]:13.2f}{play[1]:8.2f}")
-            limit = page.evaluate("TCBExplorer.KEY_LIMIT")
+            limit = page.evaluate("tcbviz.explorer.KEY_LIMIT")
             for n in (10_000, limit + 1):
                 text = page.evaluate(KEYS, n)
                 wall = time.perf_counter()

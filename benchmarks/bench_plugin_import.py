@@ -17,7 +17,7 @@ import statistics
 import subprocess
 import sys
 
-PLUGINS = {"tcbviz": "tcbviz.regression.pytest_plugin", "pytest-mpl": "pytest_mpl.plugin"}
+PLUGINS = {"tcbviz": "tcbviz.regression._plugin", "pytest-mpl": "pytest_mpl.plugin"}
 HEAVY = ("numpy", "matplotlib", "scipy", "PIL", "vtkmodules", "pyvista")
 
 

@@ -24,7 +24,7 @@ TWO_D = [name for name, spec in REGISTRY.items() if spec.kind == "2d"]
 
 MPL_TESTS = """
 import pytest
-from tcbviz.rendering import mpl as render
+from tcbviz.rendering import _mpl as render
 from tcbviz.figures import REGISTRY
 
 NAMES = {names!r}

@@ -5,7 +5,7 @@ the mutations of ``tests/mutations.py``. Columns: data values that differ, pixel
 of the text-free layer that differ, the full image's RMS and unexplained fraction, and the
 verdict under each policy: on the baselines' own stack (any image difference fails: the
 same figure there is the same bytes) and on a stack whose rasteriser differs (the
-anti-aliasing-aware tolerance applies). The tolerances in tcbviz.regression.compare.DEFAULT_TOLERANCE
+anti-aliasing-aware tolerance applies). The tolerances in tcbviz.regression._compare.DEFAULT_TOLERANCE
 and the registry are chosen from this table.
 
 With ``--write`` it also writes the files the docs' regression guide includes, so that the
@@ -24,11 +24,11 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
+from tcbviz._atomic import write_bytes_atomic
 from tcbviz.figures import REGISTRY, render
-from tcbviz.regression import baseline
-from tcbviz.regression.atomic import write_bytes_atomic
-from tcbviz.regression.compare import DEFAULT_TOLERANCE, compare_data
-from tcbviz.regression.images import compare_images
+from tcbviz.regression import _baseline as baseline
+from tcbviz.regression._compare import DEFAULT_TOLERANCE, compare_data
+from tcbviz.regression._images import compare_images
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))  # the suite's mutations
 from mutations import MUTATIONS, font_drift

@@ -6,9 +6,9 @@ from typing import Any
 
 import numpy as np
 
-from tcbviz.core.hermite_spline import HermiteSpline
-from tcbviz.figures.style import CURVE, INCOMING, INK, OUTGOING, SAMPLES_PER_SEGMENT, sample_times
-from tcbviz.rendering.mpl import new_figure
+from tcbviz.core._hermite_spline import HermiteSpline
+from tcbviz.figures._style import CURVE, INCOMING, INK, OUTGOING, SAMPLES_PER_SEGMENT, sample_times
+from tcbviz.rendering._mpl import new_figure
 
 #: At most this many curve samples are drawn: a 6 × 5 inch figure at 100 dpi is 600 pixels
 #: wide, so more would only cost time and memory (10⁶ keys × 80 samples was 29 GB).

@@ -14,9 +14,10 @@ from pathlib import Path
 import pytest
 from mutations import MUTATIONS
 
+from tcbviz import _stacks as stacks
 from tcbviz.figures import REGISTRY, render
-from tcbviz.regression import baseline, stacks
-from tcbviz.regression.compare import check_figure
+from tcbviz.regression import _baseline as baseline
+from tcbviz.regression._compare import check_figure
 
 HERE = Path(__file__).parent
 sys.path.insert(0, str(HERE))

@@ -63,6 +63,13 @@ def left_derivative(spline, i: int, order: int = 1):
 
 pytest_plugins = ["pytester"]
 
+# The pytest runs the suite starts (pytester's subprocesses, the plugin's own runs) hold no
+# property test; hypothesis's plugin would cost each of them a second of start-up (measured:
+# 1.47 s against 0.47 s for an empty run), and there are about sixty of them. pytester clears
+# PYTEST_ADDOPTS for its runs, so it is set again for each test that uses it.
+_NO_HYPOTHESIS = "-p no:hypothesispytest"
+os.environ["PYTEST_ADDOPTS"] = " ".join(filter(None, [os.environ.get("PYTEST_ADDOPTS", ""), _NO_HYPOTHESIS]))
+
 
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
 CHROMIUM_FLAGS = [
@@ -89,8 +96,9 @@ def browser():
 
 
 @pytest.fixture
-def pytester(pytester):
-    """pytester, but keeping the modules a test imports in this process.
+def pytester(pytester, monkeypatch):
+    """pytester, but keeping the modules a test imports in this process, and its runs
+    without hypothesis's plugin (see ``_NO_HYPOTHESIS``).
 
     pytester restores ``sys.modules`` to its state before the test, which removes every
     module first imported during it: matplotlib, VTK or a tcbviz module imported there for
@@ -105,6 +113,7 @@ def pytester(pytester):
 
     assert hasattr(pytester, "_sys_modules_snapshot"), "pytest changed pytester's internals"
     pytester._sys_modules_snapshot = SysModulesSnapshot(preserve=lambda name: True)
+    monkeypatch.setenv("PYTEST_ADDOPTS", _NO_HYPOTHESIS)  # pytester cleared it
     return pytester
 
 

@@ -22,7 +22,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-from tcbviz.regression.stacks import for_kind
+from tcbviz._stacks import for_kind
 
 ROOT = Path(__file__).resolve().parent.parent
 FIGURES = ROOT / "figures"
@@ -94,12 +94,9 @@ class FigureRun:
         self.pytester.makeconftest(conftest(mutation))
 
     def run(self, *args: str, cache: bool = False) -> Any:
-        """``pytest -m figures ARGS`` in a subprocess; ``cache=False`` adds ``-p no:cacheprovider``.
-
-        Hypothesis's plugin is left out: these runs have no property test, and its summary
-        would import hypothesis (1.6 s) in every one of them.
-        """
-        options = ("-p", "no:hypothesispytest", *(() if cache else ("-p", "no:cacheprovider")))
+        """``pytest -m figures ARGS`` in a subprocess; ``cache=False`` adds ``-p no:cacheprovider``
+        (hypothesis's plugin is left out of every such run: see ``PYTEST_ADDOPTS`` in conftest)."""
+        options = () if cache else ("-p", "no:cacheprovider")
         return self.pytester.runpytest_subprocess("-m", "figures", *options, *args)
 
 
@@ -195,7 +192,9 @@ def open_page(browser: Any, url: str, wait: bool = True, clock: bool = False, in
     )
     page.goto(url)
     if wait:
-        page.wait_for_function("window.TCBExplorer && window.TCBExplorer.instances.length > 0")
+        page.wait_for_function(
+            "window.tcbviz && window.tcbviz.explorer && window.tcbviz.explorer.instances.length > 0"
+        )
     if clock:  # from here on, time moves only by page.clock.run_for
         page.clock.pause_at(60_000)
     return ctx, page, problems

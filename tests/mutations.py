@@ -36,7 +36,7 @@ def perturbed_parameter(name: str = "tension", index: int = 3, delta: float = 0.
 @contextlib.contextmanager
 def swapped_tangents() -> Iterator[None]:
     """Every tangent rule returns its incoming and outgoing tangents the wrong way round."""
-    from tcbviz.core.tangents import RULES
+    from tcbviz.core._tangents import RULES
 
     def swap(rule: Any) -> Any:
         def swapped(*args: Any) -> Any:
@@ -52,8 +52,8 @@ def swapped_tangents() -> Iterator[None]:
 @contextlib.contextmanager
 def weight_sign_error() -> Iterator[None]:
     """A sign error in one weight of eq (7): ``b = (1-τ)(1+γ)(1-β)`` instead of ``(1-γ)``."""
-    from tcbviz.core import spline
-    from tcbviz.core.tangents import TCBWeights, tcb_weights
+    from tcbviz.core import _spline as spline
+    from tcbviz.core._tangents import TCBWeights, tcb_weights
 
     def wrong(tension: Any, continuity: Any, bias: Any) -> TCBWeights:
         right = tcb_weights(tension, continuity, bias)
@@ -84,7 +84,7 @@ def shifted_drawing(pixels: int = 1) -> Iterator[None]:
 @contextlib.contextmanager
 def _styled(**rc: Any) -> Iterator[None]:
     """Draw inside the tcbviz style with some rcParams changed."""
-    from tcbviz.rendering import mpl as render
+    from tcbviz.rendering import _mpl as render
 
     original = render.style
 

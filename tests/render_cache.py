@@ -51,7 +51,7 @@ def conftest(mutation: str | None) -> str:
 @functools.cache
 def _running() -> str:
     """The code and the stack drawing here (one for the run, but a key should say what it assumes)."""
-    from tcbviz.regression.stacks import code_digest, stack
+    from tcbviz._stacks import code_digest, stack
 
     return repr((sys.executable, code_digest(), sorted(stack(with_3d=False).items())))
 
@@ -74,7 +74,7 @@ def _drawn(folder: Path, what: str, name: str, mutation: str | None) -> None:
 
 
 def _store(folder: Path, key: str, value: Any) -> None:
-    from tcbviz.regression.atomic import write_bytes_atomic
+    from tcbviz._atomic import write_bytes_atomic
 
     write_bytes_atomic(folder / key, pickle.dumps(value))  # xdist workers may race: atomic
 
@@ -84,7 +84,7 @@ def install(mutation: str | None) -> None:
     import mutations
 
     import tcbviz.figures as figures
-    from tcbviz.regression.rendered import Rendered
+    from tcbviz.regression._rendered import Rendered
 
     if mutation is not None:  # for the whole subprocess
         _ACTIVE.append(getattr(mutations, mutation)())

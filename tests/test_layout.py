@@ -20,7 +20,13 @@ OLD_FLAT = (
     "pytest_plugin", "sphinxext", "render", "render3d",
 )  # fmt: skip
 #: What the top level holds: the package's surface, the CLI and its few helpers.
-TOP_LEVEL = {"__init__", "__main__", "_files", "advice", "errors", "keyfile", "plot"}
+TOP_LEVEL = {
+    "__init__", "__main__", "_advice", "_atomic", "_files", "_lazy", "_stacks", "errors", "keyfile", "plot",
+}  # fmt: skip
+#: The packages whose ``__init__`` is a public surface with ``__all__``.
+SURFACES = ("core", "conformance", "export", "figures", "regression", "rendering")
+#: Modules that must be public by name: Sphinx loads the extension by its dotted path.
+PUBLIC_BY_NAME = {"site/sphinxext.py"}
 
 
 def test_the_readme_names_every_module():
@@ -73,7 +79,10 @@ ENGINE_MAY_IMPORT = (
     "tcbviz.regression",
     "tcbviz.rendering",
     "tcbviz._files",
-    "tcbviz.advice",
+    "tcbviz._advice",
+    "tcbviz._atomic",
+    "tcbviz._lazy",
+    "tcbviz._stacks",
     "tcbviz.errors",
 )
 
@@ -100,3 +109,33 @@ def test_the_regression_engine_knows_nothing_of_tcb(folder):
         if not name.startswith(ENGINE_MAY_IMPORT)
     }
     assert strays == set()
+
+
+def test_implementation_modules_are_private():
+    """Inside the packages, every module but ``__init__`` (the surface) is ``_name.py``."""
+    public = {
+        str(path.relative_to(PACKAGE))
+        for path in PACKAGE.glob("*/*.py")
+        if path.name != "__init__.py" and not path.name.startswith("_")
+    }
+    assert public == PUBLIC_BY_NAME
+
+
+@pytest.mark.parametrize("package", SURFACES)
+def test_each_surface_is_its_all_and_the_api_page_lists_it(package):
+    """Every name of a surface's ``__all__`` imports, is defined in the package (not a
+    private module's leftover), and appears on the API page; the page names no private module."""
+    module = importlib.import_module(f"tcbviz.{package}")
+    assert module.__all__ and len(set(module.__all__)) == len(module.__all__)
+    for name in module.__all__:
+        assert getattr(module, name) is not None
+        assert name in dir(module)
+    api = (ROOT / "docs" / "usage" / "api.rst").read_text()
+    top = importlib.import_module("tcbviz")
+    unlisted = [
+        name
+        for name in module.__all__
+        if f"tcbviz.{package}.{name}" not in api and not (name in top.__all__ and f"tcbviz.{name}" in api)
+    ]
+    assert unlisted == []
+    assert re.findall(r"tcbviz(?:\.\w+)*\._\w+", api) == []

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import shutil
 import subprocess
 import sys
@@ -35,3 +36,54 @@ def test_no_function_is_graded_worse_than_c():
             if cc_rank(block.complexity) not in "ABC":
                 worse.append(f"{path.relative_to(ROOT)}:{block.lineno} {block.name} {block.complexity}")
     assert worse == []
+
+
+# ---- the JavaScript ----------------------------------------------------------------------------
+
+ESLINT = ROOT / ".ci" / "node" / "node_modules" / ".bin" / "eslint"
+EXPLORER = ROOT / "tcbviz" / "site" / "explorer"
+#: The JavaScript ESLint checks (its rules: .ci/node/eslint.config.js).
+JAVASCRIPT = [
+    "tcbviz/site/explorer",
+    "tcbviz/conformance/run_vectors.js",
+    "tests/site/js",
+    ".ci/node/eslint.config.js",
+]
+
+
+def test_the_javascript_passes_eslint():
+    """ESLint (pinned in .ci/node) with its recommended rules, no undefined or implicit global,
+    strict mode: the scripts reach each other through window.tcbviz only."""
+    from helpers import require
+
+    require(ESLINT.exists(), "ESLint (npm ci in .ci/node)")
+    done = subprocess.run(
+        [str(ESLINT), "--config", ".ci/node/eslint.config.js", "--max-warnings", "0", *JAVASCRIPT],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 0, done.stdout + done.stderr
+
+
+def test_no_script_is_over_700_lines_and_each_uses_the_one_namespace():
+    """Each browser script stays small enough to read, and none defines a global but
+    ``tcbviz`` (node's module.exports aside)."""
+    long = {p.name: n for p in EXPLORER.glob("*.js") if (n := p.read_text().count("\n")) > 700}
+    assert long == {}
+    for path in EXPLORER.glob("*.js"):
+        text = path.read_text()
+        assert re.findall(r"\bwindow\.(?!tcbviz\b)\w+\s*=(?!=)", text) == [], path.name
+        assert "globalThis" in text, path.name
+
+
+def test_the_explorers_modules_pass_their_node_unit_tests():
+    """state.js, keyio.js and export.js under node's own test runner (tests/site/js/)."""
+    node = shutil.which("node")
+    if node is None:
+        pytest.fail(
+            "node is needed to test the explorer's scripts (it is on every machine of this project's kind)"
+        )
+    done = subprocess.run([node, "--test", "tests/site/js/"], cwd=ROOT, capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout[-4000:] + done.stderr
+    assert re.search(r"^# pass (\d+)$", done.stdout, re.M) and "# fail 0" in done.stdout

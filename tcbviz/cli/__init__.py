@@ -65,7 +65,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         }
         return commands[args.command](args)
     except ModuleNotFoundError as exc:  # an optional dependency of a base install
-        from tcbviz.advice import missing_extra
+        from tcbviz._advice import missing_extra
 
         install = missing_extra(exc.name or "")
         if install is None:

@@ -126,7 +126,7 @@ def _write_outputs(files: list[tuple[Path, bytes]]) -> bool:
     """Write every ``(path, bytes)`` atomically, after checking every target first, so that
     a bad one leaves the others untouched; ``-`` is standard output. On failure say why in
     one line (and take back the files this call created) and return False."""
-    from tcbviz.regression.atomic import write_bytes_atomic
+    from tcbviz._atomic import write_bytes_atomic
 
     problems = [_target_problem(path) for path, _ in files if str(path) != STDOUT]
     resolved = [os.path.realpath(path) for path, _ in files if str(path) != STDOUT]

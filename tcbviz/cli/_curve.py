@@ -49,10 +49,10 @@ def _curve(args: argparse.Namespace) -> Any:
     _UserError
         With the message to print.
     """
-    from tcbviz.conformance.identify import IdentifyError
-    from tcbviz.conformance.inputs import is_key_table, read_key_table
-    from tcbviz.core.hermite_spline import HermiteSpline
-    from tcbviz.core.spline import TCBSpline
+    from tcbviz.conformance._identify import IdentifyError
+    from tcbviz.conformance._inputs import is_key_table, read_key_table
+    from tcbviz.core._hermite_spline import HermiteSpline
+    from tcbviz.core._spline import TCBSpline
     from tcbviz.keyfile import KeyFileError, read_keys, spline_keywords
 
     if is_key_table(args.keys):

@@ -59,7 +59,7 @@ def add_export(commands: Any) -> None:
 
 def _export(args: argparse.Namespace) -> int:
     from tcbviz.export import ExportError, export
-    from tcbviz.export.gltf import time_offset, to_gltf_and_bin
+    from tcbviz.export._gltf import time_offset, to_gltf_and_bin
 
     to = args.to or _EXPORT_SUFFIXES.get(args.out.suffix.lower())
     if to is None:
@@ -98,7 +98,7 @@ def _export(args: argparse.Namespace) -> int:
         names = " and ".join(str(path) for path, _ in files)
         print(f"tcbviz: {len(spline.points)} keys exported as {to} into {names}")
     if to == "blender-py":
-        from tcbviz.export.blender import limits
+        from tcbviz.export._blender import limits
 
         for warning in limits(spline):
             print(f"tcbviz: warning: {warning}", file=sys.stderr)

@@ -13,9 +13,9 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any
 
-from tcbviz.advice import DEFAULT_BASELINES
+from tcbviz._advice import DEFAULT_BASELINES
 from tcbviz.cli._common import _error, _os_error, _positive
-from tcbviz.rendering.mpl import FORMATS as _RENDER_FORMATS
+from tcbviz.rendering._mpl import FORMATS as _RENDER_FORMATS
 
 FORMATS = tuple(_RENDER_FORMATS)
 
@@ -168,8 +168,8 @@ def _refuse_accept(args: argparse.Namespace, specs: list[Any]) -> int | None:
 
 def _store(args: argparse.Namespace, result: Any, progress: _Progress, counts: dict[str, int]) -> None:
     """Write one rendered figure's baselines (with ``--accept``, only if it fails its check)."""
-    from tcbviz.regression import baseline
-    from tcbviz.regression.compare import check_figure
+    from tcbviz.regression import _baseline as baseline
+    from tcbviz.regression._compare import check_figure
 
     if args.accept and check_figure(args.out, result).passed:  # leave passing baselines alone
         counts["kept"] += 1
@@ -224,7 +224,7 @@ def _render_all(
 
 
 def _report_failures(failures: list[tuple[str, Exception]]) -> None:
-    from tcbviz.advice import missing_extra
+    from tcbviz._advice import missing_extra
 
     for name, exc in failures:
         install = missing_extra(exc.name or "") if isinstance(exc, ModuleNotFoundError) else None
@@ -238,10 +238,11 @@ def _stack_refusal(root: Path, specs: list[Any]) -> str:
     """Why ``--accept`` must not write here, or "" when no package that writes the files differs.
 
     Only a difference that can change the bytes of the files it would rewrite refuses
-    (:data:`tcbviz.regression.stacks.FILE_WRITERS`): another numpy or scipy changes no baseline file.
+    (:data:`tcbviz._stacks.FILE_WRITERS`): another numpy or scipy changes no baseline file.
     """
-    from tcbviz import advice
-    from tcbviz.regression import baseline, stacks
+    from tcbviz import _advice as advice
+    from tcbviz import _stacks as stacks
+    from tcbviz.regression import _baseline as baseline
 
     found: dict[str, tuple[Any, Any]] = {}
     for spec in specs:

@@ -46,8 +46,8 @@ def add_identify(commands: Any) -> None:
 def _identify(args: argparse.Namespace) -> int:
     import json
 
-    from tcbviz.conformance.identify import IdentifyError, identify
-    from tcbviz.conformance.inputs import read_input
+    from tcbviz.conformance._identify import IdentifyError, identify
+    from tcbviz.conformance._inputs import read_input
 
     try:
         keys = read_input(args.input, args.key_times, closed=args.closed)

@@ -47,7 +47,7 @@ def add_plot(commands: Any) -> None:
 
 def _plot(args: argparse.Namespace) -> int:
     from tcbviz.plot import plot_spline
-    from tcbviz.rendering import mpl as render
+    from tcbviz.rendering import _mpl as render
 
     fmt = args.out.suffix.lower().lstrip(".")
     if fmt not in FORMATS:
@@ -97,7 +97,7 @@ def _mathtext_problem(title: str) -> str:
         return ""
     from matplotlib.figure import Figure
 
-    from tcbviz.rendering import mpl as render
+    from tcbviz.rendering import _mpl as render
 
     figure = Figure()
     figure.suptitle(title)

@@ -47,10 +47,11 @@ def add_vectors(commands: Any) -> None:
 def _vectors(args: argparse.Namespace) -> int:
     from importlib import resources
 
-    from tcbviz.conformance import vectors
+    from tcbviz.conformance import _vectors as vectors
 
     if args.run is not None:
-        from tcbviz.conformance import harness, peers
+        from tcbviz.conformance import _harness as harness
+        from tcbviz.conformance import _peers as peers
 
         if args.out is not None:
             _error("--run prints its report; --out does not apply (redirect the output instead)", sys.stderr)

@@ -1,7 +1,31 @@
 """Conformance vectors for TCB splines, a harness to run them, and ``identify``.
 
-- :mod:`~tcbviz.conformance.vectors`: the cases and their exact expected outputs (the file
-  ``tcbviz vectors`` writes);
-- :mod:`~tcbviz.conformance.harness`: run any implementation against them;
-- :mod:`~tcbviz.conformance.identify`: which rule, ends and dials reproduce a tool's output.
+Its public names, each from a private module of one concern:
+
+- :func:`load` (``_vectors``): the cases and their exact expected outputs (the file
+  ``tcbviz vectors`` writes), computed by ``_exact`` in 200-bit arithmetic from the cases of
+  ``_cases``;
+- :func:`run`, :class:`CaseInputs`, :class:`Report`, :class:`NotApplicable` (``_harness``):
+  run any implementation against them (``_peers``: VTK's and the ``splines`` package's);
+- :func:`identify` (``_identify``), :class:`ObservedKeys` and :func:`keys_from_samples`
+  (``_observed``): which rule, ends and dials reproduce a tool's keys or samples (read by
+  ``_inputs``).
 """
+
+from tcbviz._lazy import attach
+
+_HOMES = {
+    "load": "._vectors",
+    "run": "._harness",
+    "CaseInputs": "._harness",
+    "CaseResult": "._harness",
+    "Report": "._harness",
+    "NotApplicable": "._harness",
+    "identify": "._identify",
+    "Identification": "._identify",
+    "ObservedKeys": "._observed",
+    "IdentifyError": "._observed",
+    "keys_from_samples": "._observed",
+}
+__all__ = sorted(_HOMES)
+__getattr__, __dir__ = attach(__name__, _HOMES)

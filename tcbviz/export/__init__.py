@@ -4,23 +4,42 @@ Every TCB curve is a cubic Hermite curve with one segment per pair of keys, so i
 with one key per TCB key and no baking (:meth:`~tcbviz.HermiteSpline.hermite_keys`,
 :meth:`~tcbviz.HermiteSpline.bezier`):
 
-- :mod:`~tcbviz.export.gltf`: a node's ``translation`` animated by a ``CUBICSPLINE`` sampler
-  (``.gltf`` or ``.glb``), read back by :func:`~tcbviz.export.gltf.read_gltf`;
-- :mod:`~tcbviz.export.svg`: one ``<path>`` of ``M`` and ``C`` commands;
-- :mod:`~tcbviz.export.tables`: key tables as glTF, Unity and Unreal keep them (time, value,
-  in- and out-velocity) and as Blender does (Bézier handles in time and
-  value);
-- :mod:`~tcbviz.export.blender`: a script that builds the F-curves inside Blender.
+- glTF (``_gltf``): a node's ``translation`` animated by a ``CUBICSPLINE`` sampler
+  (:func:`to_gltf`, :func:`to_glb`, :func:`to_gltf_and_bin`), read back by :func:`read_gltf`;
+- SVG (``_svg``, :func:`to_svg`): one ``<path>`` of ``M`` and ``C`` commands;
+- key tables (``_tables``) as glTF, Unity and Unreal keep them (time, value, in- and
+  out-velocity: :func:`keys_csv`, :func:`keys_json`) and as Blender does (Bézier handles in
+  time and value: :func:`bezier_keys`, :func:`bezier_csv`, :func:`bezier_json`);
+- Blender (``_blender``, :func:`to_script`): a script that builds the F-curves inside Blender.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import TYPE_CHECKING
 
-from tcbviz.core.hermite_spline import HermiteSpline
+from tcbviz._lazy import attach
 from tcbviz.errors import TCBVizError
 
-__all__ = ["FORMATS", "SUFFIXES", "ExportError", "export"]
+if TYPE_CHECKING:
+    from tcbviz.core import HermiteSpline
+
+_HOMES = {
+    "to_gltf": "._gltf",
+    "to_glb": "._gltf",
+    "to_gltf_and_bin": "._gltf",
+    "read_gltf": "._gltf",
+    "GLTFError": "._gltf",
+    "to_svg": "._svg",
+    "keys_csv": "._tables",
+    "keys_json": "._tables",
+    "bezier_keys": "._tables",
+    "bezier_csv": "._tables",
+    "bezier_json": "._tables",
+    "to_script": "._blender",
+}
+__all__ = sorted(["FORMATS", "SUFFIXES", "ExportError", "export", *_HOMES])
+__getattr__, __dir__ = attach(__name__, _HOMES)
 
 
 class ExportError(TCBVizError):
@@ -28,7 +47,10 @@ class ExportError(TCBVizError):
 
 
 def _writers() -> dict[str, Callable[..., bytes]]:
-    from tcbviz.export import blender, gltf, svg, tables
+    from tcbviz.export import _blender as blender
+    from tcbviz.export import _gltf as gltf
+    from tcbviz.export import _svg as svg
+    from tcbviz.export import _tables as tables
 
     return {
         "gltf": gltf.to_gltf,

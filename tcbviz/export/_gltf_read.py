@@ -6,7 +6,7 @@ FIFO opened, no device read, a size cap). A buffer's URI is either a base64 ``da
 a relative path inside the glTF file's own folder: an absolute path, a ``..`` step, another
 scheme, or a symbolic link on the way is refused, so a crafted ``.gltf`` cannot make tcbviz
 read (and a key-table export then leak) a file elsewhere. The document's structure is
-checked field by field: a malformed file is a :class:`~tcbviz.export.gltf.GLTFError` naming
+checked field by field: a malformed file is a :class:`~tcbviz.export.GLTFError` naming
 the field, never a Python traceback.
 """
 
@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 
 from tcbviz._files import FileRefused, confined, read_regular
-from tcbviz.export.gltf import _BIN_CHUNK, _FLOAT, _JSON_CHUNK, GLTFError
+from tcbviz.export._gltf import _BIN_CHUNK, _FLOAT, _JSON_CHUNK, GLTFError
 
 #: The largest glTF file or buffer read, as for key files.
 MAX_BYTES = 256 * 2**20
@@ -185,7 +185,7 @@ def _dimension(info: Any, where: str) -> int:
 
 
 def read(path: str | Path) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, bool]:
-    """See :func:`tcbviz.export.gltf.read_gltf`."""
+    """See :func:`tcbviz.export.read_gltf`."""
     path = Path(path)
     try:
         blob = read_regular(path, MAX_BYTES, what="glTF file")

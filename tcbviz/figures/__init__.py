@@ -14,7 +14,7 @@ from types import MappingProxyType
 from typing import Any, Literal
 
 from tcbviz.errors import TCBVizError
-from tcbviz.regression.rendered import Rendered, Subject
+from tcbviz.regression._rendered import Rendered, Subject
 
 __all__ = [
     "REGISTRY",
@@ -48,7 +48,7 @@ class FigureSpec:
     params : mapping
         Keyword arguments of the builder: the figure's configuration.
     tolerance : mapping
-        Image-comparison tolerances for the regression tests (see :mod:`tcbviz.regression.compare`).
+        Image-comparison tolerances for the regression tests (fields of :class:`tcbviz.regression.Tolerance`).
     explore : mapping or None
         The explorer's starting state for this figure (its main curve: ``points``,
         ``times``, per-key ``tension``/``continuity``/``bias``, ``rule``, ``ends``,
@@ -133,7 +133,12 @@ def _project_figures() -> list[tuple[str, FigureSpec]]:
 
 
 def _collect() -> dict[str, FigureSpec]:
-    from tcbviz.figures import gallery, nonuniform, note, smoothness, space, speed
+    from tcbviz.figures import _gallery as gallery
+    from tcbviz.figures import _nonuniform as nonuniform
+    from tcbviz.figures import _note as note
+    from tcbviz.figures import _smoothness as smoothness
+    from tcbviz.figures import _space as space
+    from tcbviz.figures import _speed as speed
 
     registry: dict[str, FigureSpec] = {}
     for family in (note, nonuniform, speed, gallery, smoothness, space):
@@ -186,7 +191,7 @@ def _style_of(spec: FigureSpec) -> Any:
     """The style context a 2-D figure is drawn in (see :attr:`FigureSpec.style`)."""
     from contextlib import nullcontext
 
-    from tcbviz.rendering import mpl as r2d
+    from tcbviz.rendering import _mpl as r2d
 
     if spec.style == "tcbviz":
         return r2d.style()
@@ -200,7 +205,7 @@ def _style_of(spec: FigureSpec) -> Any:
 def subject_of(spec: FigureSpec) -> Subject:
     """What the regression engine knows of ``spec``: its name, kind, tolerance and source, and
     that ``tcbviz figures --accept`` re-records it."""
-    return Subject(spec.name, spec.kind, spec.tolerance, spec.source, "tcbviz.advice:approve_command")
+    return Subject(spec.name, spec.kind, spec.tolerance, spec.source, "tcbviz._advice:approve_command")
 
 
 def render(spec: FigureSpec, formats: tuple[str, ...] = ("png",), *, graphics: bool = True) -> Rendered:
@@ -214,8 +219,8 @@ def render(spec: FigureSpec, formats: tuple[str, ...] = ("png",), *, graphics: b
     is kept, and :meth:`tcbviz.regression.Rendered.graphics_layer` rasterises it on demand without drawing it
     again.
     """
-    from tcbviz.rendering import data as drawn
-    from tcbviz.rendering import mpl as r2d
+    from tcbviz.rendering import _data as drawn
+    from tcbviz.rendering import _mpl as r2d
 
     wanted = ("png", *(f for f in formats if f != "png"))
     subject = subject_of(spec)
@@ -233,7 +238,7 @@ def render(spec: FigureSpec, formats: tuple[str, ...] = ("png",), *, graphics: b
                 return r2d.graphics_png(fig)
 
         return Rendered(subject, files, None, data, draw_graphics)
-    from tcbviz.rendering import vtk as render3d
+    from tcbviz.rendering import _vtk as render3d
 
     plotter = spec.builder(**spec.params)
     try:

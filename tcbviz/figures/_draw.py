@@ -6,8 +6,8 @@ from typing import Any
 
 import numpy as np
 
-from tcbviz.core.spline import TCBSpline
-from tcbviz.figures.style import (  # noqa: F401  (the figure families import them from here)
+from tcbviz.core._spline import TCBSpline
+from tcbviz.figures._style import (  # noqa: F401  (the figure families import them from here)
     CURVE,
     FAINT,
     INCOMING,
@@ -17,7 +17,7 @@ from tcbviz.figures.style import (  # noqa: F401  (the figure families import th
     SAMPLES_PER_SEGMENT,
     sample_times,
 )
-from tcbviz.rendering.mpl import new_figure
+from tcbviz.rendering._mpl import new_figure
 
 #: The six keys of the note's Figures 3–6 (those of Geometric Tools' unit test of its TCB
 #: curve), on a 300×300 canvas drawn with y pointing up, as that test draws its images.

@@ -2,7 +2,7 @@
 
 The public surface:
 
-- :func:`~tcbviz.regression.compare.check_figure`: a rendered figure against its baseline
+- :func:`~tcbviz.regression.check_figure`: a rendered figure against its baseline
   under a folder;
 - :func:`~tcbviz.regression.rendered`: anyone's matplotlib Figure, pyvista Plotter or mesh,
   as the engine's rendered figure (its PNG, data layer and text-free layer), with no style
@@ -11,55 +11,43 @@ The public surface:
   engine compares, for a client that renders its figures itself (tcbviz's own figures are
   one such client: the engine knows nothing of splines or of their registry);
 - :func:`~tcbviz.regression.check_figures_equal`: two figures against each other, no baseline;
-- :class:`~tcbviz.regression.baseline.Baselines`: the baseline folder, the one API to it
+- :class:`~tcbviz.regression.Baselines`: the baseline folder, the one API to it
   (``Baselines(root).write(rendered)`` approves a rendered figure: its files and manifest
   entry);
-- :class:`~tcbviz.regression.compare.Tolerance`, :class:`~tcbviz.regression.compare.FigureCheck`,
-  :class:`~tcbviz.regression.compare.FigureMismatch`,
-  :func:`~tcbviz.regression.images.compare_images`, :func:`~tcbviz.regression.compare.compare_data`.
+- :class:`~tcbviz.regression.Tolerance`, :class:`~tcbviz.regression.FigureCheck`,
+  :class:`~tcbviz.regression.FigureMismatch`,
+  :func:`~tcbviz.regression.compare_images`, :func:`~tcbviz.regression.compare_data`.
 
 In pytest the ``figure_regression`` fixture and the ``tcbviz_figure`` marker do all of this
-(:mod:`tcbviz.regression.pytest_plugin`); see the docs' "Image regression tests" and "Coming from
+(:class:`tcbviz.regression.FigureRegression`); see the docs' "Image regression tests" and "Coming from
 pytest-mpl or pytest-pyvista".
 """
 
-from typing import Any
+from tcbviz._lazy import attach
 
-#: Each public name and the module it lives in, imported when first used (PEP 562): the
+#: Each public name and the private module it lives in, imported when first used: the
 #: pytest plugin, which every pytest run of a project that installs tcbviz loads, imports this
-#: package, and must not pay for numpy, matplotlib or the figure registry until a figure is
-#: checked.
-_LAZY = {
-    "DEFAULT_TOLERANCE": "tcbviz.regression.compare",
-    "FigureCheck": "tcbviz.regression.compare",
-    "FigureMismatch": "tcbviz.regression.compare",
-    "ImageDiff": "tcbviz.regression.images",
-    "Tolerance": "tcbviz.regression.compare",
-    "check_figure": "tcbviz.regression.compare",
-    "compare_images": "tcbviz.regression.images",
-    "compare_data": "tcbviz.regression.datadiff",
-    "EqualityCheck": "tcbviz.regression.equal",
-    "check_figures_equal": "tcbviz.regression.equal",
-    "FigureNameError": "tcbviz.regression.user",
-    "rendered": "tcbviz.regression.user",
-    "Baselines": "tcbviz.regression.baseline",
-    "Rendered": "tcbviz.regression.rendered",
-    "Subject": "tcbviz.regression.rendered",
+#: package, and must not pay for numpy or matplotlib until a figure is checked.
+_HOMES = {
+    "DEFAULT_TOLERANCE": "._compare",
+    "FigureCheck": "._compare",
+    "FigureMismatch": "._compare",
+    "Tolerance": "._compare",
+    "check_figure": "._compare",
+    "judge": "._compare",
+    "ImageDiff": "._images",
+    "compare_images": "._images",
+    "compare_data": "._datadiff",
+    "EqualityCheck": "._equal",
+    "check_figures_equal": "._equal",
+    "FigureNameError": "._user",
+    "check_name": "._user",
+    "rendered": "._user",
+    "Baselines": "._baseline",
+    "BaselineError": "._baseline",
+    "Rendered": "._rendered",
+    "Subject": "._rendered",
+    "FigureRegression": "._plugin",
 }
-_RENAMED: dict[str, str] = {}
-
-__all__ = sorted(_LAZY)
-
-
-def __getattr__(name: str) -> Any:
-    if name in _LAZY:
-        import importlib
-
-        value = getattr(importlib.import_module(_LAZY[name]), _RENAMED.get(name, name))
-        globals()[name] = value  # once imported, an ordinary attribute
-        return value
-    raise AttributeError(f"module 'tcbviz.regression' has no attribute {name!r}")
-
-
-def __dir__() -> list[str]:
-    return sorted([*globals(), *_LAZY])
+__all__ = sorted(_HOMES)
+__getattr__, __dir__ = attach(__name__, _HOMES)

@@ -174,7 +174,7 @@ def _project_sources(module_name: str) -> dict[str, str]:
 
 
 def _user_key(name: str) -> str:
-    from tcbviz.regression.stacks import code_digest, stack
+    from tcbviz._stacks import code_digest, stack
 
     function = _user_function(name)
     parts = {
@@ -193,8 +193,8 @@ def _file_stem(name: str) -> str:
 
 def figure_key(name: str) -> str:
     """The cache key of a figure: code, parameters (or a project's sources) and rendering stack."""
+    from tcbviz._stacks import code_digest, stack
     from tcbviz.figures import get
-    from tcbviz.regression.stacks import code_digest, stack
 
     if ":" in name:
         return _user_key(name)
@@ -212,14 +212,14 @@ def figure_key(name: str) -> str:
 
 def _ensure_image(cache_dir: Path, name: str, key: str) -> Path:
     """Render figure ``name`` into ``cache_dir`` unless its keyed file exists; drop older keys."""
+    from tcbviz._atomic import write_bytes_atomic
     from tcbviz.figures import get, render
-    from tcbviz.regression.atomic import write_bytes_atomic
 
     stem = _file_stem(name)
     target = cache_dir / f"{stem}-{key}.png"
     if not target.exists():
         if ":" in name:
-            from tcbviz.regression.user import close, rendered
+            from tcbviz.regression._user import close, rendered
 
             figure = _user_function(name)()
             png = rendered(figure, stem, source=f"figure {name}").files["png"]
@@ -374,7 +374,7 @@ class TCBExplorer(SphinxDirective):
 
     def _keys(self, text: str) -> dict[str, Any]:
         """The explorer state of a ``:keys:`` key file, validated as ``tcbviz plot`` would."""
-        from tcbviz.core.spline import TCBSpline
+        from tcbviz.core._spline import TCBSpline
         from tcbviz.figures import explorer_state
         from tcbviz.keyfile import KeyFileError, parse_json_keys, spline_keywords
 
@@ -398,9 +398,13 @@ class TCBExplorer(SphinxDirective):
         )
 
 
-#: The explorer's scripts in load order: the evaluator, the exports, then its three parts
-#: (state and undo, the text that comes and goes, the view).
-EXPLORER_SCRIPTS = ("tcb.js", "export.js", "state.js", "keyio.js", "explorer.js")
+#: The explorer's scripts in load order: the evaluator (its parts first), the exports, the state and undo, the
+#: text that comes and goes, then the view: its helpers, its parts by what they draw and
+#: handle, and last explorer.js, which joins them and starts every explorer on the page.
+EXPLORER_SCRIPTS = (
+    "tcb-repr.js", "tcb-length.js", "tcb.js", "export.js", "state.js", "keyio.js",
+    "ui.js", "panels.js", "canvas.js", "side.js", "speed.js", "table.js", "gestures.js", "explorer.js",
+)  # fmt: skip
 
 #: A camera path for the presets: eight 3-D keys rising around a subject, uneven times.
 CAMERA_PATH = {

@@ -14,7 +14,7 @@ from PIL import Image
 
 from tcbviz.cli import main
 from tcbviz.figures import REGISTRY
-from tcbviz.regression import baseline
+from tcbviz.regression import _baseline as baseline
 
 
 def test_list_shows_every_figure(capsys):

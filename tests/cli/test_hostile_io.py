@@ -23,7 +23,7 @@ from helpers import ROOT
 from tcbviz import TCBSpline
 from tcbviz.cli import main
 from tcbviz.export import ExportError, export
-from tcbviz.export.gltf import GLTFError, read_gltf
+from tcbviz.export._gltf import GLTFError, read_gltf
 
 KEYS = "t,x,y\n0,0,0\n1,1,1\n2,2,0\n"
 
@@ -376,7 +376,7 @@ def test_too_many_beads_is_a_usage_error_not_a_memory_error(tmp_path, keys, caps
 
 
 def test_a_figure_name_too_long_for_a_file_system_is_refused():
-    from tcbviz.regression.user import FigureNameError, check_name
+    from tcbviz.regression._user import FigureNameError, check_name
 
     assert check_name("a" * 200) == "a" * 200
     with pytest.raises(FigureNameError, match="at most 200 characters"):

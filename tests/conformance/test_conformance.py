@@ -1,6 +1,6 @@
 """The conformance vectors: what they hold, that they are right, and that they tell tools apart.
 
-Oracles: the note's equations in 200-bit arithmetic (``tcbviz.conformance.exact``, a second
+Oracles: the note's equations in 200-bit arithmetic (``tcbviz.conformance._exact``, a second
 implementation written from the equations), against which tcbviz's float64 evaluator, the
 browser port ``tcb.js`` and the C reference harness are each held; VTK's vtkKochanekSpline
 and the ``splines`` package, which must pass exactly the cases of their own rule; and
@@ -21,8 +21,10 @@ import jsonschema
 import pytest
 
 from tcbviz.cli import main
-from tcbviz.conformance import harness, peers, vectors
-from tcbviz.core.tangents import RULES
+from tcbviz.conformance import _harness as harness
+from tcbviz.conformance import _peers as peers
+from tcbviz.conformance import _vectors as vectors
+from tcbviz.core._tangents import RULES
 
 HERE = files("tcbviz.conformance")
 VECTORS = Path(str(HERE / "data" / "vectors.json"))

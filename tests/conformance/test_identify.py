@@ -16,8 +16,8 @@ import pytest
 
 from tcbviz import TCBSpline
 from tcbviz.cli import main
-from tcbviz.conformance.identify import IdentifyError, identify
-from tcbviz.conformance.observed import ObservedKeys, keys_from_samples
+from tcbviz.conformance._identify import IdentifyError, identify
+from tcbviz.conformance._observed import ObservedKeys, keys_from_samples
 
 RULE_NAMES = ("eberly", "kochanek-bartels", "span", "barry-goldman")
 POINTS = np.array([[0, 0], [1, 2], [3, 1], [4, 4], [6, 0.0], [7, 2]])

@@ -19,8 +19,8 @@ from hypothesis import strategies as st
 from test_oracles import vtk_span
 
 from tcbviz import TCBSpline
-from tcbviz.core.ends import neighbours
-from tcbviz.core.tangents import RULES, tcb_weights, unadjusted
+from tcbviz.core._ends import neighbours
+from tcbviz.core._tangents import RULES, tcb_weights, unadjusted
 from tcbviz.figures._draw import RED_KEY, at_red_key, note_spline
 
 TIMES = np.array([0.0, 1.0, 4.0, 5.0, 7.0, 7.5])
@@ -224,8 +224,8 @@ def test_the_two_readings_of_equations_8_and_9():
     Δ-/Δ+ = 1/3, 3, 1/2 at t = 1, 4, 5; read per unit of local parameter (rule
     "kochanek-bartels"), the speeds jump by (Δ-/Δ+)² = 1/9, 9, 1/4. An unadjusted spline
     read per segment already jumps by Δ-/Δ+, which eqs (8)-(9) square and span removes."""
-    from tcbviz.figures.nonuniform import KEYS
-    from tcbviz.figures.nonuniform import TIMES as FIGURE_TIMES
+    from tcbviz.figures._nonuniform import KEYS
+    from tcbviz.figures._nonuniform import TIMES as FIGURE_TIMES
 
     points, times = np.array(KEYS), np.array(FIGURE_TIMES)
     steps = np.diff(times)

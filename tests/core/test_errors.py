@@ -209,14 +209,14 @@ def test_every_tcbviz_error_has_one_base():
     """``except TCBVizError`` catches each error tcbviz raises about files, figures and formats
     (and each is still a ValueError, as before). Oracle: the classes themselves."""
     from tcbviz import TCBVizError
-    from tcbviz.conformance.identify import IdentifyError
+    from tcbviz.conformance._identify import IdentifyError
     from tcbviz.export import ExportError
-    from tcbviz.export.gltf import GLTFError
+    from tcbviz.export._gltf import GLTFError
     from tcbviz.figures import UnknownFigureError, get
     from tcbviz.keyfile import KeyFileError
-    from tcbviz.regression.baseline import BaselineError
-    from tcbviz.regression.images import ImageComparisonError
-    from tcbviz.regression.user import FigureNameError
+    from tcbviz.regression._baseline import BaselineError
+    from tcbviz.regression._images import ImageComparisonError
+    from tcbviz.regression._user import FigureNameError
 
     errors = [
         IdentifyError, ExportError, GLTFError, UnknownFigureError, KeyFileError, BaselineError,

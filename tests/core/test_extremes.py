@@ -15,7 +15,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from tcbviz import RULES, TCBSpline
-from tcbviz.core.tangents import lengths, match_speed
+from tcbviz.core._tangents import lengths, match_speed
 
 POINTS = np.array([[0.0, 0.0], [1.0, 1.0], [3.0, 0.0], [4.0, 2.0], [2.0, 3.0]])
 TIMES = [0.0, 1.0, 4.0, 5.0, 7.5]

@@ -9,7 +9,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from tcbviz import TCBSpline
-from tcbviz.core.tangents import match_speed
+from tcbviz.core._tangents import match_speed
 
 OPEN_ENDS = ("natural", "duplicate", "reflect")
 
@@ -306,7 +306,7 @@ def test_match_speed_matches_end_keys_with_phantom_neighbours(frames, rule, ends
 
 def test_natural_end_uses_the_already_matched_neighbour():
     """Issue spec: natural end tangents come from the neighbour's tangent after eqs 12–13."""
-    from tcbviz.core.ends import natural_start
+    from tcbviz.core._ends import natural_start
 
     points = np.array([[0.0, 0.0], [1.0, 2.0], [3.0, 1.0], [4.0, 3.0]])
     times = np.array([0.0, 1.0, 3.0, 4.0])

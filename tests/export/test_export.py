@@ -15,9 +15,9 @@ import pytest
 
 from tcbviz import HermiteSpline, TCBSpline
 from tcbviz.cli import main
-from tcbviz.conformance.inputs import read_key_table
+from tcbviz.conformance._inputs import read_key_table
 from tcbviz.export import FORMATS, ExportError, export
-from tcbviz.export.gltf import read_gltf
+from tcbviz.export._gltf import read_gltf
 
 POINTS = np.array([[0, 0], [1, 2], [3, 1], [4, 4], [6, 0.0]])
 TIMES = np.array([0, 1, 3.5, 4, 7.0])

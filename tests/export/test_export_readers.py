@@ -78,7 +78,7 @@ def test_the_khronos_validator_finds_nothing_in_any_export(tmp_path):
             path.write_bytes(export(spline, to, **options))
             paths.append(path)
     beside = tmp_path / "beside.gltf"
-    from tcbviz.export.gltf import to_gltf_and_bin
+    from tcbviz.export._gltf import to_gltf_and_bin
 
     text, blob = to_gltf_and_bin(MATRIX[0][1], "beside.bin")
     beside.write_bytes(text)
@@ -302,7 +302,7 @@ def test_the_glb_round_trips_through_tcbviz_plot_and_identify(tmp_path, capsys):
     path = tmp_path / "curve.glb"
     path.write_bytes(export(spline, "glb"))
     assert main(["plot", str(path), "--out", str(tmp_path / "back.png")]) == 0
-    from tcbviz.export.gltf import read_gltf
+    from tcbviz.export._gltf import read_gltf
 
     times, values, incoming, outgoing, closed = read_gltf(path)
     back = HermiteSpline(values, times, incoming=incoming, outgoing=outgoing, closed=closed)
@@ -322,7 +322,7 @@ def test_blender_turns_a_tiny_curve_into_steps_as_the_export_warns(tmp_path, sca
     """Oracle: Blender itself. At a size of 1e-8 every segment is below FLT_EPSILON and Blender
     holds the key's value across it; the export's warning says exactly that, and says nothing
     for a curve of size 1."""
-    from tcbviz.export.blender import limits
+    from tcbviz.export._blender import limits
 
     spline = TCBSpline(np.array([[0.0, 0.0], [1.0, 2.0], [3.0, -1.0], [4.0, 1.0]]) * scale)
     middles = np.array([0.5, 1.5, 2.5])

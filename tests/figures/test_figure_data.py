@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.figure import Figure
 
-from tcbviz.rendering.data import figure_data
+from tcbviz.rendering._data import figure_data
 
 
 def _axes():
@@ -54,8 +54,8 @@ def test_a_3d_figures_labels_are_in_its_data_layer():
     """Was a bug: 3-D labels and colour-bar titles were only in the image. Oracle: the strings
     the figure's code passes to pyvista, and a label changed by hand."""
     from tcbviz.figures import REGISTRY
-    from tcbviz.regression.datadiff import compare_data
-    from tcbviz.rendering.data import mesh_data
+    from tcbviz.regression._datadiff import compare_data
+    from tcbviz.rendering._data import mesh_data
 
     spec = REGISTRY["speed-tube"]
     plotter = spec.builder(**spec.params)

@@ -2,7 +2,7 @@
 
 ``pytest -m figures`` runs exactly these. Each check re-renders the figure and compares its
 data (tight float tolerance), its text-free graphics layer (strict) and its full image
-(anti-aliasing-aware, per-figure tolerance); see tcbviz.regression.compare and the docs' regression guide.
+(anti-aliasing-aware, per-figure tolerance); see tcbviz.regression._compare and the docs' regression guide.
 """
 
 from __future__ import annotations

@@ -12,7 +12,7 @@ import pytest
 from PIL import Image
 
 from tcbviz.figures import REGISTRY, UnknownFigureError, get, render, select
-from tcbviz.rendering.vtk import WINDOW_SIZE
+from tcbviz.rendering._vtk import WINDOW_SIZE
 
 NAMES = list(REGISTRY)
 
@@ -104,7 +104,7 @@ def test_the_3d_text_free_layer_hides_labels_legends_and_scalar_bars():
     version (measured: the space-curve legend moved 3,893 pixels on VTK 9.4)."""
     import pyvista as pv
 
-    from tcbviz.rendering import vtk as render3d
+    from tcbviz.rendering import _vtk as render3d
 
     for spec in (s for s in REGISTRY.values() if s.kind == "3d"):
         rendered = render(spec)

@@ -10,7 +10,7 @@ from tcbviz.cli import main
 from tcbviz.figures._draw import CURVE
 from tcbviz.keyfile import KeyFileError, close_loop, read_keys
 from tcbviz.plot import handle_segments, plot_spline
-from tcbviz.rendering.mpl import style
+from tcbviz.rendering._mpl import style
 
 UNEVEN = [0.0, 1.0, 10.0, 10.5]
 

@@ -6,8 +6,8 @@ import os
 
 import pytest
 
-from tcbviz.regression import atomic
-from tcbviz.regression.atomic import write_bytes_atomic
+from tcbviz import _atomic as atomic
+from tcbviz._atomic import write_bytes_atomic
 
 
 def test_writes_and_reports_unchanged(tmp_path):

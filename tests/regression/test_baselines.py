@@ -16,9 +16,9 @@ from helpers import FIGURES, copy_baselines, copy_figures
 
 from tcbviz.cli import main
 from tcbviz.figures import REGISTRY, render
-from tcbviz.regression import baseline
-from tcbviz.regression.compare import check_figure
-from tcbviz.regression.datadiff import canonical
+from tcbviz.regression import _baseline as baseline
+from tcbviz.regression._compare import check_figure
+from tcbviz.regression._datadiff import canonical
 
 NAME = "note-3-catmull-rom"
 

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from tcbviz.regression.compare import FigureMismatch, compare_data
-from tcbviz.regression.images import ImageComparisonError, compare_images, diff_image, load_image
+from tcbviz.regression._compare import FigureMismatch, compare_data
+from tcbviz.regression._images import ImageComparisonError, compare_images, diff_image, load_image
 
 
 def png(array: np.ndarray) -> bytes:
@@ -136,7 +136,7 @@ def test_a_cache_of_verdicts_gives_the_same_verdicts_and_never_hides_a_change(tm
     from mutations import font_drift, swapped_tangents
 
     from tcbviz.figures import REGISTRY, render
-    from tcbviz.regression.compare import check_figure
+    from tcbviz.regression._compare import check_figure
 
     # hinting drift is tolerated only where FreeType differs from the baselines'
     root = copy_baselines(tmp_path / "figures", kinds=("2d",), freetype="2.6.1")

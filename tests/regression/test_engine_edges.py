@@ -13,9 +13,9 @@ import math
 import numpy as np
 import pytest
 
-from tcbviz.regression.compare import Tolerance, describe_data
-from tcbviz.regression.datadiff import compare_data, from_json, to_json
-from tcbviz.regression.images import compare_images
+from tcbviz.regression._compare import Tolerance, describe_data
+from tcbviz.regression._datadiff import compare_data, from_json, to_json
+from tcbviz.regression._images import compare_images
 
 NAN_PROJECT = """
 import numpy as np
@@ -106,14 +106,14 @@ def test_one_name_for_two_tests_fails_naming_both(pytester, workers):
 def test_tolerances_are_checked_at_the_door(fields, error, match):
     with pytest.raises(error, match=match):
         Tolerance(**fields)
-    from tcbviz.regression.user import subject
+    from tcbviz.regression._user import subject
 
     with pytest.raises(error, match=match):  # what a check's tolerance= meets first
         subject("fig", "2d", fields)
 
 
 def test_tolerance_that_is_not_a_mapping_is_a_type_error():
-    from tcbviz.regression.user import subject
+    from tcbviz.regression._user import subject
 
     with pytest.raises(TypeError, match="tolerance must be a mapping of Tolerance fields; got str"):
         subject("fig", "2d", "tight")  # type: ignore[arg-type]
@@ -143,7 +143,7 @@ def _png(pixels: np.ndarray) -> bytes:
 
 def test_a_change_below_the_channel_tolerance_counts_its_pixels():
     """On the baselines' own stack a 1-level change fails: the message must not say 0 pixels."""
-    from tcbviz.regression.compare import _Context, _judge_image
+    from tcbviz.regression._compare import _Context, _judge_image
 
     base = np.full((10, 10, 3), 200, np.uint8)
     changed = base.copy()

@@ -3,7 +3,7 @@ the baselines' (issue 16's head-to-head found two such false alarms): the tick l
 axis picks, and how matplotlib resamples an image. Everything the figure's own code draws
 must still agree, and on the baselines' own stack every difference still fails.
 
-Oracle: the verdict rules, applied through :func:`tcbviz.regression.compare.judge` with the
+Oracle: the verdict rules, applied through :func:`tcbviz.regression._compare.judge` with the
 running stack given (``current_stack``), so that "another matplotlib" is exact and needs no
 second installation; the figures are real matplotlib figures saved by the real engine.
 """
@@ -14,10 +14,10 @@ import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
-from tcbviz.regression import stacks
-from tcbviz.regression.baseline import Baselines
-from tcbviz.regression.compare import judge
-from tcbviz.regression.user import rendered
+from tcbviz import _stacks as stacks
+from tcbviz.regression._baseline import Baselines
+from tcbviz.regression._compare import judge
+from tcbviz.regression._user import rendered
 
 
 def _decay(minor_labels=False, label="decay") -> Figure:

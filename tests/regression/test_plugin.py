@@ -14,10 +14,10 @@ from pathlib import Path
 from cases import IMAGE_ONLY_ON_A_DRIFTED_STACK, MUST_FAIL
 from helpers import copy_figures, restamp
 
+from tcbviz._stacks import for_kind
 from tcbviz.cli import main
 from tcbviz.figures import REGISTRY
-from tcbviz.regression import baseline
-from tcbviz.regression.stacks import for_kind
+from tcbviz.regression import _baseline as baseline
 
 IMAGE_ONLY = IMAGE_ONLY_ON_A_DRIFTED_STACK
 SWAPPED = MUST_FAIL["incoming and outgoing swapped"]  # what swapped tangents fail
@@ -169,7 +169,7 @@ def test_the_entry_point_plugin_imports_almost_nothing():
     in a few tcbviz modules and neither numpy nor matplotlib (oracle: sys.modules of a fresh
     interpreter), and register no marker of tcbviz's own."""
     code = (
-        "import sys, pytest; before = set(sys.modules); import tcbviz.regression.pytest_plugin as p; "
+        "import sys, pytest; before = set(sys.modules); import tcbviz.regression._plugin as p; "
         "new = set(sys.modules) - before; "
         "print(sorted(m for m in new if m.startswith('tcbviz'))); "
         "print(sorted({m.split('.')[0] for m in new} & {'numpy', 'matplotlib', 'scipy', 'PIL', 'pyvista'}))"
@@ -181,6 +181,6 @@ def test_the_entry_point_plugin_imports_almost_nothing():
     assert len(ast.literal_eval(tcbviz_modules)) <= 5 and ast.literal_eval(heavy) == []
     import inspect
 
-    from tcbviz.regression import pytest_plugin
+    from tcbviz.regression import _plugin as pytest_plugin
 
     assert '"figures' not in inspect.getsource(pytest_plugin.pytest_configure)

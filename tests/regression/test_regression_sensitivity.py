@@ -19,7 +19,7 @@ from mutations import MUTATIONS, font_drift
 from PIL import Image
 
 from tcbviz.figures import REGISTRY, render
-from tcbviz.regression.compare import check_figure
+from tcbviz.regression._compare import check_figure
 
 BASELINES = FIGURES  # the repository's, wherever pytest runs from
 
@@ -83,7 +83,7 @@ def test_on_the_baselines_own_stack_any_image_change_fails(tmp_path):
 
 def test_fresh_process_rerender_passes_every_figure():
     code = textwrap.dedent("""
-        from tcbviz.regression.compare import check_figure
+        from tcbviz.regression._compare import check_figure
         from tcbviz.figures import REGISTRY, render
         bad = [n for n, s in REGISTRY.items()
                if not check_figure("figures", render(s, graphics=False)).passed]
@@ -130,7 +130,7 @@ def test_review_page_works_offline_in_a_real_browser(tmp_path, browser):
     """The review page loads with no network and no console error, and its slider moves."""
     from mutations import weight_sign_error
 
-    from tcbviz.regression.review import write_failure, write_review
+    from tcbviz.regression._review import write_failure, write_review
 
     with weight_sign_error():
         outcome = check_figure(BASELINES, render(REGISTRY["note-5-continuity"], graphics=False))

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 from helpers import ROOT, serve, sphinx
 
-from tcbviz.regression.images import compare_images
+from tcbviz.regression._images import compare_images
 
 DOCS = ROOT / "docs"
 
@@ -151,7 +151,7 @@ def test_incremental_build_shows_a_changed_default_never_a_stale_figure(tmp_path
     assert "0 changed" in build()  # nothing changed: nothing re-read, the same image
     assert _figure_in(out / "index.html") == before
 
-    spline = package / "tcbviz" / "core" / "spline.py"
+    spline = package / "tcbviz" / "core" / "_spline.py"
     source = spline.read_text()
     assert "tension: ArrayLike = 0.0," in source
     spline.write_text(source.replace("tension: ArrayLike = 0.0,", "tension: ArrayLike = 0.5,"))

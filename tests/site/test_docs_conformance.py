@@ -34,7 +34,8 @@ def test_the_worked_example_prints_what_the_page_shows(example):
 
 
 def test_the_page_quotes_the_counts_the_vectors_give():
-    from tcbviz.conformance import harness, peers
+    from tcbviz.conformance import _harness as harness
+    from tcbviz.conformance import _peers as peers
 
     report = harness.run(peers.vtk_kochanek_spline)
     head = report.summary().splitlines()

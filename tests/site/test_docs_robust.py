@@ -40,7 +40,7 @@ def _build(project: Path, out: Path, env: dict[str, str], *extra: str) -> subpro
 
 
 def _change_tension_default(env: dict[str, str], value: str) -> None:
-    spline = Path(env["PYTHONPATH"]) / "tcbviz" / "core" / "spline.py"
+    spline = Path(env["PYTHONPATH"]) / "tcbviz" / "core" / "_spline.py"
     source = spline.read_text()
     spline.write_text(re.sub(r"tension: ArrayLike = [0-9.]+,", f"tension: ArrayLike = {value},", source))
 

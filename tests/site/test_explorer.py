@@ -42,7 +42,7 @@ def evaluator(browser, site):
 
 EVALUATE = """(c) => {
   try {
-    const s = TCB.build(c.options);
+    const s = tcbviz.TCB.build(c.options);
     return {ok: true, incoming: s.incoming, outgoing: s.outgoing,
             d: [0, 1, 2].map(o => c.t.map(t => s.derivative(t, o)))};
   } catch (e) { return {ok: false, error: e.name + ': ' + e.message}; }
@@ -161,7 +161,7 @@ def test_a_mouse_drag_moves_the_key_and_the_key_file_by_exactly_the_drag(browser
     moved = key_file(page)["points"][3]
     # y up, as the note's figures: 25 px up the screen is +25/scale in data
     np.testing.assert_allclose(moved, [142 + 40 / scale, 256 + 25 / scale], atol=1e-9)
-    drawn = page.evaluate("() => TCBExplorer.instances[0].spline.points[3]")
+    drawn = page.evaluate("() => tcbviz.explorer.instances[0].spline.points[3]")
     np.testing.assert_allclose(drawn, moved)
     assert problems == []
     ctx.close()
@@ -187,7 +187,7 @@ def test_a_slider_gives_the_tangents_python_gives(browser, site, tmp_path):
         match_speed=keys["match_speed"],
     )
     page_tangents = page.evaluate(
-        "() => [TCBExplorer.instances[0].spline.incoming, TCBExplorer.instances[0].spline.outgoing]"
+        "() => [tcbviz.explorer.instances[0].spline.incoming, tcbviz.explorer.instances[0].spline.outgoing]"
     )
     # the exported Python rebuilds the same curve, and `tcbviz plot` reads the key file
     snippet = page.input_value("textarea[aria-label='Python that rebuilds this curve']")
@@ -229,7 +229,9 @@ def test_add_delete_keyboard_undo_and_the_url_round_trip(browser, site):
     # the whole state is in the URL: a reload restores it
     before = page_state(page)
     page.reload()
-    page.wait_for_function("window.TCBExplorer && window.TCBExplorer.instances.length > 0")
+    page.wait_for_function(
+        "window.tcbviz && window.tcbviz.explorer && window.tcbviz.explorer.instances.length > 0"
+    )
     assert page_state(page)["points"] == before["points"] and page_state(page)["times"] == before["times"]
     # the last two keys stay
     for _ in range(6):
@@ -327,7 +329,7 @@ def linked_site(tmp_path_factory) -> Path:
     return build_site(tmp_path_factory.mktemp("linked"), pages)
 
 
-SAMPLE = """(ts) => ts.map(t => TCBExplorer.instances[0].spline.derivative(t, 0))"""
+SAMPLE = """(ts) => ts.map(t => tcbviz.explorer.instances[0].spline.derivative(t, 0))"""
 
 
 def _figure_lines(name):
@@ -347,10 +349,12 @@ def test_open_in_the_explorer_reproduces_each_figures_curve(browser, linked_site
     assert len(links) == len(names)
     for name, href in zip(names, links):
         page.goto(href)
-        page.wait_for_function("window.TCBExplorer && TCBExplorer.instances.length > 0")
+        page.wait_for_function(
+            "window.tcbviz && window.tcbviz.explorer && tcbviz.explorer.instances.length > 0"
+        )
         state = page_state(page)
         assert state["points"] == REGISTRY[name].explore["points"], name
-        times = np.array(page.evaluate("() => TCBExplorer.instances[0].spline.times"))
+        times = np.array(page.evaluate("() => tcbviz.explorer.instances[0].spline.times"))
         candidates = [sample_times(times), *(np.linspace(times[0], times[-1], k) for k in (200, 600))]
         drawn = _figure_lines(name)
         found = False
@@ -379,7 +383,7 @@ def test_the_figure_option_starts_on_that_figure(browser, linked_site):
 def test_given_end_tangents_with_draggable_handles(browser, site):
     ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
     page.select_option("select[aria-label=ends]", "tangents")
-    start = page.evaluate("() => TCBExplorer.instances[0].spline.outgoing[0]")
+    start = page.evaluate("() => tcbviz.explorer.instances[0].spline.outgoing[0]")
     assert page_state(page)["ends"][0] == start
     tip = page.locator(".tx-tip").first.bounding_box()
     page.mouse.move(tip["x"] + tip["width"] / 2, tip["y"] + tip["height"] / 2)
@@ -389,7 +393,7 @@ def test_given_end_tangents_with_draggable_handles(browser, site):
     keys = key_file(page)
     assert keys["ends"][0] != start
     spline = TCBSpline(keys["points"], keys["times"], ends=tuple(keys["ends"]), rule=keys["rule"])
-    page_out = page.evaluate("() => TCBExplorer.instances[0].spline.outgoing")
+    page_out = page.evaluate("() => tcbviz.explorer.instances[0].spline.outgoing")
     np.testing.assert_allclose(page_out, spline.outgoing, rtol=1e-12, atol=1e-12)
     assert problems == []
     ctx.close()
@@ -402,13 +406,13 @@ def test_play_moves_in_real_time_pause_holds_and_scrub_jumps(browser, site):
     page.click("text=play")
     page.clock.run_for(1000)
     page.click("text=pause")
-    paused = page.evaluate("TCBExplorer.instances[0].playTime")
+    paused = page.evaluate("tcbviz.explorer.instances[0].playTime")
     assert 1.0 - 0.04 <= paused <= 1.0, paused
     assert page.locator(".tx-dot").count() == 1 and page.locator(".tx-now").count() == 1
     page.clock.run_for(500)
-    assert page.evaluate("TCBExplorer.instances[0].playTime") == paused
+    assert page.evaluate("tcbviz.explorer.instances[0].playTime") == paused
     page.fill("input[aria-label='scrub the time']", "0.5")
-    assert page.evaluate("TCBExplorer.instances[0].playTime") == 2.5
+    assert page.evaluate("tcbviz.explorer.instances[0].playTime") == 2.5
     assert problems == []
     ctx.close()
 
@@ -423,10 +427,12 @@ def test_play_survives_a_first_frame_stamped_before_the_click(browser, site):
     ctx, page, problems = open_page(browser, (site / "index.html").as_uri(), clock=True, init=early)
     page.click("text=play")
     page.clock.run_for(17)  # one frame, stamped before the click
-    first = page.evaluate("[TCBExplorer.instances[0].playTime, Number(TCBExplorer.instances[0].scrub.value)]")
+    first = page.evaluate(
+        "[tcbviz.explorer.instances[0].playTime, Number(tcbviz.explorer.instances[0].scrub.value)]"
+    )
     assert first == [0, 0], first  # clamped to the curve's first time
     page.clock.run_for(200)
-    played = page.evaluate("TCBExplorer.instances[0].playTime")
+    played = page.evaluate("tcbviz.explorer.instances[0].playTime")
     assert 0 < played <= 0.2 and page.locator("text=pause").count() == 1
     assert problems == []
     ctx.close()

@@ -65,7 +65,7 @@ def test_axe_finds_no_violation_in_any_mode(browser, site, width, scheme):
             viewport={"width": width, "height": 1000},
             color_scheme=scheme,
         )
-        page.evaluate(f"() => {{ const ex = TCBExplorer.instances[0]; {setup} }}")
+        page.evaluate(f"() => {{ const ex = tcbviz.explorer.instances[0]; {setup} }}")
         page.wait_for_timeout(50)
         page.screenshot(path=str(shots / f"explorer-{mode}-{width}-{scheme}.png"), full_page=True)
         assert _axe(page) == [], (mode, width, scheme)
@@ -102,7 +102,7 @@ def test_the_timeline_ticks_are_sliders_that_the_arrow_keys_move(browser, site):
 
 def test_the_speed_plot_has_a_text_alternative_with_the_speeds_at_the_keys(browser, site):
     ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
-    page.evaluate("() => TCBExplorer.instances[0].change(st => { st.continuity[2] = -0.5; }, {})")
+    page.evaluate("() => tcbviz.explorer.instances[0].change(st => { st.continuity[2] = -0.5; }, {})")
     plot = page.locator(".tx-speed")
     assert plot.get_attribute("role") == "img"
     described = page.locator("#" + plot.get_attribute("aria-describedby")).text_content()
@@ -126,7 +126,7 @@ def test_five_hundred_keys_are_one_tab_stop_with_ctrl_arrows_between_them(browse
     ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
     page.evaluate(
         """() => { const pts = []; for (let i = 0; i < 500; i++) pts.push([i * 4, 50 * Math.sin(i / 9)]);
-                   TCBExplorer.instances[0].importText('k.json', JSON.stringify({points: pts})); }"""
+                   tcbviz.explorer.instances[0].importText('k.json', JSON.stringify({points: pts})); }"""
     )
     assert page.locator(".tx-keydot").count() == 500
     stops = page.evaluate(
@@ -143,9 +143,9 @@ def test_five_hundred_keys_are_one_tab_stop_with_ctrl_arrows_between_them(browse
     page.focus(".tx-keydot[tabindex='0']")
     page.keyboard.press("Control+ArrowRight")
     page.keyboard.press("Control+ArrowRight")
-    assert page.evaluate("TCBExplorer.instances[0].keyNodes.indexOf(document.activeElement)") == 2
+    assert page.evaluate("tcbviz.explorer.instances[0].keyNodes.indexOf(document.activeElement)") == 2
     page.keyboard.press("End")
-    assert page.evaluate("TCBExplorer.instances[0].keyNodes.indexOf(document.activeElement)") == 499
+    assert page.evaluate("tcbviz.explorer.instances[0].keyNodes.indexOf(document.activeElement)") == 499
     assert page.locator(".tx-keydot[tabindex='0']").count() == 1
     assert problems == []
     ctx.close()
@@ -172,7 +172,9 @@ def test_every_text_has_contrast_of_at_least_4_5(browser, site, scheme):
     """Was a bug: the dark-mode error text was 3.7:1. Every text node's colour against the
     explorer's background (which is opaque), computed with WCAG's formula."""
     ctx, page, problems = open_page(browser, (site / "index.html").as_uri(), color_scheme=scheme)
-    page.evaluate("() => TCBExplorer.instances[0].change(st => { st.tension[2] = 3; }, {})")  # an error shows
+    page.evaluate(
+        "() => tcbviz.explorer.instances[0].change(st => { st.tension[2] = 3; }, {})"
+    )  # an error shows
     assert page.inner_text(".tx-error >> nth=0") != ""
     pairs = page.evaluate(
         """() => { const root = document.querySelector('.tcbviz-explorer');
@@ -223,14 +225,14 @@ def test_targets_are_24_px_at_360_px_and_a_near_miss_never_adds_a_key(browser, s
     x, y = screen_of(page, NOTE_KEYS[2])
     page.mouse.click(x + 18, y)
     assert len(page_state(page)["points"]) == 6
-    assert page.evaluate("TCBExplorer.instances[0].selection") == [2]
+    assert page.evaluate("tcbviz.explorer.instances[0].selection") == [2]
     assert problems == []
     ctx.close()
 
 
 def test_ctrl_z_in_a_text_field_undoes_the_field_not_the_curve(browser, site):
     ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
-    page.evaluate("() => TCBExplorer.instances[0].change(st => { st.points[1] = [20, 90]; }, {})")
+    page.evaluate("() => tcbviz.explorer.instances[0].change(st => { st.points[1] = [20, 90]; }, {})")
     page.focus(".tx-keydot >> nth=2")
     field = "input[aria-label='time of the selected key']"
     page.click(field)

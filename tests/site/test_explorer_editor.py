@@ -23,7 +23,7 @@ import pytest
 from helpers import NOTE_KEYS, ROOT, build_site, key_file, open_page, page_state, screen_of
 
 from tcbviz import TCBSpline
-from tcbviz.core.ends import neighbours
+from tcbviz.core._ends import neighbours
 
 EXPLORER = ROOT / "tcbviz" / "site" / "explorer"
 
@@ -59,7 +59,8 @@ def _spline(state: dict) -> TCBSpline:
 
 def _page_spline(page, field: str = "spline"):
     return page.evaluate(
-        f"() => {{ const s = TCBExplorer.instances[0].{field}; return [s.incoming, s.outgoing, s.times]; }}"
+        f"() => {{ const s = tcbviz.explorer.instances[0].{field}; "
+        "return [s.incoming, s.outgoing, s.times]; }"
     )
 
 
@@ -139,10 +140,10 @@ def test_a_spreadsheet_paste_becomes_the_keys_and_copy_gives_it_back(page, tmp_p
     )
     # copy gives back what paste takes
     page.click("button:has-text('copy table')")
-    copied = page.evaluate("TCBExplorer.instances[0].lastCopied")
+    copied = page.evaluate("tcbviz.explorer.instances[0].lastCopied")
     assert copied.splitlines()[0] == "x\ty\tt\ttension\tcontinuity\tbias"
     before = page_state(page)
-    page.evaluate("(t) => TCBExplorer.instances[0].pasteKeys(t)", copied)
+    page.evaluate("(t) => tcbviz.explorer.instances[0].pasteKeys(t)", copied)
     after = page_state(page)
     for field in ("points", "times", "tension", "continuity", "bias"):
         assert after[field] == before[field]
@@ -173,9 +174,10 @@ def test_global_dials_set_every_key_that_has_no_value_of_its_own(page):
 
 
 VIEWBOX = (
-    "() => { const b = TCBExplorer.instances[0].svg.viewBox.baseVal; return [b.x, b.y, b.width, b.height]; }"
+    "() => { const b = tcbviz.explorer.instances[0].svg.viewBox.baseVal; "
+    "return [b.x, b.y, b.width, b.height]; }"
 )
-TO_DATA = "(p) => TCBExplorer.instances[0].toData({clientX: p[0], clientY: p[1]})"
+TO_DATA = "(p) => tcbviz.explorer.instances[0].toData({clientX: p[0], clientY: p[1]})"
 
 
 def test_wheel_zooms_about_the_pointer_alt_drag_pans_and_fit_returns(page):
@@ -205,7 +207,7 @@ def test_the_grid_snaps_a_dragged_key(page):
     page.evaluate("() => document.querySelector('input[aria-label=\"snap to grid\"]').click()")
     page.evaluate("() => document.querySelector('input[aria-label=\"grid\"]').click()")
     assert page.locator(".tx-grid path").count() == 1
-    step = page.evaluate("TCBExplorer.instances[0].gridStep()")
+    step = page.evaluate("tcbviz.explorer.instances[0].gridStep()")
     start = screen_of(page, NOTE_KEYS[2])
     page.mouse.move(*start)
     page.mouse.down()
@@ -355,7 +357,7 @@ def test_a_preset_is_the_figures_own_curve(page, label, figure):
 def test_the_vectors_at_the_play_dot_are_the_derivatives(page):
     page.evaluate("() => document.querySelector('input[aria-label=\"velocity and acceleration\"]').click()")
     page.fill("input[aria-label='scrub the time']", "0.37")
-    t = page.evaluate("TCBExplorer.instances[0].playTime")
+    t = page.evaluate("tcbviz.explorer.instances[0].playTime")
     spline = _spline(page_state(page))
     h = 5 / 5 / 3  # the drawing scale: the mean step over 3, as a handle
     for kind, order, scale in (("velocity", 1, h), ("acceleration", 2, h * h)):
@@ -442,16 +444,18 @@ def test_download_key_file_and_copy_as_code_in_python_and_javascript(page, tmp_p
     spline = _spline(page_state(page))
     page.click("button:has-text('copy Python')")
     scope: dict = {}
-    exec(page.evaluate("TCBExplorer.instances[0].lastCopied"), scope)
+    exec(page.evaluate("tcbviz.explorer.instances[0].lastCopied"), scope)
     np.testing.assert_array_equal(scope["spline"].outgoing, spline.outgoing)
     page.click("button:has-text('copy JavaScript')")
-    snippet = page.evaluate("TCBExplorer.instances[0].lastCopied")
+    snippet = page.evaluate("tcbviz.explorer.instances[0].lastCopied")
     node = shutil.which("node")
     assert node, "node is needed (bash .ci/setup installs it)"
     script = tmp_path / "run.js"
-    shutil.copy(EXPLORER / "tcb.js", tmp_path / "tcb.js")
+    for part in ("tcb.js", "tcb-repr.js", "tcb-length.js"):  # the evaluator and the parts it requires
+        shutil.copy(EXPLORER / part, tmp_path / part)
     script.write_text(
-        snippet.replace("// <script", "const TCB = require('./tcb.js'); // <script")
+        "const TCB = require('./tcb.js');\n"
+        + snippet
         + "console.log(JSON.stringify([0, 0.5, 1.25, 4.9].map(t => spline.derivative(t, 0))));\n"
     )
     ran = subprocess.run([node, str(script)], capture_output=True, text=True, cwd=tmp_path)
@@ -467,7 +471,7 @@ def test_shift_click_and_box_choose_several_keys_that_move_and_dial_together(pag
         page.keyboard.down("Shift")
         page.mouse.click(*screen_of(page, NOTE_KEYS[i]))
         page.keyboard.up("Shift")
-    assert page.evaluate("TCBExplorer.instances[0].selection") == [1, 4]
+    assert page.evaluate("tcbviz.explorer.instances[0].selection") == [1, 4]
     start = screen_of(page, NOTE_KEYS[1])
     page.mouse.move(*start)
     page.mouse.down()
@@ -488,7 +492,7 @@ def test_shift_click_and_box_choose_several_keys_that_move_and_dial_together(pag
     page.mouse.down()
     page.mouse.move(*b, steps=5)
     page.mouse.up()
-    assert page.evaluate("TCBExplorer.instances[0].selection") == [2, 3]
+    assert page.evaluate("tcbviz.explorer.instances[0].selection") == [2, 3]
     assert len(page_state(page)["points"]) == 6  # a box adds no key
     page.keyboard.press("ArrowUp")  # the arrows move every chosen key
     moved = page_state(page)["points"]
@@ -501,7 +505,7 @@ def test_shift_click_and_box_choose_several_keys_that_move_and_dial_together(pag
 def test_play_moves_only_the_dot_and_undo_is_bounded(browser, site):
     ctx, page, problems = open_page(browser, (site / "index.html").as_uri(), clock=True)
     page.evaluate(
-        """() => { const ex = TCBExplorer.instances[0];
+        """() => { const ex = tcbviz.explorer.instances[0];
                    window.kept = [ex.keyNodes[2], ex.curveLayers[0].nodes[0], ex.speedLines[0]];
                    window.drawn = 0; const draw = ex.draw;
                    ex.draw = function () { drawn++; return draw.apply(this, arguments); }; }"""
@@ -509,16 +513,16 @@ def test_play_moves_only_the_dot_and_undo_is_bounded(browser, site):
     page.click("text=play")
     page.clock.run_for(700)
     page.click("text=pause")
-    assert page.evaluate("TCBExplorer.instances[0].playTime") > 0.5
+    assert page.evaluate("tcbviz.explorer.instances[0].playTime") > 0.5
     assert page.evaluate("drawn") == 0  # no full redraw while playing
     assert page.evaluate("kept.every(n => n.isConnected)")  # keys, curve and speed plot untouched
     # 250 changes, then undo as far as it goes: the last 200 come back, no more
     page.evaluate(
-        "() => { const ex = TCBExplorer.instances[0];"
+        "() => { const ex = tcbviz.explorer.instances[0];"
         " for (let k = 1; k <= 250; k++) ex.change(st => { st.points[0] = [k, 0]; }, {}); }"
     )
     undone = page.evaluate(
-        "() => { const ex = TCBExplorer.instances[0]; let n = 0;"
+        "() => { const ex = tcbviz.explorer.instances[0]; let n = 0;"
         " while (ex.history.past.length) { ex.undo(); n++; } return [n, ex.state.points[0]]; }"
     )
     assert undone == [200, [50, 0]]
@@ -527,9 +531,9 @@ def test_play_moves_only_the_dot_and_undo_is_bounded(browser, site):
 
 
 def test_ten_thousand_keys_import_with_a_note_and_beyond_the_limit_are_refused(page):
-    limit = page.evaluate("TCBExplorer.KEY_LIMIT")
+    limit = page.evaluate("tcbviz.explorer.KEY_LIMIT")
     note = page.evaluate(
-        """async () => { const ex = TCBExplorer.instances[0], pts = [];
+        """async () => { const ex = tcbviz.explorer.instances[0], pts = [];
              for (let i = 0; i < 10000; i++) pts.push([i, Math.sin(i / 50) * 100]);
              ex.importText('big.json', JSON.stringify({points: pts}));
              const note = ex.message.textContent;
@@ -537,32 +541,32 @@ def test_ten_thousand_keys_import_with_a_note_and_beyond_the_limit_are_refused(p
              return note; }"""
     )
     assert note == "reading 10000 keys from big.json…"
-    assert page.evaluate("TCBExplorer.instances[0].state.points.length") == 10000
+    assert page.evaluate("tcbviz.explorer.instances[0].state.points.length") == 10000
     # one path draws the keys, one node is the keys' tab stop
     assert page.locator(".tx-keypath").count() == 1 and page.locator(".tx-keydot").count() == 1
     assert page.get_attribute(".tx-keypath", "d").count("M") == 9999
     # a key drawn in the path is still dragged by the mouse, alone
-    before = page.evaluate("TCBExplorer.instances[0].state.points[5000]")
+    before = page.evaluate("tcbviz.explorer.instances[0].state.points[5000]")
     at = screen_of(page, before)
     page.mouse.move(*at)
     page.mouse.down()
     page.mouse.move(at[0], at[1] - 30, steps=3)
     page.mouse.up()
     after = page.evaluate(
-        "[TCBExplorer.instances[0].state.points[5000], TCBExplorer.instances[0].state.points[4999]]"
+        "[tcbviz.explorer.instances[0].state.points[5000], tcbviz.explorer.instances[0].state.points[4999]]"
     )
     assert after[0][1] > before[1] + 100 and after[0][0] == pytest.approx(before[0], abs=1e-6)  # 30 px up
-    assert after[1] == page.evaluate("TCBExplorer.instances[0].spline.points[4999]")
+    assert after[1] == page.evaluate("tcbviz.explorer.instances[0].spline.points[4999]")
     assert page.locator(".tx-canvas polyline").count() <= 300  # runs of segments, not 10,000 nodes
     page.evaluate(
         f"""() => {{ const pts = []; for (let i = 0; i <= {limit}; i++) pts.push([i, 0]);
-              TCBExplorer.instances[0].importText('huge.json', JSON.stringify({{points: pts}})); }}"""
+              tcbviz.explorer.instances[0].importText('huge.json', JSON.stringify({{points: pts}})); }}"""
     )
     assert page.inner_text(".tx-error >> nth=0") == (
         f"tcbviz: error: huge.json: {limit + 1} keys is more than the explorer draws ({limit}); "
         "tcbviz plot and tcbviz export take any number"
     )
-    assert page.evaluate("TCBExplorer.instances[0].state.points.length") == 10000  # the last curve stays
+    assert page.evaluate("tcbviz.explorer.instances[0].state.points.length") == 10000  # the last curve stays
 
 
 def test_two_fingers_pinch_to_zoom_about_the_view_and_add_no_key(page):
@@ -570,7 +574,7 @@ def test_two_fingers_pinch_to_zoom_about_the_view_and_add_no_key(page):
     before = page.evaluate(VIEWBOX)
     centre = screen_of(page, [142, 170])
     page.evaluate(
-        """([x, y]) => { const svg = TCBExplorer.instances[0].svg;
+        """([x, y]) => { const svg = tcbviz.explorer.instances[0].svg;
           const send = (type, id, px) => svg.dispatchEvent(new PointerEvent(type,
             {pointerId: id, pointerType: 'touch', clientX: px, clientY: y, bubbles: true,
              isPrimary: id === 1}));

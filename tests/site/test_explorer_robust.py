@@ -72,7 +72,7 @@ def test_a_bad_state_in_one_explorer_does_not_stop_the_next(browser, tmp_path):
     out = build_site(tmp_path / "two", pages)
     url = (out / "index.html").as_uri() + "#" + urllib.parse.quote('{"show":null}')
     ctx, page, problems = open_page(browser, url)
-    assert page.evaluate("TCBExplorer.instances.length") == 2
+    assert page.evaluate("tcbviz.explorer.instances.length") == 2
     assert page.locator(".tx-keydot").count() == 12
     assert problems == []
     ctx.close()
@@ -82,7 +82,7 @@ def test_a_bad_state_in_one_explorer_does_not_stop_the_next(browser, tmp_path):
 
 
 def _import(page, name: str, text: str) -> bool:
-    return page.evaluate("([n, t]) => TCBExplorer.instances[0].importText(n, t)", [name, text])
+    return page.evaluate("([n, t]) => tcbviz.explorer.instances[0].importText(n, t)", [name, text])
 
 
 @pytest.mark.parametrize(
@@ -114,7 +114,7 @@ def test_a_loop_keeps_its_closing_time_in_and_out(browser, site, tmp_path, name,
     path = tmp_path / "exported.json"
     path.write_text(json.dumps(exported))
     assert main(["plot", str(path), "--out", str(tmp_path / "loop.png")]) == 0
-    spline = page.evaluate("TCBExplorer.instances[0].spline.times")
+    spline = page.evaluate("tcbviz.explorer.instances[0].spline.times")
     assert spline == [0, 1, 2, 3, 10]
     assert problems == []
     ctx.close()
@@ -131,7 +131,7 @@ def test_a_typed_time_is_kept_when_another_key_is_clicked(browser, site):
     page.mouse.click(*screen_of(page, NOTE_KEYS[4]))
     state = page_state(page)
     assert state["times"][2] == 2.5
-    assert page.evaluate("TCBExplorer.instances[0].selected") == 4
+    assert page.evaluate("tcbviz.explorer.instances[0].selected") == 4
     assert page.inner_text(".tx-key").startswith("key 4")
     assert problems == []
     ctx.close()
@@ -143,7 +143,7 @@ def test_a_typed_tension_applies_to_its_key_and_the_clicked_key_is_selected(brow
     page.fill("input[aria-label='tension value']", "0.5")  # no Enter
     page.mouse.click(*screen_of(page, NOTE_KEYS[5]))
     assert page_state(page)["tension"] == [0, 0, 0, 0.5, 0, 0]
-    assert page.evaluate("TCBExplorer.instances[0].selected") == 5
+    assert page.evaluate("tcbviz.explorer.instances[0].selected") == 5
     page.fill("input[aria-label='time of the selected key']", "5.5")
     page.keyboard.press("Enter")
     assert page_state(page)["times"][5] == 5.5  # to the key now selected, not the previous one
@@ -172,7 +172,7 @@ def test_the_browser_reads_key_files_as_the_cli_does(browser, site, tmp_path):
     texts = [f"t,x\n0,0\n1,{case['cell']}\n" for case in CASES["csv"]]
     got = page.evaluate(
         """(texts) => texts.map((t) => {
-             try { return {ok: TCBExplorer.readKeyFile('k.csv', t).points[1][0]}; }
+             try { return {ok: tcbviz.explorer.readKeyFile('k.csv', t).points[1][0]}; }
              catch (e) { return {error: e.message}; } })""",
         texts,
     )
@@ -187,7 +187,7 @@ def test_the_browser_reads_key_files_as_the_cli_does(browser, site, tmp_path):
     # whole files: records with a quoted line break, U+2028, U+0085, form feeds, CR line ends
     whole = page.evaluate(
         """(texts) => texts.map((t) => {
-             try { return {points: TCBExplorer.readKeyFile('k.csv', t).points}; }
+             try { return {points: tcbviz.explorer.readKeyFile('k.csv', t).points}; }
              catch (e) { return {error: e.message}; } })""",
         [case["text"] for case in CASES["csv_files"]],
     )
@@ -233,7 +233,7 @@ def test_bad_csv_gets_the_clis_own_line(browser, site, tmp_path, capsys, text):
 # -- the view holds the curve ------------------------------------------------------------------
 
 INSIDE = """() => {
-  const x = TCBExplorer.instances[0], vb = x.svg.viewBox.baseVal, out = [];
+  const x = tcbviz.explorer.instances[0], vb = x.svg.viewBox.baseVal, out = [];
   x.curveLayers.forEach((l) => l.segments.forEach((g) => g.samples.forEach((q) => {
     const y = q.p[1] || 0;
     if (q.p[0] < vb.x || q.p[0] > vb.x + vb.width || y < vb.y || y > vb.y + vb.height) out.push(q.p);
@@ -340,7 +340,7 @@ def test_beads_sit_at_equal_arc_length_as_python_puts_them(browser, site):
     url = (site / "index.html").as_uri() + "#" + urllib.parse.quote('{"show":{"beads":true}}')
     ctx, page, problems = open_page(browser, url)
     assert page.locator(".tx-bead").count() == 24
-    times = page.evaluate("TCBExplorer.instances[0].beadTimes")
+    times = page.evaluate("tcbviz.explorer.instances[0].beadTimes")
     spline = _note_spline()
     expected = spline.time_at_length(np.linspace(0, spline.length, 24))
     np.testing.assert_allclose(times, expected, atol=1e-9)
@@ -359,13 +359,13 @@ def test_constant_speed_play_follows_the_arc_length(browser, site):
     page.clock.run_for(1500)
     page.click("text=pause")
     fraction, played = page.evaluate(
-        "[TCBExplorer.instances[0].playFraction, TCBExplorer.instances[0].playTime]"
+        "[tcbviz.explorer.instances[0].playFraction, tcbviz.explorer.instances[0].playTime]"
     )
     spline = _note_spline()
     assert 0.25 <= fraction <= 0.31
     assert abs(played - float(spline.time_at_length(fraction * spline.length))) <= 1e-9
     page.uncheck("input[aria-label='play at constant speed']")
     page.fill("input[aria-label='scrub the time']", "0.5")
-    assert page.evaluate("TCBExplorer.instances[0].playTime") == 2.5  # the key times' own clock
+    assert page.evaluate("tcbviz.explorer.instances[0].playTime") == 2.5  # the key times' own clock
     assert problems == []
     ctx.close()

@@ -1,17 +1,18 @@
 /* tcbviz's exporters, ported to the browser: the same bytes as `tcbviz export`.
  *
- * A port of tcbviz/export/gltf.py (.glb), svg.py and tables.py (the Hermite key table as
+ * A port of tcbviz/export/_gltf.py (.glb), svg.py and tables.py (the Hermite key table as
  * CSV) for the explorer's "download .glb", "download .svg" and "copy key table" buttons.
  * They take a spline built by tcb.js, whose tangents equal TCBSpline's to the last bit, and
  * write every number as Python does (repr of a float64; float32 by Math.fround, which rounds
  * as numpy's astype does), so the files equal the command line's byte for byte
  * (tests/test_explorer_export.py). Classic script: it works from file:// and defines
- * window.TCBExport (or module.exports under node).
+ * window.tcbviz.exporter (or module.exports under node).
  */
 (function (root) {
   "use strict";
 
-  var TCB = root.TCB || (typeof require !== "undefined" ? require("./tcb.js") : null);
+  var ns = root.tcbviz || {};
+  var TCB = ns.TCB || require("./tcb.js");
   var VERSION = "0.1.0"; // tcbviz.__version__ (a test keeps the two equal)
   var CHANNELS = ["x", "y", "z"];
 
@@ -270,5 +271,5 @@
   var api = { VERSION: VERSION, glb: glb, svg: svg, keysCsv: keysCsv, hermiteKeys: hermiteKeys, bezier: bezier,
     ExportError: ExportError };
   if (typeof module !== "undefined" && module.exports) module.exports = api;
-  else root.TCBExport = api;
-})(typeof window !== "undefined" ? window : this);
+  else ns.exporter = api;
+})(globalThis);

@@ -4,11 +4,14 @@
  * reads (keyfile.py's grammar, with its messages; tests/data/keyfile_cases.json holds both
  * readers to the same table), a block pasted from a spreadsheet, the table copied back, and
  * the Python and JavaScript that rebuild the curve. Pure functions of text and state; it
- * draws nothing. Classic script: window.TCBKeyIO.
+ * draws nothing. Classic script: window.tcbviz.keyio (or module.exports under node, for its
+ * unit tests).
  */
-(function () {
+(function (root) {
   "use strict";
-  var S = window.TCBState;
+  var ns = root.tcbviz || {};
+  var TCB = ns.TCB || require("./tcb.js");
+  var S = ns.state || require("./state.js");
 
 
   /* The key file `tcbviz plot` reads (JSON, with TCBSpline's names). */
@@ -104,7 +107,7 @@
 
   function readJson(name, text) {
     var doc;
-    try { doc = JSON.parse(text); } catch (e) { throw new Error(name + ": not valid JSON: " + e.message); }
+    try { doc = JSON.parse(text); } catch (e) { throw new Error(name + ": not valid JSON: " + e.message, { cause: e }); }
     if (doc === null || typeof doc !== "object" || Array.isArray(doc)) {
       var kind = Array.isArray(doc) ? "array" : doc === null ? "null" : typeof doc;
       throw new Error(name + " must be a JSON object with a 'points' field; got a JSON " + kind);
@@ -183,7 +186,7 @@
       if (first.length === 3 && cols.indexOf("t") < 0) cols = ["x", "y", "t"];
       csv = [cols.slice(0, first.length).join(",")].concat(csv);
       try { return readCsv("pasted text", csv.join("\n")); } catch (e) { // the lines as pasted, without our header
-        throw new Error(e.message.replace(/ line (\d+):/, function (m, k) { return " line " + (Number(k) - 1) + ":"; }));
+        throw new Error(e.message.replace(/ line (\d+):/, function (m, k) { return " line " + (Number(k) - 1) + ":"; }), { cause: e });
       }
     }
     return readCsv("pasted text", csv.join("\n"));
@@ -199,10 +202,11 @@
       py(state.ends) + ",\n    match_speed=" + py(state.matchSpeed) + ",\n)\n";
   }
 
-  /* The same curve through tcb.js (under node: const TCB = require("./tcb.js")). */
+  /* The same curve through tcb.js (under node: const TCB = require("./tcb.js"), its parts beside it). */
   function javascriptSnippet(state) {
     var o = S.options(state);
-    return "// <script src=\"tcb.js\"></script>, or under node: const TCB = require(\"./tcb.js\");\n" +
+    return "// tcb.js with its parts tcb-repr.js and tcb-length.js beside it; under node:\n" +
+      "// const TCB = require(\"./tcb.js\"); in a page, load the three (the parts first): tcbviz.TCB\n" +
       "const spline = TCB.build({\n  points: " + JSON.stringify(o.points) + ",\n  times: " + JSON.stringify(o.times) +
       ",\n  tension: " + JSON.stringify(o.tension) + ",\n  continuity: " + JSON.stringify(o.continuity) +
       ",\n  bias: " + JSON.stringify(o.bias) + ",\n  rule: " + JSON.stringify(o.rule) + ",\n  ends: " +
@@ -219,7 +223,9 @@
     try { return { given: JSON.parse(text) }; } catch (e) { return { error: "the link's state is not JSON (" + e.message + ")" }; }
   }
 
-  window.TCBKeyIO = { NUMBER: NUMBER, readKeyFile: readKeyFile, readCsv: readCsv, readJson: readJson, closeLoop: closeLoop,
+  var api = { NUMBER: NUMBER, readKeyFile: readKeyFile, readCsv: readCsv, readJson: readJson, closeLoop: closeLoop,
     keyFile: keyFile, tableColumns: tableColumns, tableText: tableText, readPaste: readPaste, pythonSnippet: pythonSnippet,
     javascriptSnippet: javascriptSnippet, hashState: hashState };
-})();
+  if (typeof module !== "undefined" && module.exports) module.exports = api;
+  else ns.keyio = api;
+})(globalThis);

@@ -4,10 +4,13 @@
  * dials they follow, the rule, the end condition and the view options. It is what the URL
  * hash carries and what data-state shows. This file knows how to check one (TCBSpline's
  * checks, through TCB.build), how to edit one key at a time, and how to undo; it draws
- * nothing and reads no file. Classic script, no dependencies beyond tcb.js: window.TCBState.
+ * nothing and reads no file. Classic script, no dependencies beyond tcb.js: window.tcbviz.state
+ * (or module.exports under node, for its unit tests).
  */
-(function () {
+(function (root) {
   "use strict";
+  var ns = root.tcbviz || {};
+  var TCB = ns.TCB || require("./tcb.js");
   var DIALS = ["tension", "continuity", "bias"];
   var NOTE_KEYS = [[14, 256], [14, 86], [142, 86], [142, 256], [270, 256], [270, 86]];
   var SHOW = ["handles", "ghost", "allRules", "beads", "phantoms", "vectors", "comb", "grid", "snap"];
@@ -204,8 +207,10 @@
     return this.future.pop();
   };
 
-  window.TCBState = { DIALS: DIALS, SHOW: SHOW, FIELDS: FIELDS, HISTORY: HISTORY, NOTE_KEYS: NOTE_KEYS, clone: clone,
+  var api = { DIALS: DIALS, SHOW: SHOW, FIELDS: FIELDS, HISTORY: HISTORY, NOTE_KEYS: NOTE_KEYS, clone: clone,
     copy: copy, defaultState: defaultState, fullTimes: fullTimes, normalise: normalise, options: options,
     insertKey: insertKey, removeKeys: removeKeys, setDial: setDial, clearOverrides: clearOverrides,
     setDuration: setDuration, History: History };
-})();
+  if (typeof module !== "undefined" && module.exports) module.exports = api;
+  else ns.state = api;
+})(globalThis);

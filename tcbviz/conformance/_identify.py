@@ -1,0 +1,479 @@
+r"""Which TCB made this curve? The rule, the end condition and the dials that reproduce it.
+
+A TCB curve is a cubic Hermite curve whose one-sided tangents at each key follow from the
+neighbouring chords by eqs (6)–(11). Given those tangents (a key table), or dense samples of
+the curve from which one cubic per segment is fitted, :func:`identify` solves, under each
+of the four rules for uneven times and with and without eqs (12)–(13), for the τ, γ, β of
+every key that reproduce the key's incoming and outgoing tangents, and reports how well
+they do.
+
+Per key the tangents are linear in the chord weights of eqs (6)–(7),
+:math:`T^O = a\,u^O + b\,v^O` and :math:`T^I = c\,u^I + d\,v^I`, where the vectors
+:math:`u, v` are the rule's multiples of the two chords. In 2-D and 3-D this gives four or
+six equations for the three dials, so a rule that did not make the curve leaves a residual;
+in 1-D it gives two, so the dials are a one-parameter family unless an assumption is named
+(one dial fixed, or the same dials at every key, as VTK has them). The weights give the
+dials back in closed form:
+
+.. math::
+
+    a + b + c + d = 4(1-τ),\qquad a + c = 2(1-τ)(1+β),\qquad a + d = 2(1-τ)(1+γ),
+
+and a bounded least-squares step (scipy) polishes them on the full, nonlinear model (the
+weights also obey :math:`ab = cd`, and eqs (12)–(13) rescale the tangents).
+
+The verdict is honest about noise: each key's residual is compared with the noise floor of
+the input (float32 or float64 rounding of the values, or the fitted cubics' own
+uncertainty), a rule "fits" only within that floor, and rules whose residuals are within
+noise of each other are reported as indistinguishable, not ranked.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from tcbviz.conformance._observed import IdentifyError, ObservedKeys
+from tcbviz.core._ends import Neighbours, natural_end, natural_start
+from tcbviz.core._tangents import RULES, lengths, tcb_weights
+from tcbviz.core._tangents import match_speed as _match_speed
+
+FloatArray = NDArray[np.float64]
+DIAL_NAMES = ("tension", "continuity", "bias")
+#: What ``assume`` may name: a dial fixed at a value, or the same dials at every key.
+ASSUMPTIONS = ("tension=VALUE", "continuity=VALUE", "bias=VALUE", "global")
+_NOISE_FACTOR = 64.0  # how many input roundings a key's residual may hold and still "fit"
+
+
+# -- the model --------------------------------------------------------------------------
+
+
+def _around(keys: ObservedKeys) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Chords and steps around each key that has two real neighbours, and those keys' indices."""
+    P, t = keys.values, keys.times
+    n = len(P)
+    if keys.closed:
+        loop = np.vstack([P, P[:1]])
+        chords, steps = np.diff(loop, axis=0), np.diff(t)
+        return (np.roll(chords, 1, axis=0), chords, np.roll(steps, 1), steps, np.arange(n))
+    chords, steps = np.diff(P, axis=0), np.diff(t)
+    return chords[:-1], chords[1:], steps[:-1], steps[1:], np.arange(1, n - 1)
+
+
+def _predict(
+    rule: str, matched: bool, dials: FloatArray, around: tuple[FloatArray, ...]
+) -> tuple[FloatArray, FloatArray]:
+    weights = tcb_weights(dials[:, 0], dials[:, 1], dials[:, 2])
+    incoming, outgoing = RULES[rule](Neighbours(*around[:4]), weights)
+    if matched:
+        incoming, outgoing = _match_speed(incoming, outgoing)
+    return incoming, outgoing
+
+
+def _basis(rule: str, around: tuple[FloatArray, ...]) -> tuple[FloatArray, ...]:
+    """The vectors u, v with T^O = a u^O + b v^O and T^I = c u^I + d v^I (the rule with unit weights)."""
+    nb = Neighbours(*around[:4])
+    m = len(nb.delta_prev)
+    one, zero = np.ones((m, 1)), np.zeros((m, 1))
+    from tcbviz.core._tangents import TCBWeights
+
+    def part(w: TCBWeights) -> tuple[FloatArray, FloatArray]:
+        return RULES[rule](nb, w)
+
+    u_in, u_out = part(TCBWeights(one, zero, one, zero))  # a = c = 1: the previous chord's share
+    v_in, v_out = part(TCBWeights(zero, one, zero, one))  # b = d = 1: the next chord's share
+    return u_out, v_out, u_in, v_in
+
+
+def _dials_from_weights(a: float, b: float, c: float, d: float) -> FloatArray:
+    slack = (a + b + c + d) / 4.0
+    if abs(slack) < 1e-300:
+        return np.array([1.0, 0.0, 0.0])  # τ = 1: γ and β do not enter
+    return np.clip(np.array([1.0 - slack, (a + d) / (2 * slack) - 1, (a + c) / (2 * slack) - 1]), -1, 1)
+
+
+@dataclass
+class Candidate:
+    """One hypothesis (rule, speed matching) with the dials that fit best and how well."""
+
+    rule: str
+    match_speed: bool
+    dials: FloatArray  # (k, 3): τ, γ, β of each interior key (or each key, when closed)
+    residual: FloatArray  # (k,): each key's largest tangent error over its scale
+    floor: FloatArray  # (k,): each key's noise floor on the same scale
+    fits: bool = False
+    note: str = ""
+
+    @property
+    def worst(self) -> float:
+        """The largest residual over the noise floor: at most 1 when the rule fits."""
+        return float(np.max(self.residual / self.floor))
+
+
+@dataclass
+class Identification:
+    """The verdict of :func:`identify`, with every candidate and the end condition."""
+
+    keys: ObservedKeys
+    candidates: list[Candidate]
+    indices: FloatArray  # the keys whose dials were solved for
+    assume: dict[str, Any]
+    ends: list[tuple[str, float, str]] = field(default_factory=list)  # (condition, residual, note)
+    verdict: str = ""
+
+    @property
+    def fitting(self) -> list[Candidate]:
+        return [c for c in self.candidates if c.fits]
+
+    def to_json(self) -> dict[str, Any]:
+        """Everything, as plain JSON values (``tcbviz identify --json``)."""
+        return {
+            "verdict": self.verdict,
+            "source": self.keys.source,
+            "assume": self.assume,
+            "keys": [int(i) for i in self.indices],
+            "candidates": [
+                {
+                    "rule": c.rule,
+                    "match_speed": c.match_speed,
+                    "fits": c.fits,
+                    "residual": float(np.max(c.residual)),
+                    "noise_floor": float(np.min(c.floor)),
+                    "dials": {name: [float(v) for v in c.dials[:, k]] for k, name in enumerate(DIAL_NAMES)},
+                    "note": c.note,
+                }
+                for c in self.candidates
+            ],
+            "ends": [{"condition": e, "residual": r, "note": note} for e, r, note in self.ends],
+        }
+
+    def report(self) -> str:
+        """The verdict, a line per candidate, the dials of the fitting rules, the ends."""
+        lines = [self.verdict, "", f"{'rule':<17} {'match_speed':<12} {'residual':>10}  fits"]
+        for c in sorted(self.candidates, key=lambda c: c.worst):
+            # a residual within the noise floor is noise: its digits would differ by machine
+            shown = f"< {float(np.max(c.floor)):.0e}" if c.fits else f"{float(np.max(c.residual)):.3g}"
+            lines.append(
+                f"{c.rule:<17} {c.match_speed!s:<12} {shown:>10}  "
+                f"{'yes' if c.fits else 'no'}{'  ' + c.note if c.note else ''}"
+            )
+        for c in self.fitting:
+            lines += ["", f"dials under {c.rule} (match_speed={c.match_speed}):"]
+            lines.append(f"{'key':>5} {'t':>12} {'tension':>12} {'continuity':>12} {'bias':>12}")
+            for index, row in zip(self.indices, c.dials):
+                t = self.keys.times[int(index)]
+                lines.append(
+                    f"{int(index):>5} {t:>12.6g} "
+                    + " ".join(f"{round(float(v), 9) + 0.0:>12.9f}" for v in row)
+                )
+        if self.ends:
+            lines += ["", "ends:"]
+            floor = float(np.max(self.candidates[0].floor))
+            for name, r, note in self.ends:
+                shown = "within the noise floor" if r <= floor else f"residual {r:.3g}"
+                lines.append(f"  {name}: {shown}{'  (' + note + ')' if note else ''}")
+        return "\n".join(lines)
+
+
+def _parse_assume(assume: Sequence[str] | Mapping[str, Any] | None) -> dict[str, Any]:
+    """The assumptions as ``{"global": True}`` and ``{dial: value}``, each checked: ``global``
+    takes no value, a dial needs one (a decimal number in [-1, 1], the key files' grammar),
+    and one dial given twice with two values is a contradiction, refused."""
+    if assume is None:
+        return {}
+    if isinstance(assume, Mapping):
+        pairs = [(str(k), v) for k, v in assume.items()]
+    else:
+        pairs = []
+        for text in assume:
+            name, sign, value = str(text).partition("=")
+            pairs.append((name.strip(), value.strip() if sign else None))
+    out: dict[str, Any] = {}
+    for name, value in pairs:
+        if name == "global":
+            if value not in (None, True):
+                raise IdentifyError(
+                    f"assume: global takes no value (one set of dials for every key); got global={value}"
+                )
+            out["global"] = True
+            continue
+        if name not in DIAL_NAMES:
+            raise IdentifyError(f"assume: unknown assumption {name!r}; use {', '.join(ASSUMPTIONS)}")
+        number = _assumed_number(name, value)
+        if name in out and out[name] != number:
+            raise IdentifyError(
+                f"assume: {name} is given twice, as {out[name]!r} and {number!r}; give one value"
+            )
+        out[name] = number
+    return out
+
+
+def _assumed_number(name: str, value: Any) -> float:
+    """A dial's assumed value: a number in [-1, 1] (a string in the key files' grammar)."""
+    import re
+
+    from tcbviz.keyfile import NUMBER
+
+    if (isinstance(value, str) and re.fullmatch(NUMBER, value) is not None) or (
+        isinstance(value, (int, float)) and not isinstance(value, bool)
+    ):
+        number = float(value)
+    else:
+        raise IdentifyError(f"assume: {name} needs a value, as {name}=0; got {value!r}")
+    if not -1.0 <= number <= 1.0:
+        raise IdentifyError(f"assume: {name} must lie in [-1, 1]; got {number!r}")
+    return number
+
+
+def _fit(
+    keys: ObservedKeys,
+    rule: str,
+    matched: bool,
+    assume: dict[str, Any],
+    around: tuple[FloatArray, ...],
+    scale: FloatArray,
+) -> tuple[FloatArray, FloatArray]:
+    """Best dials (k, 3) and per-key residuals (over ``scale``) for one hypothesis."""
+    from scipy.optimize import least_squares
+
+    index = around[4]
+    given_in, given_out = keys.incoming[index], keys.outgoing[index]
+    m = len(index)
+    # 1. the linear estimate: T^O = a u + b v and T^I = c u' + d v' in least squares
+    u_out, v_out, u_in, v_in = _basis(rule, around)
+    start = np.zeros((m, 3))
+    for k in range(m):
+        ab = np.linalg.lstsq(np.stack([u_out[k], v_out[k]], axis=1), given_out[k], rcond=None)[0]
+        cd = np.linalg.lstsq(np.stack([u_in[k], v_in[k]], axis=1), given_in[k], rcond=None)[0]
+        start[k] = _dials_from_weights(ab[0], ab[1], cd[0], cd[1])
+    fixed = {DIAL_NAMES.index(n): v for n, v in assume.items() if n in DIAL_NAMES}
+    free = [j for j in range(3) if j not in fixed]
+    for j, value in fixed.items():
+        start[:, j] = value
+    shared = bool(assume.get("global"))
+    if shared:
+        start = np.repeat(np.median(start, axis=0, keepdims=True), m, axis=0)
+
+    def unpack(theta: FloatArray) -> FloatArray:
+        dials = start.copy()
+        values = theta.reshape(1 if shared else m, len(free))
+        dials[:, free] = values
+        return dials
+
+    def errors(theta: FloatArray) -> FloatArray:
+        tin, tout = _predict(rule, matched, unpack(theta), around)
+        return (np.concatenate([tin - given_in, tout - given_out], axis=1) / scale[:, None]).ravel()
+
+    theta0 = (start[:1] if shared else start)[:, free].ravel()
+    if free:
+        theta0 = np.clip(theta0, -1 + 1e-12, 1 - 1e-12)
+        solved = least_squares(errors, theta0, bounds=(-1.0, 1.0), xtol=1e-15, ftol=1e-15, gtol=1e-15)
+        theta = solved.x
+    else:
+        theta = theta0
+    dials = unpack(theta)
+    tin, tout = _predict(rule, matched, dials, around)
+    residual = np.maximum(np.abs(tin - given_in).max(axis=1), np.abs(tout - given_out).max(axis=1)) / scale
+    return dials, residual
+
+
+def _end_conditions(
+    keys: ObservedKeys, floor: float, scale0: float, scale1: float
+) -> list[tuple[str, float, str]]:
+    """What the first and last tangents say about the end condition (open curves)."""
+    P, t = keys.values, keys.times
+    start_t, end_t = keys.outgoing[0], keys.incoming[-1]
+    natural = max(
+        float(np.abs(natural_start(P[0], P[1], t[1] - t[0], keys.incoming[1]) - start_t).max()) / scale0,
+        float(np.abs(natural_end(P[-2], P[-1], t[-1] - t[-2], keys.outgoing[-2]) - end_t).max()) / scale1,
+    )
+    found = [("natural", natural, "second derivative zero at both ends" if natural <= floor else "")]
+    # duplicate and reflect give an end tangent along the first (last) chord: a multiple of it
+    along = []
+    for tangent, chord, scale in ((start_t, P[1] - P[0], scale0), (end_t, P[-1] - P[-2], scale1)):
+        unit = chord / max(float(lengths(chord[None])[0, 0]), 1e-300)
+        along.append(float(np.abs(tangent - (tangent @ unit) * unit).max()) / scale)
+    parallel = max(along)
+    found.append(
+        (
+            "duplicate or reflect",
+            parallel,
+            "end tangents along the end chords, as both phantom-key conditions give for some "
+            "dials at the end keys; one tangent cannot fix three dials"
+            if parallel <= floor
+            else "",
+        )
+    )
+    found.append(("tangents", 0.0, "given end tangents reproduce any ends: the values are the tangents"))
+    return found
+
+
+def _phantom_ends(
+    keys: ObservedKeys, fit: Candidate, floor: float, end_scale: list[float]
+) -> list[tuple[str, float, str]]:
+    """With the dials known (one set for every key), duplicate and reflect predict the end tangents."""
+    from tcbviz.core._spline import TCBSpline
+
+    tension, continuity, bias = (float(v) for v in fit.dials[0])
+    found = []
+    for ends in ("duplicate", "reflect"):
+        spline = TCBSpline(
+            keys.values, keys.times, tension=tension, continuity=continuity, bias=bias,
+            rule=fit.rule, match_speed=fit.match_speed, ends=ends,
+        )  # fmt: skip
+        residual = max(
+            float(np.abs(spline.outgoing[0] - keys.outgoing[0]).max()) / end_scale[0],
+            float(np.abs(spline.incoming[-1] - keys.incoming[-1]).max()) / end_scale[1],
+        )
+        note = "the phantom end keys, with the dials of every other key" if residual <= floor else ""
+        found.append((ends, residual, note))
+    return found
+
+
+def identify(
+    keys: ObservedKeys,
+    *,
+    assume: Sequence[str] | Mapping[str, Any] | None = None,
+) -> Identification:
+    """Which of the four rules, with or without eqs (12)–(13), and which dials fit the keys.
+
+    Parameters
+    ----------
+    keys : ObservedKeys
+        From a key table (:meth:`tcbviz.conformance.ObservedKeys.of`) or from samples
+        (:func:`tcbviz.conformance.keys_from_samples`).
+    assume : sequence of str or mapping, optional
+        ``"continuity=0"`` (any dial at a value) or ``"global"`` (the same dials at every key).
+        1-D keys need one: their two tangents per key cannot fix three dials.
+
+    Returns
+    -------
+    Identification
+        ``verdict`` is one sentence: the rule that fits, that several fit and the keys cannot
+        tell them apart, or that no rule does (not a TCB curve under any of the four rules).
+
+    Raises
+    ------
+    IdentifyError
+        If the keys are 1-D and no assumption fixes the dials.
+    """
+    assumptions = _parse_assume(assume)
+    dim = keys.values.shape[1]
+    n_fixed = sum(name in DIAL_NAMES for name in assumptions)
+    if dim == 1 and not assumptions.get("global") and n_fixed == 0:
+        raise IdentifyError(
+            "1-D keys give two tangents per key for three dials, so every rule fits with a "
+            "one-parameter family of dials; name an assumption: --assume continuity=0 (or "
+            "tension=..., bias=...) or --assume global (one τ, γ, β for every key, as VTK has)"
+        )
+    around = _around(keys)
+    index = around[4]
+    P = keys.values
+    velocity = np.concatenate(
+        [np.abs(around[0] / around[2][:, None]), np.abs(around[1] / around[3][:, None])], axis=1
+    ).max(axis=1)
+    tangents = np.maximum(np.abs(keys.incoming[index]).max(axis=1), np.abs(keys.outgoing[index]).max(axis=1))
+    scale = np.maximum(np.maximum(velocity, tangents), 1e-300)
+    # the noise floor: the values' rounding carried into chords over steps, or the fits' own
+    size = float(np.abs(P).max())
+    step = np.minimum(around[2], around[3])
+    rounding = keys.precision * (size / step + tangents)
+    floor = _NOISE_FACTOR * rounding
+    if keys.tangent_noise is not None:
+        floor = np.maximum(floor, 8.0 * keys.tangent_noise[index])
+    floor = np.maximum(floor / scale, 1e-13)
+    candidates = []
+    for rule in RULES:
+        for matched in (False, True):
+            dials, residual = _fit(keys, rule, matched, assumptions, around, scale)
+            candidate = Candidate(rule, matched, dials, residual, floor)
+            candidate.fits = bool(np.all(residual <= floor)) and not _not_cubic(keys)
+            candidates.append(candidate)
+    result = Identification(keys, candidates, index, assumptions)
+    if not keys.closed:
+        end_scale = [
+            max(float(np.abs((P[1] - P[0]) / (keys.times[1] - keys.times[0])).max()), 1e-300),
+            max(float(np.abs((P[-1] - P[-2]) / (keys.times[-1] - keys.times[-2])).max()), 1e-300),
+        ]
+        result.ends = _end_conditions(keys, float(np.max(floor)), *end_scale)
+        if assumptions.get("global") and len(result.fitting) == 1:
+            result.ends[1:2] = _phantom_ends(keys, result.fitting[0], float(np.max(floor)), end_scale)
+    result.verdict = _verdict(result)
+    return result
+
+
+#: Samples further than this many roundings of the curve's size from their segment's cubic
+#: are not one cubic: the key times are wrong, or the curve is not piecewise cubic.
+_CUBIC_FLOOR = 256.0
+
+
+def _not_cubic(keys: ObservedKeys) -> str:
+    if keys.fit_residual is None:
+        return ""
+    limit = _CUBIC_FLOOR * keys.precision
+    bad = np.flatnonzero(keys.fit_residual > limit)
+    if not len(bad):
+        return ""
+    i = int(bad[0])
+    return (
+        f"Not a TCB curve with these key times: the samples of segment {i} (t = {keys.times[i]:g} "
+        f"to {keys.times[i + 1]:g}) are not one cubic; they miss the best cubic by "
+        f"{keys.fit_residual[i]:.3g} of the curve's size (noise floor {limit:.2g}). Check the key "
+        f"times{f' ({len(bad)} segments are off)' if len(bad) > 1 else ''}."
+    )
+
+
+def _verdict(result: Identification) -> str:
+    not_cubic = _not_cubic(result.keys)
+    if not_cubic:
+        return not_cubic
+    fitting = result.fitting
+    assumed = ""
+    if result.assume:
+        named = [k if v is True else f"{k}={v:g}" for k, v in result.assume.items()]
+        assumed = f" (assuming {', '.join(named)})"
+    if len(fitting) == 1:
+        c = fitting[0]
+        return (
+            f"TCB with the {c.rule} rule{', match_speed' if c.match_speed else ''}{assumed}: "
+            "the dials below reproduce every key's tangents within the noise floor "
+            f"({float(np.max(c.floor)):.0e} of their size)."
+        )
+    if fitting:
+        names = ", ".join(f"{c.rule}{' + match_speed' if c.match_speed else ''}" for c in fitting)
+        steps = np.diff(result.keys.times)
+        if np.allclose(steps, steps[0], rtol=1e-12):
+            reason = " The key times are uniform, and there every rule is eqs (6)-(7)."
+        elif not result.assume.get("global") and not any(k in DIAL_NAMES for k in result.assume):
+            reason = (
+                " With a τ, γ, β of its own at every key, the eberly, span and barry-goldman "
+                "rules reach the same curves (each only rescales the two chords' weights, which "
+                "the dials absorb), so only the dials' range [-1, 1] tells them apart. Name an "
+                "assumption to choose: --assume global (one τ, γ, β for every key) or a dial "
+                "fixed, e.g. --assume tension=0."
+            )
+        else:
+            reason = ""
+        return (
+            f"TCB{assumed}, but {len(fitting)} hypotheses fit within noise ({names}); these keys "
+            f"cannot tell them apart, so none is chosen.{reason}"
+        )
+    ranked = sorted(result.candidates, key=lambda c: c.worst)
+    best = ranked[0]
+    rival = next((c for c in ranked[1:] if c.rule != best.rule), best)
+    if best.worst < 100 and rival.worst < 2 * best.worst:
+        return (
+            f"No rule fits within noise{assumed}, but the best ({best.rule}, {rival.rule}) miss by "
+            f"only {best.worst:.3g} and {rival.worst:.3g} times the noise floor, too close to "
+            "prefer either: the data are too noisy to identify (give more samples per segment, "
+            "or the keys' tangents)."
+        )
+    return (
+        f"Not a TCB curve under any of the four rules{assumed}: the closest, {best.rule}"
+        f"{' + match_speed' if best.match_speed else ''}, misses some key's tangents by "
+        f"{float(np.max(best.residual)):.3g} of their size, {best.worst:.3g} times the noise floor."
+    )

@@ -1,0 +1,546 @@
+"""pytest plugin for figure regression tests (registered through the ``pytest11`` entry point).
+
+Provides the ``figure_regression`` fixture (anyone's
+matplotlib Figure or pyvista Plotter or mesh), the ``tcbviz_figure`` marker for tests that
+return a figure, the options ``--tcbviz-strict``,
+``--tcbviz-baselines``, ``--tcbviz-results``, ``--tcbviz-accept`` and
+``--tcbviz-accept-stack``, and three ini options (``tcbviz_baselines``, ``tcbviz_results``,
+``tcbviz_strict``).
+At the end of a session it prints a summary that compares the running software stack with
+the baselines', writes an offline review page for every figure that failed or whose image
+drifted, retires the results of figures that now pass, and reports baselines no figure owns.
+
+Under pytest-xdist every worker records each verdict in its test report
+(``user_properties``); the controller merges them, so the summary and the review page
+cover the whole run.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from tcbviz._advice import DEFAULT_BASELINES
+
+_RECORD = "tcbviz_figure"
+
+
+@dataclass
+class _Session:
+    baselines: Path
+    results: Path
+    strict: bool
+    root: Path
+    records: list[dict[str, Any]] = field(default_factory=list)
+    owners: dict[str, str] = field(default_factory=dict)  # a project's figure name -> its test
+    accept: bool = False  # write the baselines of failing and new figures (a project's own)
+    accept_stack: bool = False  # ... even where the stack that writes the files differs
+    review_error: str = ""
+
+
+_SESSION = pytest.StashKey[_Session]()
+
+
+def pytest_addoption(parser: pytest.Parser) -> None:
+    parser.addini(
+        "tcbviz_baselines",
+        "folder of the committed figure baselines",
+        type="string",
+        default=str(DEFAULT_BASELINES),
+    )
+    parser.addini(
+        "tcbviz_results",
+        "folder for failed figures' results and the review page",
+        type="string",
+        default=".tcbviz-results",
+    )
+    parser.addini(
+        "tcbviz_strict",
+        "fail on the full-image layer even when the rasterising stack differs from the baselines'",
+        type="bool",
+        default=False,
+    )
+    group = parser.getgroup("tcbviz")
+    group.addoption(
+        "--tcbviz-baselines",
+        metavar="DIR",
+        default=None,
+        help="folder of the figure baselines (default: the ini option tcbviz_baselines, figures/)",
+    )
+    group.addoption(
+        "--tcbviz-results",
+        metavar="DIR",
+        default=None,
+        help="folder for failed figures' results and the review page (default: .tcbviz-results)",
+    )
+    group.addoption(
+        "--tcbviz-accept",
+        action="store_true",
+        default=False,
+        help="write the baselines of the figures checked here that fail or are new (the others "
+        "are left alone); refused where the stack that writes the files differs from theirs",
+    )
+    group.addoption(
+        "--tcbviz-accept-stack",
+        action="store_true",
+        default=False,
+        help="like --tcbviz-accept, and also where the stack differs: the baselines are "
+        "re-rendered and recorded on this stack",
+    )
+    group.addoption(
+        "--tcbviz-strict",
+        action="store_true",
+        default=False,
+        help="fail figure checks on full-image drift even when matplotlib, FreeType, VTK or "
+        "the OpenGL renderer differ from the baselines' (default: report it)",
+    )
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    config.addinivalue_line(
+        "markers",
+        "tcbviz_figure(name=None, tolerance=None, style=None): the test returns a matplotlib "
+        "Figure or a pyvista Plotter or mesh, checked against its baseline (name: the test's)",
+    )
+    root = Path(config.rootpath)
+    baselines = config.getoption("tcbviz_baselines") or config.getini("tcbviz_baselines")
+    results = config.getoption("tcbviz_results") or config.getini("tcbviz_results")
+    state = _Session(
+        baselines=root / baselines,
+        results=root / results,
+        strict=bool(config.getoption("tcbviz_strict") or config.getini("tcbviz_strict")),
+        root=root,
+        accept=bool(config.getoption("tcbviz_accept") or config.getoption("tcbviz_accept_stack")),
+        accept_stack=bool(config.getoption("tcbviz_accept_stack")),
+    )
+    config.stash[_SESSION] = state
+    if not hasattr(config, "workerinput"):  # the controller, or a run without xdist
+        config.pluginmanager.register(_Report(state), "tcbviz-figure-report")
+
+
+def _client_command(approve_with: str, names: list[str], baselines: Path, *, stack: bool = False) -> str:
+    """The command a figure's client gives for re-recording ``names`` (see ``Subject.approve_with``)."""
+    import importlib
+
+    module, _, function = approve_with.partition(":")
+    return getattr(importlib.import_module(module), function)(names, baselines, stack=stack)
+
+
+def _file_writers(differences: dict[str, Any], kinds: set[str]) -> dict[str, Any]:
+    """The differences that can change baseline files of figures of ``kinds``."""
+    from tcbviz._stacks import FILE_WRITERS
+
+    keys = {k for kind in kinds for k in FILE_WRITERS.get(kind, ())}
+    return {k: v for k, v in differences.items() if k in keys}
+
+
+def _stack_approval(state: _Session, failed: list[dict[str, Any]], writers: dict[str, Any]) -> str:
+    """What to do to approve ``failed`` (records) when the stack that writes the files differs."""
+    from tcbviz import _advice as advice
+    from tcbviz import _stacks as stacks
+
+    return (
+        f"the stack differs from the baselines' ({stacks.describe(writers)}), so approve on "
+        f"their stack ({advice.stack_advice(writers)}; then {_approve_all(state, failed)}), "
+        f"or re-record them on this stack with: {_approve_all(state, failed, stack=True)}"
+    )
+
+
+def _stack_line(state: _Session, kinds: set[str], differences: dict[str, Any]) -> str:
+    """'baselines rendered with ...; this run ...; differences: ...' for the compared entries."""
+    from tcbviz import _stacks as stacks
+    from tcbviz.regression import _baseline as baseline
+
+    recorded: dict[str, set[str]] = {}
+    for entry in baseline.Baselines(state.baselines).read_manifest()["figures"].values():
+        if entry.get("kind") in kinds and isinstance(entry.get("stack"), dict):
+            for key in stacks.COMPARED:
+                if key in entry["stack"]:
+                    recorded.setdefault(key, set()).add(str(entry["stack"][key]))
+    current = stacks.stack(with_3d="3d" in kinds)
+    keys = [k for k in stacks.COMPARED if k in recorded or k in current]
+    then = ", ".join(f"{k} {'/'.join(sorted(recorded[k]))}" for k in keys if k in recorded) or "(no record)"
+    now = ", ".join(f"{k} {current[k]}" for k in keys if k in current)
+    found = {k: tuple(v) for k, v in differences.items()}
+    return f"baselines rendered with {then}; this run {now}; differences: {stacks.describe(found)}"
+
+
+class FigureRegression:
+    """What the ``figure_regression`` fixture returns: checks figures against their baselines.
+
+    ``check(fig, name="damped")`` checks a figure as the test drew it (a matplotlib Figure, a
+    pyvista Plotter or a pyvista mesh); ``check(rendered)`` one a client rendered itself (a
+    :class:`tcbviz.regression.Rendered`); ``check_equal(a, b)`` compares two figures with
+    no baseline.
+    """
+
+    def __init__(self, session: _Session, node: pytest.Item, cache: Any = None) -> None:
+        self._session = session
+        self._node = node
+        self._cache = cache
+        self._names: set[str] = set()
+
+    @property
+    def baselines(self) -> Path:
+        return self._session.baselines
+
+    def check(
+        self,
+        figure: Any,
+        name: str | None = None,
+        *,
+        tolerance: Mapping[str, float] | None = None,
+        style: Any = None,
+    ) -> Any:
+        """Compare a figure with its baseline.
+
+        Parameters
+        ----------
+        figure : matplotlib Figure, pyvista Plotter, pyvista mesh or Rendered
+            A figure drawn by the test, or one a client rendered
+            (:class:`tcbviz.regression.Rendered`, with the name and tolerance of its
+            :class:`~tcbviz.regression.Subject`; tcbviz's own figures come so, from
+            ``tcbviz.figures.render``).
+        name : str, optional
+            The baseline's name for a figure drawn by the test (required then): letters,
+            digits, ``.``, ``_``, ``-``; the files are ``NAME.png``, ``graphics/NAME.png``
+            and ``data/NAME.json`` under the baseline folder.
+        tolerance : mapping, optional
+            Fields of :class:`tcbviz.regression.Tolerance` for this check.
+        style : optional
+            A matplotlib style for saving the figure; none by default (no style is forced
+            on a project's figure).
+
+        Returns
+        -------
+        tcbviz.regression.FigureCheck
+            When the figure passes (its ``drift`` lists image differences that were
+            reported, not failed, because the rasterising stack differs from the baselines').
+
+        Raises
+        ------
+        tcbviz.regression.FigureMismatch
+            When it does not, or its baseline is missing (unless ``--tcbviz-accept``):
+            the message gives the numbers, the stack comparison, where the results and the
+            review page are, and the command that approves it.
+        TypeError, ValueError
+            For what is not a figure, a missing or bad name, or one name checked twice in
+            one test.
+        """
+        __tracebackhide__ = True  # a failure shows the test's line, not the plugin's source
+        from tcbviz.regression._compare import DEFAULT_TOLERANCE, check_figure
+        from tcbviz.regression._rendered import Rendered
+
+        if isinstance(figure, Rendered):
+            if name is not None or style is not None:
+                raise TypeError(
+                    "check(rendered) takes a figure its client rendered, under its own name and "
+                    "style: name= and style= are for a figure drawn by the test"
+                )
+            rendered = figure
+            own = figure.subject.approve_with is None  # else its client re-records it
+        else:
+            from tcbviz.regression._user import rendered as user_rendered
+
+            if name is None:
+                raise TypeError(
+                    "check(figure, name=...) needs the baseline's name for a figure drawn by the test"
+                )
+            rendered = user_rendered(figure, name, tolerance=tolerance, style=style)
+            tolerance = None  # in the subject now
+            own = True
+        subject = rendered.subject
+        if subject.name in self._names:
+            raise ValueError(
+                f"figure {subject.name!r} is checked twice in this test: give each check its own name"
+            )
+        self._names.add(subject.name)
+        if own:
+            owner = self._session.owners.setdefault(subject.name, self._node.nodeid)
+            if owner != self._node.nodeid:
+                raise ValueError(_shared_name(subject.name, owner, self._node.nodeid))
+        chosen = None  # check_figure applies the subject's tolerance
+        if tolerance is not None:
+            from dataclasses import replace
+
+            chosen = replace(DEFAULT_TOLERANCE, **{**dict(subject.tolerance), **dict(tolerance)})
+        outcome = check_figure(
+            self.baselines, rendered, chosen, strict=self._session.strict, cache=self._cache
+        )
+        return self._verdict(outcome, rendered, own)
+
+    def _verdict(self, outcome: Any, rendered: Any, own: bool) -> Any:
+        __tracebackhide__ = True
+        from tcbviz import _stacks as stacks
+        from tcbviz.regression._compare import FigureMismatch
+        from tcbviz.regression._review import record, remove_results, write_failure
+
+        name, kind, client = rendered.subject.name, rendered.subject.kind, rendered.subject.approve_with
+        if self._session.accept and not outcome.passed:
+            return self._accept(outcome, rendered)
+        verdict = {**record(outcome), "kind": kind, "test": self._node.nodeid if own else None}
+        verdict["approve_with"] = client
+        self._node.user_properties.append((_RECORD, verdict))
+        if outcome.passed and not outcome.drift:
+            remove_results(self._session.results, name)
+            return outcome
+        try:
+            folder: Any = write_failure(self._session.results, self.baselines, outcome)
+        except OSError as exc:
+            folder = f"not written ({exc.filename}: {exc.strerror or exc})"
+        if outcome.passed:
+            return outcome
+        stack = (
+            f"stack differs from the baselines': {stacks.describe(outcome.stack)}"
+            if outcome.stack
+            else "stack: the baselines' own"
+        )
+        approve = _approve_all(self._session, [verdict])
+        if outcome.missing:
+            raise FigureMismatch(
+                f"figure {name!r} has no baseline ({', '.join(map(str, outcome.missing))}); "
+                f"create it with: {approve}"
+            )
+        writers = _file_writers(outcome.stack, {kind})
+        if writers:
+            advice = _stack_approval(self._session, [verdict], writers)
+        else:
+            advice = f"if the change is intended, approve it with: {approve}"
+        raise FigureMismatch(
+            f"figure {name!r} differs from its baseline:\n  "
+            + "\n  ".join(outcome.reasons)
+            + f"\n{stack}\nresults and diff: {folder}\nreview page: {self._session.results / 'index.html'}"
+            + f"\n{advice}"
+        )
+
+    def _accept(self, outcome: Any, rendered: Any) -> Any:
+        """``--tcbviz-accept``: write a failing or new figure's baselines (stack permitting)."""
+        __tracebackhide__ = True
+        from tcbviz import _stacks as stacks
+        from tcbviz.regression import _baseline as baseline
+        from tcbviz.regression._compare import FigureMismatch
+
+        name, kind = rendered.subject.name, rendered.subject.kind
+        writers = _file_writers(outcome.stack, {kind})
+        if writers and not self._session.accept_stack:
+            raise FigureMismatch(
+                f"figure {name!r}: --tcbviz-accept refuses, the stack that writes its files differs "
+                f"from its baselines' ({stacks.describe(writers)}), and the folder would mix stacks; "
+                f"approve on their stack, or re-record on this one with --tcbviz-accept-stack"
+            )
+        try:
+            baseline.Baselines(self.baselines).write(rendered, restamp=bool(writers))
+        except OSError as exc:
+            raise FigureMismatch(
+                f"figure {name!r}: cannot write its baselines under {self.baselines}: "
+                f"{exc.strerror or exc} ({exc.filename or self.baselines})"
+            ) from None
+        verdict = {
+            "name": name, "kind": kind, "status": "approved", "reasons": list(outcome.reasons),
+            "drift": [], "stack": {}, "numbers": [], "test": self._node.nodeid,
+            "approve_with": rendered.subject.approve_with,
+        }  # fmt: skip
+        self._node.user_properties.append((_RECORD, verdict))
+        return outcome
+
+    def check_equal(
+        self, test: Any, reference: Any, *, tolerance: Mapping[str, float] | None = None, style: Any = None
+    ) -> Any:
+        """Compare two figures with each other, no baseline (matplotlib's ``check_figures_equal``).
+
+        Raises
+        ------
+        tcbviz.regression.FigureMismatch
+            When a layer differs.
+        """
+        __tracebackhide__ = True
+        from tcbviz.regression._compare import FigureMismatch
+        from tcbviz.regression._equal import check_figures_equal
+
+        verdict = check_figures_equal(test, reference, tolerance=tolerance, style=style)
+        if not verdict.passed:
+            raise FigureMismatch("the two figures differ:\n  " + "\n  ".join(verdict.reasons))
+        return verdict
+
+
+@pytest.fixture
+def figure_regression(request: pytest.FixtureRequest) -> FigureRegression:
+    """Compare figures with their baselines: ``figure_regression.check(name)`` for a registry
+    figure, ``figure_regression.check(fig, name="damped")`` for your own."""
+    return FigureRegression(request.config.stash[_SESSION], request.node, _cache_of(request.config))
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_pyfunc_call(pyfuncitem: pytest.Function) -> bool | None:
+    """Tests marked ``tcbviz_figure`` return a figure: call them, then check what they return."""
+    marker = pyfuncitem.get_closest_marker("tcbviz_figure")
+    if marker is None:
+        return None
+    __tracebackhide__ = True
+    unknown = sorted(set(marker.kwargs) - {"name", "tolerance", "style"})
+    if marker.args or unknown:
+        raise TypeError(
+            "tcbviz_figure takes the keywords name, tolerance and style only; got "
+            + (f"positional {marker.args!r}" if marker.args else f"{unknown[0]}=")
+        )
+    arguments = {arg: pyfuncitem.funcargs[arg] for arg in pyfuncitem._fixtureinfo.argnames}
+    figure = pyfuncitem.obj(**arguments)
+    if figure is None:
+        raise TypeError(f"{pyfuncitem.name} is marked tcbviz_figure but returned None: return the figure")
+    default = pyfuncitem.name.removeprefix("test_").replace("[", "-").replace("]", "")
+    name = marker.kwargs.get("name") or default
+    checker = FigureRegression(pyfuncitem.config.stash[_SESSION], pyfuncitem, _cache_of(pyfuncitem.config))
+    try:
+        checker.check(
+            figure, name, tolerance=marker.kwargs.get("tolerance"), style=marker.kwargs.get("style")
+        )
+    finally:
+        from tcbviz.regression._user import close
+
+        close(figure)
+    return True
+
+
+def _shared_name(name: str, first: str, second: str) -> str:
+    return (
+        f"figure {name!r} is checked by two tests, {first} and {second}: their baselines would "
+        "overwrite each other; give each test's figure its own name"
+    )
+
+
+def _cache_of(config: pytest.Config) -> Any:
+    cache = getattr(config, "cache", None)  # None under -p no:cacheprovider
+    return _PytestCache(cache) if cache else None
+
+
+class _PytestCache:
+    """pytest's cache (``.pytest_cache``, shared by xdist workers) as a mapping."""
+
+    def __init__(self, cache: Any) -> None:
+        self._cache = cache
+
+    def get(self, key: str, default: Any = None) -> Any:
+        return self._cache.get(key, default)
+
+    def __setitem__(self, key: str, value: Any) -> None:
+        self._cache.set(key, value)
+
+
+def _approve_all(state: _Session, failed: list[dict[str, Any]], *, stack: bool = False) -> str:
+    """The commands that approve the figures of records ``failed``: pytest's for figures that
+    tests draw (they re-draw them), and each client's own for the figures it rendered."""
+    from tcbviz._advice import pytest_accept_command
+
+    clients: dict[str, list[str]] = {}
+    for r in failed:
+        if r.get("approve_with"):
+            clients.setdefault(r["approve_with"], []).append(r["name"])
+    tests = list(dict.fromkeys(r["test"] for r in failed if r.get("test") and not r.get("approve_with")))
+    commands = [_client_command(c, names, state.baselines, stack=stack) for c, names in clients.items()]
+    if tests:
+        commands.append(pytest_accept_command(tests, state.baselines, stack=stack))
+    return " and ".join(commands)
+
+
+def _summary(state: _Session) -> tuple[list[dict[str, Any]], list[str], dict[str, Any], set[str]]:
+    failed = [r for r in state.records if r["status"] == "failed"]
+    drifted = [r["name"] for r in state.records if r["status"] == "drift"]
+    differences: dict[str, Any] = {}
+    for r in state.records:
+        differences.update(r["stack"])
+    kinds = {r.get("kind") or "2d" for r in state.records}
+    return failed, drifted, differences, kinds
+
+
+class _Report:
+    """The session's verdicts, gathered from test reports (local or from xdist workers)."""
+
+    def __init__(self, state: _Session) -> None:
+        self.state = state
+
+    @pytest.hookimpl(tryfirst=True)
+    def pytest_runtest_logreport(self, report: pytest.TestReport) -> None:
+        if report.when != "call":
+            return
+        for key, value in report.user_properties:
+            if key != _RECORD:
+                continue
+            self.state.records.append(value)
+            test = value.get("test")
+            if test is None:
+                continue
+            owner = self.state.owners.setdefault(value["name"], test)
+            if owner != test:  # two tests (on two xdist workers) share one name: fail the second
+                report.outcome = "failed"
+                report.longrepr = _shared_name(value["name"], owner, test)
+
+    def pytest_sessionfinish(self, session: pytest.Session, exitstatus: int) -> None:
+        state = self.state
+        if not state.records:
+            return
+        from tcbviz.regression._review import remove_results, write_review
+
+        failed, drifted, differences, kinds = _summary(state)
+        for r in state.records:
+            if r["status"] in ("passed", "approved"):
+                remove_results(state.results, r["name"])
+        writers = _file_writers(differences, kinds)
+        approve = (
+            "To approve: " + _stack_approval(state, failed, writers) + "."
+            if writers
+            else f"To approve (rewrites only the failing baselines): {_approve_all(state, failed)}"
+        )
+        try:
+            write_review(
+                state.results,
+                state.baselines,
+                [r["name"] for r in failed] + drifted,
+                _stack_line(state, kinds, differences),
+                approve,
+            )
+        except OSError as exc:
+            state.review_error = f"review page not written: {exc.filename}: {exc.strerror or exc}"
+
+    def pytest_terminal_summary(self, terminalreporter: Any, exitstatus: int, config: pytest.Config) -> None:
+        state = self.state
+        if not state.records:
+            return
+        failed, drifted, differences, kinds = _summary(state)
+        write = terminalreporter.write_line
+        terminalreporter.section("tcbviz figure regression")
+        write(_stack_line(state, kinds, differences))
+        checked = len(state.records)
+        write(
+            f"{checked} figure{'s' * (checked != 1)} checked against {state.baselines}, {len(failed)} failed"
+            + (
+                f", {len(drifted)} with image drift reported, not failed (the stack differs)"
+                if drifted
+                else ""
+            )
+        )
+        for r in state.records:
+            for line in r["drift"]:
+                write(f"  drift  {r['name']}: {line}")
+        if state.review_error:
+            write(state.review_error)
+        elif failed or drifted:
+            write(f"review page: {state.results / 'index.html'}")
+        writers = _file_writers(differences, kinds)
+        if failed and writers:
+            write("approve: " + _stack_approval(state, failed, writers))
+        elif failed:
+            write(f"approve the changes (only these baselines are rewritten): {_approve_all(state, failed)}")
+        approved = [r["name"] for r in state.records if r["status"] == "approved"]
+        if approved:
+            plural = "s" * (len(approved) != 1)
+            write(
+                f"approved (--tcbviz-accept): {len(approved)} figure{plural} written: {', '.join(approved)}"
+            )
+        from tcbviz.regression._baseline import Baselines
+
+        for orphan in Baselines(state.baselines).orphans({r["name"] for r in state.records}):
+            write(f"baseline without a figure: {orphan}")

@@ -1,0 +1,276 @@
+"""What a figure draws, as numbers and strings: the data layer of the regression checks.
+
+:func:`figure_data` reads a matplotlib figure's artists back, :func:`mesh_data` a pyvista
+scene's actors and camera. Both give JSON-like trees (dicts, lists, numbers, strings) that
+``tcbviz.regression._datadiff`` compares, free of anything that changes from one
+matplotlib, VTK or pyvista version to the next without the drawing changing.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+
+def _numbers(values: Any) -> list[Any]:
+    return np.asarray(values, dtype=np.float64).tolist()
+
+
+def _color(value: Any) -> list[float]:
+    from matplotlib.colors import to_rgba_array
+
+    return _numbers(to_rgba_array(value))
+
+
+def _line(line: Any) -> dict[str, Any]:
+    return {
+        "xy": _numbers(line.get_xydata()),
+        "color": _color(line.get_color()),
+        "width": float(line.get_linewidth()),
+        "style": str(line.get_linestyle()),
+        "marker": str(line.get_marker()),
+        "alpha": line.get_alpha(),
+        "zorder": float(line.get_zorder()),
+    }
+
+
+#: Collection classes by the name the data layer records: the first of these in a
+#: collection's class hierarchy, so that a subclass a newer matplotlib introduces (3.10's
+#: FillBetweenPolyCollection is a PolyCollection) is the same data on every version.
+_STABLE_COLLECTIONS = (
+    "PathCollection", "PolyCollection", "LineCollection", "QuadMesh", "PolyQuadMesh",
+    "ContourSet", "TriMesh", "EventCollection", "PatchCollection",
+)  # fmt: skip
+
+
+def _collection(collection: Any) -> dict[str, Any]:
+    paths = [_numbers(p.vertices) for p in collection.get_paths()]
+    names = [cls.__name__ for cls in type(collection).__mro__]
+    entry = {
+        "type": next((n for n in _STABLE_COLLECTIONS if n in names), names[0]),
+        "offsets": _numbers(collection.get_offsets()),
+        "paths": paths if len(paths) < 200 else paths[:: len(paths) // 100],
+        "facecolor": _color(collection.get_facecolor()) if len(collection.get_facecolor()) else [],
+        "edgecolor": _color(collection.get_edgecolor()) if len(collection.get_edgecolor()) else [],
+    }
+    if "PathCollection" in names:  # marker sizes; other collections have none (or, by version, no get_sizes)
+        entry["sizes"] = _numbers(collection.get_sizes())
+    entry["zorder"] = float(collection.get_zorder())
+    return entry
+
+
+def _patch(patch: Any) -> dict[str, Any]:
+    path = patch.get_path()
+    transform = patch.get_patch_transform() if hasattr(patch, "get_patch_transform") else None
+    vertices = path.vertices if transform is None else transform.transform(path.vertices)
+    return {
+        "type": type(patch).__name__,
+        "vertices": _numbers(vertices),
+        "facecolor": _color(patch.get_facecolor()),
+        "edgecolor": _color(patch.get_edgecolor()),
+    }
+
+
+def _image(image: Any, saved: tuple[float, float, float, float] | None) -> dict[str, Any]:
+    """An image's placement, colour mapping and values, block-averaged to at most 16 × 16,
+    and where it is drawn (``frame``, see :func:`_frame`; ``saved`` is :func:`_saved_box`)."""
+    array = np.ma.filled(np.ma.asarray(image.get_array(), dtype=np.float64), np.nan)
+    rows, cols = array.shape[:2]
+    step_r, step_c = max(1, -(-rows // 16)), max(1, -(-cols // 16))
+    blocks = [
+        [np.nanmean(array[r : r + step_r, c : c + step_c], axis=(0, 1)) for c in range(0, cols, step_c)]
+        for r in range(0, rows, step_r)
+    ]
+    entry = {
+        "extent": _numbers(image.get_extent()),
+        "shape": list(array.shape),
+        "clim": _no_nan(_numbers([np.nan if v is None else v for v in image.get_clim()])),
+        "cmap": image.get_cmap().name,
+        "values": _no_nan(_numbers(blocks)),  # a fully masked block is None, not NaN (JSON)
+    }
+    frame = _frame(image, saved)
+    if frame is not None:
+        entry["frame"] = frame
+    return entry
+
+
+def _frame(image: Any, saved: tuple[float, float, float, float] | None) -> list[float] | None:
+    """Where an image is drawn, as fractions of the text-free layer's PNG (x0, y0, x1, y1;
+    origin bottom left), the layer the drift rule reads: the whole figure, or with
+    ``savefig.bbox: tight`` the box matplotlib crops that PNG to (the tight box of the figure
+    without its text, padded by ``savefig.pad_inches``): ``saved``, in inches."""
+    figure = image.get_figure()
+    if figure is None or saved is None:
+        return None
+    box = image.get_window_extent()
+    if box is None or not np.all(np.isfinite(box.extents)):
+        return None
+    x0, y0, x1, y1 = (value / figure.dpi for value in box.extents)  # inches, as the crop box
+    left, bottom, width, height = saved
+    return _numbers(
+        [(x0 - left) / width, (y0 - bottom) / height, (x1 - left) / width, (y1 - bottom) / height]
+    )
+
+
+def _saved_box(figure: Any) -> tuple[float, float, float, float] | None:
+    """The part of the figure its text-free PNG holds, in inches (left, bottom, width,
+    height), as ``savefig`` chooses it from the rcParams; None for an empty figure."""
+    import matplotlib
+
+    from tcbviz.rendering._mpl import texts_hidden
+
+    if matplotlib.rcParams["savefig.bbox"] != "tight":
+        width, height = figure.get_size_inches()
+        return 0.0, 0.0, float(width), float(height)
+    with texts_hidden(figure):
+        tight = figure.get_tightbbox().padded(
+            matplotlib.rcParams["savefig.pad_inches"]
+        )  # as savefig crops (text measured at figure dpi)
+    if tight.width <= 0 or tight.height <= 0:
+        return None
+    return float(tight.x0), float(tight.y0), float(tight.width), float(tight.height)
+
+
+def _tick_labels(fig: Any) -> list[Any]:
+    """Every visible tick label of every axis: text the axis locator and formatter chose."""
+    found = []
+    for ax in fig.axes:
+        for axis in (getattr(ax, name, None) for name in ("xaxis", "yaxis", "zaxis")):
+            if axis is None:
+                continue
+            for text in [*axis.get_majorticklabels(), *axis.get_minorticklabels()]:
+                if text.get_visible() and text.get_text().strip():
+                    found.append(text)
+    return found
+
+
+def _no_nan(values: Any) -> Any:
+    if isinstance(values, list):
+        return [_no_nan(v) for v in values]
+    return None if isinstance(values, float) and values != values else values
+
+
+def _text(text: Any) -> dict[str, Any]:
+    entry: dict[str, Any] = {
+        "text": text.get_text(),
+        "position": _numbers(text.get_position()),
+        "size": float(text.get_fontsize()),
+        "font": text.get_fontname(),
+        "weight": str(text.get_fontweight()),
+        "color": _color(text.get_color()),
+    }
+    if hasattr(text, "xyann"):  # annotations carry their arrows: record both ends
+        entry["xy"] = _numbers(text.xy)
+        entry["xytext"] = _numbers(text.xyann)
+    return entry
+
+
+def figure_data(fig: Any) -> dict[str, Any]:
+    """The numbers and strings a figure draws, read back from its artists.
+
+    Every axes' position and limits, every line's vertices, every collection's offsets and
+    paths, every patch's outline, every visible text with its position (and, under ``ticks``,
+    which of them are tick labels, chosen by the axis, not the figure's code): what the data layer
+    of the regression tests compares. It is read from the finished figure, so it holds what
+    is drawn, not what a builder meant to draw. Call it right after the figure was saved as
+    PNG: drawing settles some positions (axes titles), and a later draw with other artists
+    hidden may move them.
+    """
+    from matplotlib.text import Text
+
+    # where the PNG's crop lies, once for the figure (a tight box costs a layout of its artists)
+    saved = _saved_box(fig) if any(ax.images for ax in fig.axes) else None
+    axes = []
+    for ax in fig.axes:
+        entry: dict[str, Any] = {
+            "position": _numbers(ax.get_position().bounds),
+            "xlim": _numbers(ax.get_xlim()),
+            "ylim": _numbers(ax.get_ylim()),
+            "lines": [_line(line) for line in ax.lines],
+            "collections": [_collection(c) for c in ax.collections],
+            "patches": [_patch(p) for p in ax.patches],
+        }
+        if hasattr(ax, "get_zlim"):
+            entry["zlim"] = _numbers(ax.get_zlim())
+        if ax.images:  # only where there are images: other figures' data stay as they were
+            entry["images"] = [_image(image, saved) for image in ax.images]
+        axes.append(entry)
+    shown = [t for t in fig.findobj(Text) if t.get_visible() and t.get_text().strip()]
+    chosen = {id(t) for t in _tick_labels(fig)}
+    data = {"size": _numbers(fig.get_size_inches()), "axes": axes, "texts": [_text(t) for t in shown]}
+    ticks = [i for i, t in enumerate(shown) if id(t) in chosen]
+    if ticks:  # which texts the axes chose: another matplotlib may choose others (see compare)
+        data["ticks"] = ticks
+    return data
+
+
+def scene_texts(plotter: Any) -> list[str]:
+    """Every string a 3-D scene draws, sorted: its text actors, its legends' entries and its
+    scalar bars' titles (with their number of labels and label format), so that the data
+    layer checks what the image alone would otherwise (VTK draws them, not matplotlib)."""
+    found = []
+    for renderer in plotter.renderers:
+        props = renderer.GetViewProps()  # every prop, 2-D ones included (GetActors2D is deprecated)
+        for i in range(props.GetNumberOfItems()):
+            actor = props.GetItemAsObject(i)
+            if actor.IsA("vtkScalarBarActor"):
+                found.append(
+                    f"scalar bar: {actor.GetTitle()!s} ({actor.GetNumberOfLabels()} labels, "
+                    f"format {actor.GetLabelFormat()!s})"
+                )
+            elif actor.IsA("vtkLegendBoxActor"):
+                found += [f"legend: {actor.GetEntryString(k)!s}" for k in range(actor.GetNumberOfEntries())]
+            elif actor.IsA("vtkCornerAnnotation"):
+                found += [f"corner: {actor.GetText(k)}" for k in range(8) if actor.GetText(k)]
+            elif actor.IsA("vtkTextActor"):
+                found.append(f"text: {actor.GetInput()!s}")
+    return sorted(found)
+
+
+def mesh_data(plotter: Any, max_points: int = 1500) -> dict[str, Any]:
+    """The geometry a 3-D figure draws, independent of the VTK and pyvista versions.
+
+    For every actor: its number of points and cells, its bounds, its colour and up to
+    ``max_points`` of its points. Points are taken as float32 (what VTK stores, whichever
+    precision a filter computed in) and sorted into a canonical order, since filters of
+    other versions emit the same points in another order; no class names or storage types
+    are recorded. Actors are ordered by their geometry. The camera is recorded too, and
+    every string the scene draws (``scene_texts``).
+    """
+    import pyvista as pv
+
+    from tcbviz.rendering._vtk import WINDOW_SIZE
+
+    actors = []
+    for actor in plotter.actors.values():
+        mapper = actor.GetMapper()
+        dataset = mapper.GetInput() if mapper is not None else None
+        # text, legends and scalar bars are 2-D actors without a dataset: not geometry
+        if not hasattr(dataset, "GetNumberOfPoints") or not dataset.GetNumberOfPoints():
+            continue
+        points = np.asarray(pv.wrap(dataset).points, dtype=np.float32).astype(np.float64)
+        points = points[np.lexsort(points.T[::-1])]  # by x, then y, then z
+        step = max(1, len(points) // max_points)
+        actors.append(
+            {
+                "n_points": len(points),
+                "n_cells": int(dataset.GetNumberOfCells()),
+                "bounds": np.column_stack([points.min(axis=0), points.max(axis=0)]).ravel().tolist(),
+                "points": points[::step].tolist(),
+                "color": [float(c) for c in actor.GetProperty().GetColor()],
+            }
+        )
+    actors.sort(key=lambda a: (a["n_points"], a["bounds"]))
+    camera = plotter.camera
+    return {
+        "texts": scene_texts(plotter),
+        "window": list(WINDOW_SIZE),
+        "camera": {
+            "position": [float(v) for v in camera.position],
+            "focal_point": [float(v) for v in camera.focal_point],
+            "up": [float(v) for v in camera.up],
+            "view_angle": float(camera.view_angle),
+        },
+        "actors": actors,
+    }
