@@ -170,7 +170,8 @@ def _rgb(text: str) -> tuple[float, ...]:
 @pytest.mark.parametrize("scheme", ["light", "dark"])
 def test_every_text_has_contrast_of_at_least_4_5(browser, site, scheme):
     """Was a bug: the dark-mode error text was 3.7:1. Every text node's colour against the
-    explorer's background (which is opaque), computed with WCAG's formula."""
+    background it is drawn on (the explorer's, which is opaque, or a hint's own), computed
+    with WCAG's formula."""
     ctx, page, problems = open_page(browser, (site / "index.html").as_uri(), color_scheme=scheme)
     page.evaluate(
         "() => tcbviz.explorer.instances[0].change(st => { st.tension[2] = 3; }, {})"
@@ -186,7 +187,12 @@ def test_every_text_has_contrast_of_at_least_4_5(browser, site, scheme):
             const e = n.parentElement, s = getComputedStyle(e);
             if (s.visibility === 'hidden' || e.closest('.tx-sr')) continue;
             const colour = e.namespaceURI.endsWith('svg') ? s.fill : s.color;
-            out.push([e.tagName + '.' + (e.getAttribute('class') || ''), colour, bg]);
+            let under = bg;  // the nearest opaque background: the explorer's, or a badge's own
+            for (let a = e; a && a !== root; a = a.parentElement) {
+              const b = getComputedStyle(a).backgroundColor;
+              if (b && b !== 'rgba(0, 0, 0, 0)' && b !== 'transparent') { under = b; break; }
+            }
+            out.push([e.tagName + '.' + (e.getAttribute('class') || ''), colour, under]);
           }
           return out; }"""
     )

@@ -138,12 +138,18 @@
     root.addEventListener("dragover", function (e) { e.preventDefault(); });
     root.addEventListener("drop", function (e) { e.preventDefault(); if (e.dataTransfer.files[0]) self.importFile(e.dataTransfer.files[0]); });
     // keys reach the explorer the reader last touched, even when the focused key was just
-    // deleted or redrawn (focus then falls back to the page)
+    // deleted or redrawn (focus then falls back to the page), and only until the reader
+    // clicks or tabs elsewhere on the page: then the page's keys are the page's again
     root.addEventListener("pointerdown", function () { ACTIVE.current = self; });
     root.addEventListener("focusin", function () { ACTIVE.current = self; });
-    if (!ACTIVE.current) ACTIVE.current = self;
     if (!ACTIVE.listening) {
       ACTIVE.listening = true;
+      var leave = function (e) {
+        var inside = e.target && e.target.closest && e.target.closest(".tcbviz-explorer");
+        if (!inside) ACTIVE.current = null;
+      };
+      document.addEventListener("pointerdown", leave, true);
+      document.addEventListener("focusin", leave, true);
       document.addEventListener("keydown", function (e) { if (ACTIVE.current) ACTIVE.current.onKey(e); });
       window.addEventListener("hashchange", function () {
         ns.explorer.instances.forEach(function (x) { if (x.ownsHash) x.followHash(); });
@@ -222,8 +228,15 @@
 
   P.writeHash = function () {
     // a link holds up to LINK_KEYS keys (beyond that the URL would be megabytes: use a key file)
-    if (!this.ownsHash || this.state.points.length > LINK_KEYS) return;
+    if (!this.ownsHash) return;
     var hash = "#" + encodeURIComponent(JSON.stringify(this.state));
+    if (this.state.points.length > LINK_KEYS) { // no stale link: the old curve must not come back on reload
+      hash = window.location.pathname + window.location.search;
+      if (window.location.hash) {
+        this.message.textContent = "tcbviz: note: the link holds curves of up to " + LINK_KEYS + " keys and this one has " +
+          this.state.points.length + ", so the page address no longer holds a curve; download the key file to keep it";
+      }
+    }
     this.lastHash = hash;
     if (window.history && window.history.replaceState) window.history.replaceState(null, "", hash);
   };

@@ -8,7 +8,7 @@
   "use strict";
   var ns = root.tcbviz, U = ns.view.ui;
   var S = ns.state;
-  var NODES_UP_TO = U.NODES_UP_TO, HIT = U.HIT, el = U.el, fmt = U.fmt, track = U.track;
+  var NODES_UP_TO = U.NODES_UP_TO, HIT = U.HIT, ACTIVE = U.ACTIVE, el = U.el, fmt = U.fmt, track = U.track;
   var P = ns.view.gestures = {};
 
   /* Pointer position in data coordinates of the canvas: the inverse of its screen matrix. */
@@ -98,8 +98,7 @@
       band.setAttribute("width", Math.abs(now[0] - start[0])); band.setAttribute("height", Math.abs(now[1] - start[1]));
       self.bandBox = [Math.min(start[0], now[0]), Math.min(start[1], now[1]), Math.max(start[0], now[0]), Math.max(start[1], now[1])];
     }, function (ev, cancelled) {
-      delete self.pointers[e.pointerId];
-      if (self.pinching || cancelled) { if (!Object.keys(self.pointers).length) self.pinching = false; if (band) band.remove(); return; }
+      if (self.pinching || cancelled) { if (band) band.remove(); return; }
       if (pan) return;
       if (moved && band) {
         var b = self.bandBox, inside = [];
@@ -156,10 +155,21 @@
     if (added >= 0) { this.select([added]); this.refreshSelection(); }
   };
 
+  /* The wheel zooms with Ctrl (a trackpad's pinch sends that too) or once the reader is in the
+   * explorer (clicked or tabbed into it); else it scrolls the page, as on a map in a page,
+   * and a hint says how to zoom. */
   P.onWheel = function (e) {
+    if (!e.ctrlKey && !e.metaKey && ACTIVE.current !== this) { this.hintWheel(); return; }
     e.preventDefault();
     var at = this.toData(e);
     this.zoomBy(Math.exp(Math.max(-1, Math.min(1, e.deltaY / 300))), at);
+  };
+
+  P.hintWheel = function () {
+    var hint = this.wheelHint;
+    hint.hidden = false;
+    clearTimeout(this.wheelHintTimer);
+    this.wheelHintTimer = setTimeout(function () { hint.hidden = true; }, 1500);
   };
 
   /* Zoom by ``factor`` (below 1: closer) about a data point (default: the view's centre). */
@@ -170,32 +180,43 @@
     this.draw();
   };
 
+  /* Two fingers: their spread zooms and their midpoint pans. The pinch lasts until every
+   * finger is up (liftPointer), whatever the order they lift in, so that the finger left
+   * down neither pans nor adds a key. */
   P.startPinch = function () {
     var self = this, ids = Object.keys(this.pointers), p = this.pointers;
     var spread = function () { return Math.hypot(p[ids[0]][0] - p[ids[1]][0], p[ids[0]][1] - p[ids[1]][1]); };
-    var d0 = spread(), f0 = Object.assign({}, this.camera || this.frame);
+    var mid = function () { return [(p[ids[0]][0] + p[ids[1]][0]) / 2, (p[ids[0]][1] + p[ids[1]][1]) / 2]; };
+    var d0 = spread(), m0 = mid(), f0 = Object.assign({}, this.camera || this.frame);
+    var ctm = this.svg.getScreenCTM(), perPx = ctm && ctm.a ? 1 / ctm.a : this.pixel(f0);
     this.pinching = true;
     var move = function (ev) {
-      if (!(ev.pointerId in p)) return;
+      if (!(ev.pointerId in p) || !(ids[0] in p) || !(ids[1] in p)) return;
       p[ev.pointerId] = [ev.clientX, ev.clientY];
-      var d = spread();
+      var d = spread(), m = mid();
       if (!(d > 0)) return;
-      var factor = d0 / d, c = [f0.x + f0.w / 2, f0.y + f0.h / 2];
+      var factor = d0 / d, dx = (m[0] - m0[0]) * perPx * factor, dy = (m[1] - m0[1]) * perPx * factor;
+      var c = [f0.x + f0.w / 2 - dx, f0.y + f0.h / 2 + (self.state.yDown ? -dy : dy)];
       self.camera = { x: c[0] - f0.w * factor / 2, y: c[1] - f0.h * factor / 2, w: f0.w * factor, h: f0.h * factor };
       self.draw();
     };
     var up = function (ev) {
-      delete p[ev.pointerId];
-      if (Object.keys(p).length < 2) {
-        self.svg.removeEventListener("pointermove", move);
-        self.svg.removeEventListener("pointerup", up);
-        self.svg.removeEventListener("pointercancel", up);
-        if (!Object.keys(p).length) self.pinching = false;
-      }
+      if (ids.indexOf(String(ev.pointerId)) < 0) return;
+      self.svg.removeEventListener("pointermove", move);
+      self.svg.removeEventListener("pointerup", up);
+      self.svg.removeEventListener("pointercancel", up);
     };
     this.svg.addEventListener("pointermove", move);
     this.svg.addEventListener("pointerup", up);
     this.svg.addEventListener("pointercancel", up);
+  };
+
+  /* A finger or button is up (or cancelled): forget it, and when none is left the pinch is
+   * over. Listened for on the document, so that it runs after the gesture's own handlers. */
+  P.liftPointer = function (e) {
+    if (!(e.pointerId in this.pointers)) return;
+    delete this.pointers[e.pointerId];
+    if (!Object.keys(this.pointers).length) this.pinching = false;
   };
 
   /* ---------------------------------------------------------------- keys ---- */

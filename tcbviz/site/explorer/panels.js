@@ -103,22 +103,37 @@
           { merge: self.sliding === name, say: (keys ? (keys.length === 1 ? "key " + keys[0] : keys.length + " keys") : "all keys") + " " + name + " " + v });
       }
       grange.addEventListener("input", function () { setGlobal(Number(grange.value)); self.sliding = "g" + name; });
-      gnum.addEventListener("change", function () { setGlobal(Number(gnum.value)); });
+      gnum.addEventListener("change", function () { var v = self.readDial(gnum, name + " for all keys"); if (v !== null) setGlobal(v); });
       range.addEventListener("input", function () { setKeys(Number(range.value)); self.sliding = name; });
-      number.addEventListener("change", function () { setKeys(Number(number.value)); });
+      number.addEventListener("change", function () { var v = self.readDial(number, name); if (v !== null) setKeys(v); });
       [grange, range].forEach(function (r) { r.addEventListener("change", function () { self.sliding = null; }); });
       self.sliders[name] = { range: range, number: number };
       self.globals[name] = { range: grange, number: gnum };
     });
   };
 
+  /* A dial's typed value, or null (with the message, and the field back to its value) when it
+   * is cleared, unreadable or outside [-1, 1]: never read as 0. */
+  P.readDial = function (input, label) {
+    var text = input.value.trim(), v = text === "" ? NaN : Number(text);
+    if (v >= -1 && v <= 1) return v;
+    var got = input.validity && input.validity.badInput ? "an unreadable number" : text === "" ? "nothing" : text;
+    this.message.textContent = "ValueError: " + label + " must be a number in [-1, 1]; got " + got + ", so it keeps its value";
+    this.refresh();
+    return null;
+  };
+
   P.layoutCanvas = function (main) {
     var self = this;
     var wrap = el("div", { "class": "tx-canvas-wrap" }, main);
     this.svg = el("svg:svg", { "class": "tx-canvas", role: "application", "aria-roledescription": "curve editor",
-      "aria-label": "curve canvas: drag a key, click to add one, drag on empty space to choose keys, Alt+drag or wheel to pan and zoom" }, wrap);
+      "aria-label": "curve canvas: drag a key, click to add one, drag on empty space to choose keys, Alt+drag to pan, Ctrl+wheel to zoom" }, wrap);
     this.svg.addEventListener("pointerdown", function (e) { if (!e.target.classList.contains("tx-keydot") && !e.target.classList.contains("tx-tip")) self.onCanvasDown(e); });
     this.svg.addEventListener("wheel", function (e) { self.onWheel(e); }, { passive: false });
+    ["pointerup", "pointercancel"].forEach(function (type) {
+      document.addEventListener(type, function (e) { self.liftPointer(e); });
+    });
+    this.wheelHint = el("p", { "class": "tx-hint", text: "Ctrl + wheel zooms, or click the curve first", hidden: "" }, wrap);
     var viewRow = el("div", { "class": "tx-row tx-viewrow" }, main);
     [["fit to curve", function () { self.camera = null; self.frame = null; self.draw(); }],
       ["zoom in", function () { self.zoomBy(1 / 1.5); }], ["zoom out", function () { self.zoomBy(1.5); }]].forEach(function (b) {

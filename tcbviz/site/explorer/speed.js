@@ -314,6 +314,7 @@
     var start = performance.now() - Number(this.scrub.value) * (t1 - t0) * 1000;
     this.playing = true;
     this.playButton.textContent = "pause";
+    this.playButton.setAttribute("aria-label", "pause the motion");
     var frame = function (now) {
       if (!self.playing) return;
       s = self.spline; t0 = s.times[0]; t1 = s.times[s.times.length - 1];
@@ -336,6 +337,9 @@
 
   P.stopPlay = function () {
     this.playing = false;
-    if (this.playButton) this.playButton.textContent = "play";
+    if (this.playButton) {
+      this.playButton.textContent = "play";
+      this.playButton.setAttribute("aria-label", "play the motion in real time");
+    }
   };
 })(globalThis);
