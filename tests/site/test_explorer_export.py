@@ -136,3 +136,51 @@ def test_the_buttons_download_what_the_cli_writes(browser, site, tmp_path, state
     # blob: URLs are the downloads themselves, not a request off the page
     assert [p for p in problems if not p.startswith("blob:")] == []
     ctx.close()
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "t,x,y\n0,0,0\n1,4,3\n2.5,9,1\n4,12,5\n",  # a CSV file never says the rule or the ends
+        '{"points": [[0, 0], [4, 3], [9, 1], [12, 5]], "times": [0, 1, 2.5, 4], "rule": "span"}',
+        '{"points": [[0, 0], [4, 3], [9, 1]], "rule": "span", "ends": "reflect", "match_speed": false}',
+    ],
+    ids=["csv", "json-with-rule", "json-with-everything"],
+)
+def test_an_imported_file_downloads_what_tcbviz_export_writes_with_the_options_it_names(
+    browser, site, tmp_path, text
+):
+    """Was a bug: the page applied its own ends (duplicate) to a file that names none and said
+    nothing, while the CLI applies natural. The page's settings stand for what a file leaves
+    out, as tcbviz export's options do, and the page names them as those options: with them
+    the command line writes the same bytes."""
+    import shlex
+
+    ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
+    name = "keys.csv" if text.startswith("t,") else "keys.json"
+    page.evaluate("([n, t]) => tcbviz.explorer.instances[0].importText(n, t)", [name, text])
+    note = page.inner_text(".tx-error >> nth=0")
+    options: list[str] = []
+    if "ends" not in text:
+        assert note.startswith(f"tcbviz: note: {name} gives no ") and "--ends duplicate" in note, note
+        options = shlex.split(note.split(f"tcbviz export {name} ", 1)[1].split(" writes", 1)[0])
+        said = page.evaluate("() => tcbviz.explorer.instances[0].live.textContent")
+        assert " ".join(options) in said, said
+    else:
+        assert note == "", note  # the file says everything: nothing to announce
+    page.click("summary:has-text('export, code and files')")
+    with page.expect_download() as info:
+        page.click("button:has-text('download .glb')")
+    glb = Path(info.value.path()).read_bytes()
+    source = tmp_path / name
+    source.write_text(text)
+    out = tmp_path / "cli.glb"
+    done = subprocess.run(
+        [sys.executable, "-m", "tcbviz", "export", str(source), *options, "--out", str(out)],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 0, done.stderr
+    assert glb == out.read_bytes()
+    assert [p for p in problems if not p.startswith("blob:")] == []
+    ctx.close()

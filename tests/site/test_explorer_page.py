@@ -232,3 +232,21 @@ def test_two_fingers_moved_together_pan_the_view(browser, site):
     )
     assert problems == []
     ctx.close()
+
+
+@pytest.mark.parametrize("scale", [1e-3, 1.0, 1e4])
+def test_a_curve_of_any_size_fills_the_fitted_view(page, scale):
+    """Was a bug: a padding of at least 20 data units drew a curve in [0, 1] on 1-15 % of the
+    canvas. The fitted view holds the curve's Bézier hull with a tenth of its size around it."""
+    keys = json.dumps({"points": [[0, 0], [0.5 * scale, scale], [scale, 0]]})
+    page.evaluate("(t) => tcbviz.explorer.instances[0].importText('small.json', t)", keys)
+    page.click("button:has-text('fit to curve')")
+    ratio = page.evaluate(
+        """() => { const ex = tcbviz.explorer.instances[0], c = ex.svg.getBoundingClientRect();
+                   let x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity;
+                   ex.svg.querySelectorAll('.tx-keydot').forEach(d => { const r = d.getBoundingClientRect();
+                     x0 = Math.min(x0, r.x + r.width / 2); x1 = Math.max(x1, r.x + r.width / 2);
+                     y0 = Math.min(y0, r.y + r.height / 2); y1 = Math.max(y1, r.y + r.height / 2); });
+                   return Math.max((x1 - x0) / c.width, (y1 - y0) / c.height); }"""
+    )
+    assert ratio > 0.5, ratio  # the keys span more than half the canvas

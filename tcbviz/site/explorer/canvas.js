@@ -64,7 +64,11 @@
   P.fit = function () {
     var box = hullBox(this.spline, { x0: Infinity, x1: -Infinity, y0: Infinity, y1: -Infinity });
     if (this.compareSpline) hullBox(this.compareSpline, box);
-    var pad = Math.max(20, 0.1 * Math.max(box.x1 - box.x0, box.y1 - box.y0));
+    // a tenth of the curve's size, whatever its units: a curve in [0, 1] fills the view as one
+    // in pixels does (keys and strokes keep their screen size); a curve with no extent gets
+    // a tenth of its distance from the origin, or 1
+    var size = Math.max(box.x1 - box.x0, box.y1 - box.y0);
+    var pad = size > 0 ? 0.1 * size : 0.1 * Math.max(10, Math.abs(box.x0), Math.abs(box.y0));
     if (!(pad < Infinity)) pad = 20;
     return { x: box.x0 - pad, y: box.y0 - pad, w: box.x1 - box.x0 + 2 * pad, h: box.y1 - box.y0 + 2 * pad };
   };

@@ -372,9 +372,11 @@
     return this.importKeys(keys, name);
   };
 
-  /* Keys read from a file or a paste become the curve; the rule, ends and speed matching stay
-   * unless the file gives them. Beyond KEY_LIMIT keys: refused; from PROGRESS_FROM: a note
-   * first, then the work (so the note shows). */
+  /* Keys read from a file or a paste become the curve. What the keys do not give (the rule,
+   * the ends, speed matching: a CSV file never gives them) is the page's own settings, which
+   * act as tcbviz export's options do; the announcement and the message say which applied,
+   * as the options that make tcbviz export write the same bytes. Beyond KEY_LIMIT keys:
+   * refused; from PROGRESS_FROM: a note first, then the work (so the note shows). */
   P.importKeys = function (keys, name) {
     var self = this, count = Array.isArray(keys.points) ? keys.points.length : 0;
     if (count > KEY_LIMIT) {
@@ -385,12 +387,13 @@
     var run = function () {
       var next;
       try {
-        if ((keys.ends || self.state.ends) === "closed") keys = K.closeLoop(keys, name);
-        var given = {};
+        var base = self.state;
+        if ((keys.ends || base.ends) === "closed") keys = K.closeLoop(keys, name);
+        var given = {}, filled = [];
         Object.keys(keys).forEach(function (k) { given[k] = keys[k]; });
-        if (!("rule" in given)) given.rule = self.state.rule;
-        if (!("ends" in given)) given.ends = self.state.ends;
-        if (!("match_speed" in given)) given.matchSpeed = self.state.matchSpeed;
+        if (!("rule" in given)) { given.rule = base.rule; filled.push("--rule " + base.rule); }
+        if (!("ends" in given)) { given.ends = base.ends; filled.push("--ends " + base.ends); }
+        if (!("match_speed" in given)) { given.matchSpeed = base.matchSpeed; if (base.matchSpeed) filled.push("--match-speed"); }
         next = S.normalise(given, self.state);
       } catch (e) {
         var message = e.message.indexOf(name) === 0 ? e.message : name + ": " + e.message;
@@ -399,7 +402,14 @@
         return false;
       }
       next.compare = self.state.compare;
-      self.replace(next, "read " + next.points.length + " keys from " + name);
+      var said = "read " + next.points.length + " keys from " + name;
+      if (filled.length) said += "; what it does not say is this page's setting: " + filled.join(" ");
+      self.replace(next, said);
+      if (filled.length && !self.message.textContent) { // a refused curve's message stays first
+        var what = filled.map(function (f) { return f.split(" ")[0].slice(2); }).join(", ");
+        self.message.textContent = "tcbviz: note: " + name + " gives no " + what + ": this page applies " + filled.join(" ") +
+          " (tcbviz export " + name + " " + filled.join(" ") + " writes the same downloads)";
+      }
       self.importing = false;
       return true;
     };
