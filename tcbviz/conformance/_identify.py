@@ -269,12 +269,15 @@ def _fit(
         return (np.concatenate([tin - given_in, tout - given_out], axis=1) / scale[:, None]).ravel()
 
     theta0 = (start[:1] if shared else start)[:, free].ravel()
+    theta = theta0
     if free:
-        theta0 = np.clip(theta0, -1 + 1e-12, 1 - 1e-12)
-        solved = least_squares(errors, theta0, bounds=(-1.0, 1.0), xtol=1e-15, ftol=1e-15, gtol=1e-15)
-        theta = solved.x
-    else:
-        theta = theta0
+        inside = np.clip(theta0, -1 + 1e-12, 1 - 1e-12)  # the solver keeps strictly inside its bounds
+        solved = least_squares(errors, inside, bounds=(-1.0, 1.0), xtol=1e-15, ftol=1e-15, gtol=1e-15)
+        # so a dial on the boundary (tau = 1, gamma = -1: the note's Figures 4-6) is reached only
+        # by the linear estimate itself, or by the solution with its near-boundary dials snapped
+        snapped = np.where(np.abs(solved.x) > 1 - 1e-6, np.sign(solved.x), solved.x)
+        tries = [solved.x, snapped, np.clip(theta0, -1.0, 1.0)]
+        theta = min(tries, key=lambda x: float(np.abs(errors(x)).max()))
     dials = unpack(theta)
     tin, tout = _predict(rule, matched, dials, around)
     residual = np.maximum(np.abs(tin - given_in).max(axis=1), np.abs(tout - given_out).max(axis=1)) / scale

@@ -263,3 +263,32 @@ def test_an_assumption_without_its_value_or_twice_is_refused(assume, message):
     keys = ObservedKeys.of(TIMES, POINTS, spline.incoming, spline.outgoing)
     with pytest.raises(IdentifyError, match=re.escape(message)):
         identify(keys, assume=assume)
+
+
+# ---- dials on the boundary of [-1, 1] --------------------------------------------------------
+
+BOUNDARY_KEYS = np.array([[0, 0], [3, 4], [7, 3], [9, 8], [13, 6], [16, 9]], float)
+BOUNDARY_TIMES = np.array([0, 1, 2.5, 4, 4.5, 6.0])
+
+
+@pytest.mark.parametrize("source", ["key table", "samples", "key table, global"])
+@pytest.mark.parametrize("value", [-1.0, 1.0])
+@pytest.mark.parametrize("dial", ["tension", "continuity", "bias"])
+@pytest.mark.parametrize("rule", ["eberly", "kochanek-bartels", "span", "barry-goldman"])
+def test_dials_on_the_boundary_are_recognised(rule, dial, value, source):
+    """Was a bug: every rule x {tau, gamma, beta} = +-1 from samples was "Not a TCB curve": the
+    bounded solver stays strictly inside [-1, 1], and gamma = -1 is plain linear
+    interpolation, tau = 1 the note's Figure 4. Oracle: TCBSpline made the curve, so the rule
+    that made it fits, with the dial at the value it was given."""
+    spline = TCBSpline(BOUNDARY_KEYS, BOUNDARY_TIMES, rule=rule, **{dial: value})
+    if source == "samples":
+        t = np.union1d(np.linspace(0, 6, 301), BOUNDARY_TIMES)
+        keys = keys_from_samples(t, spline(t), BOUNDARY_TIMES)
+    else:
+        table = spline.hermite_keys()
+        keys = ObservedKeys.of(table.times, table.values, table.incoming, table.outgoing)
+    result = identify(keys, assume=["global"] if source.endswith("global") else None)
+    fitting = [c for c in result.fitting if c.rule == rule]
+    assert fitting, result.verdict
+    j = ["tension", "continuity", "bias"].index(dial)
+    assert np.abs(fitting[0].dials[:, j] - value).max() < 1e-6, fitting[0].dials
