@@ -58,14 +58,16 @@ KEY_SETS: dict[str, KeySet] = {
         "3-D, uneven",
     ),
     "huge": KeySet(
-        [[x * 1e150 for x in row] for row in _WAVE],
+        [[x * 1e160 for x in row] for row in _WAVE],
         [0.0, 1.0, 3.5, 4.0, 7.0],
-        "wave5 scaled by 1e150: squares of the coordinates overflow float64",
+        "wave5 scaled by 1e160: squares of the coordinates overflow float64 (beyond about "
+        "1.3e154 they do), so a norm taken as sqrt(x*x + y*y) is infinite",
     ),
     "tiny": KeySet(
-        [[x * 1e-150 for x in row] for row in _WAVE],
+        [[x * 1e-160 for x in row] for row in _WAVE],
         [0.0, 1.0, 3.5, 4.0, 7.0],
-        "wave5 scaled by 1e-150: squares of the coordinates underflow to zero",
+        "wave5 scaled by 1e-160: squares of the coordinates are subnormal (below about "
+        "1.5e-154 they are), so a norm taken as sqrt(x*x + y*y) keeps a few bits only",
     ),
     "closed2": KeySet([[0.0, 0.0], [2.0, 1.0]], [0.0, 1.0, 3.0], "a closed curve of two keys", True),
     "closed3": KeySet(
@@ -169,10 +171,13 @@ def catalogue() -> Iterator[Case]:
             yield _case(keys, rule, "natural", True, "per-key")
         for ends in ("duplicate", "reflect"):
             yield _case("two", rule, ends, False, "global")
-        # the dials at the ends of their range
+        # the dials at the ends of their range, under every end condition (a tool with one
+        # fixed end condition meets them there too)
         for dials in (
             "zero", "tension+1", "tension-1", "continuity+1", "continuity-1", "bias+1", "bias-1",
             "extremes",
         ):  # fmt: skip
-            yield _case("wave5", rule, "natural", False, dials)
+            for ends in OPEN_ENDS:
+                yield _case("wave5", rule, ends, False, dials)
+            yield _case("closed5", rule, "closed", False, dials)
         yield _case("wave5", rule, "duplicate", True, "extremes")

@@ -160,10 +160,10 @@ def _mismatch(case: Case, rules: list[str]) -> str:
                      "2|other| / (|in| + |out|))")  # fmt: skip
     parts.append(_ENDS_MISMATCH[case.ends])
     extra = {
-        "huge": "a failure here only means overflow: squared coordinates of 1e150 leave float64 "
-        "(use a scaled norm)",
-        "tiny": "a failure here only means underflow: squared coordinates of 1e-150 become zero "
-        "(use a scaled norm)",
+        "huge": "a failure here only means overflow: squared coordinates of 1e160 leave float64 "
+        "(use a scaled norm, or scale the keys by a power of two)",
+        "tiny": "a failure here only means underflow: squared coordinates of 1e-160 are subnormal "
+        "(use a scaled norm, or scale the keys by a power of two)",
         "repeated": "a zero chord: a division by its length, or by a zero tangent length",
         "two": "a curve of one segment: both keys are ends",
         "closed2": "a loop of two keys: each key is the other's previous and next neighbour",

@@ -94,6 +94,16 @@ def test_ids_are_unique_and_say_what_a_mismatch_means():
         assert len(case["mismatch"]) > 40 and len(case["about"]) > 20
 
 
+def test_dials_at_the_ends_of_their_range_meet_every_end_condition():
+    """A tool with one fixed end condition (most engines) still meets tau, gamma, beta = +-1
+    and 0 at every key, under each rule."""
+    for rule in RULES:
+        for ends in ("natural", "duplicate", "reflect", "closed", "tangents"):
+            ids = {c["id"].split("/")[-1] for c in DOC["cases"] if c["rule"] == rule and c["ends"] == ends}
+            wanted = {"zero", "tension+1", "tension-1", "continuity+1", "continuity-1", "bias+1", "bias-1"}
+            assert wanted | {"extremes"} <= ids, (rule, ends, sorted(wanted - ids))
+
+
 def test_coverage_is_what_the_issue_asks_for():
     cases = DOC["cases"]
     combos = {(c["rule"], c["ends"], c["match_speed"]) for c in cases}
@@ -109,7 +119,7 @@ def test_coverage_is_what_the_issue_asks_for():
     assert {2, 3} <= n_open and {2, 3} <= n_closed
     assert {c["dim"] for c in cases} == {1, 2, 3}
     magnitudes = {max(abs(float(x[0])) for row in c["points"] for x in row) for c in cases}
-    assert max(magnitudes) >= 1e150 and min(magnitudes) <= 1e-149
+    assert max(magnitudes) >= 1e155 and min(magnitudes) <= 1e-155  # past the squares' limits
     ratios = []
     for c in cases:
         times = [float(x[0]) for x in c["times"]]
@@ -273,3 +283,25 @@ def test_cli_run_names_the_best_rule_and_the_failing_cases(capsys):
 def test_the_shipped_file_is_json_a_browser_reads():
     """No NaN or Infinity tokens (not JSON): a strict parser reads the file."""
     json.loads(VECTORS.read_text(), parse_constant=lambda name: pytest.fail(f"{name} in the file"))
+
+
+def test_a_norm_that_squares_the_coordinates_fails_the_huge_and_tiny_cases(monkeypatch):
+    """The huge and tiny key sets lie past the float64 limits of a squared coordinate (about
+    1.3e154 and 1.5e-154): a port that takes |v| as sqrt(sum(v * v)) and keeps its points as
+    given fails exactly there, and nowhere else (oracle: the vectors' exact values). At
+    1e+-150, where they were, that port passed every case."""
+    import numpy as np
+
+    from tcbviz.conformance import _harness as harness
+    from tcbviz.core import _hermite_spline, _tangents
+
+    def naive(vectors):
+        return np.sqrt(np.sum(vectors * vectors, axis=1, keepdims=True))
+
+    monkeypatch.setattr(_hermite_spline, "_binary_exponent", lambda values, limit: 0)  # no rescaling
+    monkeypatch.setattr(_tangents, "lengths", naive)
+    with np.errstate(all="ignore"):
+        report = harness.run(harness.tcbviz_implementation)
+    failed = {case.split("/")[0] for case in report.failed}
+    assert failed == {"huge", "tiny"}, sorted(report.failed)[:5]
+    assert len(report.failed) >= 8  # the speed-matched huge and tiny case of each rule

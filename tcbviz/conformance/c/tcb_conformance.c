@@ -33,7 +33,7 @@ typedef struct {
 
 /* ---- the implementation under test ---------------------------------------------------- */
 
-/* the largest-component-scaled Euclidean length: no overflow at 1e150, no underflow at 1e-150 */
+/* the largest-component-scaled Euclidean length: no overflow at 1e160, no underflow at 1e-160 */
 static double length(const double *v, int dim) {
     double big = 0.0, sum = 0.0;
     for (int k = 0; k < dim; k++) big = fmax(big, fabs(v[k]));
