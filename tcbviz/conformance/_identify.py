@@ -229,6 +229,10 @@ def _assumed_number(name: str, value: Any) -> float:
     return number
 
 
+#: A fit this close (over each key's scale) is rounding: the other starts are not tried.
+_GOOD_START = 1e-10
+
+
 def _fit(
     keys: ObservedKeys,
     rule: str,
@@ -271,13 +275,23 @@ def _fit(
     theta0 = (start[:1] if shared else start)[:, free].ravel()
     theta = theta0
     if free:
-        inside = np.clip(theta0, -1 + 1e-12, 1 - 1e-12)  # the solver keeps strictly inside its bounds
-        solved = least_squares(errors, inside, bounds=(-1.0, 1.0), xtol=1e-15, ftol=1e-15, gtol=1e-15)
-        # so a dial on the boundary (tau = 1, gamma = -1: the note's Figures 4-6) is reached only
-        # by the linear estimate itself, or by the solution with its near-boundary dials snapped
-        snapped = np.where(np.abs(solved.x) > 1 - 1e-6, np.sign(solved.x), solved.x)
-        tries = [solved.x, snapped, np.clip(theta0, -1.0, 1.0)]
-        theta = min(tries, key=lambda x: float(np.abs(errors(x)).max()))
+        starts = [theta0]
+        if shared or keys.values.shape[1] == 1:
+            # one tangent per side and coordinate leaves the linear estimate underdetermined, and
+            # it can land in a corner (tau = 1) where every tangent is zero and the gradient with
+            # it: start from the middle too (which found every one of 160 random 1-D tables)
+            starts.append(np.zeros_like(theta0))
+        worst = lambda x: float(np.abs(errors(x)).max())  # noqa: E731
+        tries = [np.clip(theta0, -1.0, 1.0)]
+        for start_theta in starts:
+            inside = np.clip(start_theta, -1 + 1e-12, 1 - 1e-12)  # the solver keeps strictly inside
+            solved = least_squares(errors, inside, bounds=(-1.0, 1.0), xtol=1e-15, ftol=1e-15, gtol=1e-15)
+            # so a dial on the boundary (tau = 1, gamma = -1: the note's Figures 4-6) is reached
+            # only by the linear estimate itself, or by a solution with its near-boundary dials snapped
+            tries += [solved.x, np.where(np.abs(solved.x) > 1 - 1e-6, np.sign(solved.x), solved.x)]
+            if worst(min(tries, key=worst)) < _GOOD_START:
+                break  # a start that fits to rounding needs no other
+        theta = min(tries, key=worst)
     dials = unpack(theta)
     tin, tout = _predict(rule, matched, dials, around)
     residual = np.maximum(np.abs(tin - given_in).max(axis=1), np.abs(tout - given_out).max(axis=1)) / scale

@@ -292,3 +292,74 @@ def test_dials_on_the_boundary_are_recognised(rule, dial, value, source):
     assert fitting, result.verdict
     j = ["tension", "continuity", "bias"].index(dial)
     assert np.abs(fitting[0].dials[:, j] - value).max() < 1e-6, fitting[0].dials
+
+
+# ---- 1-D tables with one set of dials -------------------------------------------------------
+
+ONE_D_GLOBAL = [  # 1-D key tables that old identify called not TCB under --assume global
+    (
+        "eberly",
+        [-3.936, -0.93, -7.319, -1.938, -5.931, -4.754],
+        [0.0, 0.985, 2.544, 5.49, 8.382, 10.612],
+        [0.074, -0.402, -0.611],
+    ),
+    (
+        "eberly",
+        [8.898, 6.249, 9.59, -6.052, -0.457],
+        [0.0, 1.919, 2.82, 3.301, 4.835],
+        [0.251, -0.209, 0.877],
+    ),
+    ("kochanek-bartels", [-1.275, 6.141, -5.307, 6.991], [0.0, 0.763, 2.732, 5.227], [0.779, -0.608, 0.58]),
+    ("kochanek-bartels", [-7.063, 9.469, -4.691, 7.842], [0.0, 0.266, 0.494, 1.609], [0.776, 0.524, -0.204]),
+    (
+        "kochanek-bartels",
+        [-4.689, -6.146, -2.65, -9.68, -1.234, -9.055],
+        [0.0, 0.809, 1.932, 2.483, 4.002, 6.128],
+        [-0.29, 0.769, 0.648],
+    ),
+    ("kochanek-bartels", [-9.067, 9.017, -5.839, -0.436], [0.0, 0.91, 1.746, 4.706], [0.728, 0.058, -0.79]),
+    (
+        "span",
+        [3.337, 7.081, -8.532, 0.37, -9.469, -6.972, -9.43],
+        [0.0, 1.123, 2.782, 5.187, 7.316, 10.109, 11.681],
+        [0.364, 0.662, -0.707],
+    ),
+    ("span", [-7.06, 6.042, -5.58, -0.486], [0.0, 2.338, 3.241, 4.175], [-0.878, 0.72, -0.84]),
+    (
+        "span",
+        [8.213, -8.554, 3.18, -8.934, 1.644, 2.478, 1.735],
+        [0.0, 1.918, 2.583, 5.395, 6.432, 8.143, 9.554],
+        [0.552, -0.749, -0.238],
+    ),
+    ("span", [6.988, -4.36, 9.192, -6.007], [0.0, 0.52, 2.303, 4.527], [0.338, -0.887, 0.868]),
+    (
+        "span",
+        [-0.861, 8.8, -6.937, 7.743, -3.685, 4.943, 6.853],
+        [0.0, 2.214, 4.184, 6.989, 9.37, 10.747, 11.761],
+        [-0.618, 0.022, -0.488],
+    ),
+    (
+        "barry-goldman",
+        [4.655, 9.321, -0.229, -0.895, 0.907, -2.776],
+        [0.0, 1.792, 3.084, 4.699, 6.857, 8.16],
+        [-0.608, 0.595, 0.8],
+    ),
+]
+
+
+@pytest.mark.parametrize(("rule", "points", "times", "dials"), ONE_D_GLOBAL)
+def test_a_1d_table_with_global_dials_is_named_at_every_rule(rule, points, times, dials):
+    """Was a bug: the linear estimate of a 1-D table can start the solver in the corner tau = 1,
+    where every tangent and its gradient vanish, and "Not a TCB curve" followed for 1-2 in
+    40 random tables per rule. Oracle: TCBSpline made each table with ``dials``, so that rule
+    fits, with those dials."""
+    spline = TCBSpline(
+        np.array(points)[:, None], times, rule=rule, tension=dials[0], continuity=dials[1], bias=dials[2]
+    )
+    table = spline.hermite_keys()
+    result = identify(
+        ObservedKeys.of(table.times, table.values, table.incoming, table.outgoing), assume=["global"]
+    )
+    fitting = [c for c in result.fitting if c.rule == rule]
+    assert fitting, result.verdict
+    np.testing.assert_allclose(fitting[0].dials[0], dials, atol=1e-6)
