@@ -281,17 +281,23 @@ def _fit(
             # it can land in a corner (tau = 1) where every tangent is zero and the gradient with
             # it: start from the middle too (which found every one of 160 random 1-D tables)
             starts.append(np.zeros_like(theta0))
-        worst = lambda x: float(np.abs(errors(x)).max())  # noqa: E731
-        tries = [np.clip(theta0, -1.0, 1.0)]
+
+        def worst(x: FloatArray) -> float:
+            return float(np.abs(errors(x)).max())
+
+        theta = np.clip(theta0, -1.0, 1.0)
+        least = worst(theta)  # each candidate's error is computed once
         for start_theta in starts:
             inside = np.clip(start_theta, -1 + 1e-12, 1 - 1e-12)  # the solver keeps strictly inside
             solved = least_squares(errors, inside, bounds=(-1.0, 1.0), xtol=1e-15, ftol=1e-15, gtol=1e-15)
             # so a dial on the boundary (tau = 1, gamma = -1: the note's Figures 4-6) is reached
             # only by the linear estimate itself, or by a solution with its near-boundary dials snapped
-            tries += [solved.x, np.where(np.abs(solved.x) > 1 - 1e-6, np.sign(solved.x), solved.x)]
-            if worst(min(tries, key=worst)) < _GOOD_START:
+            for candidate in (solved.x, np.where(np.abs(solved.x) > 1 - 1e-6, np.sign(solved.x), solved.x)):
+                error = worst(candidate)
+                if error < least:
+                    theta, least = candidate, error
+            if least < _GOOD_START:
                 break  # a start that fits to rounding needs no other
-        theta = min(tries, key=worst)
     dials = unpack(theta)
     tin, tout = _predict(rule, matched, dials, around)
     residual = np.maximum(np.abs(tin - given_in).max(axis=1), np.abs(tout - given_out).max(axis=1)) / scale

@@ -389,11 +389,14 @@
       try {
         var base = self.state;
         if ((keys.ends || base.ends) === "closed") keys = K.closeLoop(keys, name);
-        var given = {}, filled = [];
+        var given = {}, filled = [], missing = [];
         Object.keys(keys).forEach(function (k) { given[k] = keys[k]; });
-        if (!("rule" in given)) { given.rule = base.rule; filled.push("--rule " + base.rule); }
-        if (!("ends" in given)) { given.ends = base.ends; filled.push("--ends " + base.ends); }
-        if (!("match_speed" in given)) { given.matchSpeed = base.matchSpeed; if (base.matchSpeed) filled.push("--match-speed"); }
+        if (!("rule" in given)) { given.rule = base.rule; filled.push("--rule " + base.rule); missing.push("rule"); }
+        if (!("ends" in given)) { given.ends = base.ends; filled.push("--ends " + base.ends); missing.push("ends"); }
+        if (!("match_speed" in given)) {
+          given.matchSpeed = base.matchSpeed;
+          if (base.matchSpeed) { filled.push("--match-speed"); missing.push("match-speed"); }
+        }
         next = S.normalise(given, self.state);
       } catch (e) {
         var message = e.message.indexOf(name) === 0 ? e.message : name + ": " + e.message;
@@ -406,8 +409,7 @@
       if (filled.length) said += "; what it does not say is this page's setting: " + filled.join(" ");
       self.replace(next, said);
       if (filled.length && !self.message.textContent) { // a refused curve's message stays first
-        var what = filled.map(function (f) { return f.split(" ")[0].slice(2); }).join(", ");
-        self.message.textContent = "tcbviz: note: " + name + " gives no " + what + ": this page applies " + filled.join(" ") +
+        self.message.textContent = "tcbviz: note: " + name + " gives no " + missing.join(", ") + ": this page applies " + filled.join(" ") +
           " (tcbviz export " + name + " " + filled.join(" ") + " writes the same downloads)";
       }
       self.importing = false;
