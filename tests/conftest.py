@@ -3,12 +3,16 @@ headless Chromium for the whole run (Debian's, driven by Playwright; no browser 
 
 from __future__ import annotations
 
+import functools
 import os
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+from _pytest.pytester import Pytester
 from hypothesis import HealthCheck, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
@@ -114,7 +118,26 @@ def pytester(pytester, monkeypatch):
     assert hasattr(pytester, "_sys_modules_snapshot"), "pytest changed pytester's internals"
     pytester._sys_modules_snapshot = SysModulesSnapshot(preserve=lambda name: True)
     monkeypatch.setenv("PYTEST_ADDOPTS", _NO_HYPOTHESIS)  # pytester cleared it
+    monkeypatch.setattr(pytester, "popen", functools.partial(_warm_popen, pytester.popen))
     return pytester
+
+
+def _warm_popen(popen, cmdargs, stdout=subprocess.PIPE, stderr=subprocess.PIPE, stdin=None, **kw):
+    """pytester's ``popen``, but a ``python -m pytest`` run whose output goes to files is
+    forked from the warm helper (warm.py) where that is the same run as a new interpreter."""
+    import warm
+
+    stdin = Pytester.CLOSE_STDIN if stdin is None else stdin
+    command = [os.fspath(a) for a in cmdargs]
+    files = hasattr(stdout, "name") and hasattr(stderr, "name")
+    if command[:2] == [sys.executable, "-mpytest"] and stdin is Pytester.CLOSE_STDIN and files and not kw:
+        path = os.pathsep.join(filter(None, [os.getcwd(), os.environ.get("PYTHONPATH")]))
+        env = {**os.environ, "PYTHONPATH": path}  # as pytester's popen gives it
+        streams = {"stdout": Path(stdout.name), "stderr": Path(stderr.name), "stdin": Path(os.devnull)}
+        started = warm.start("pytest", command[2:], cwd=Path.cwd(), env=env, **streams)
+        if started is not None:
+            return started
+    return popen(cmdargs, stdout=stdout, stderr=stderr, stdin=stdin, **kw)
 
 
 @pytest.fixture(scope="session")

@@ -16,7 +16,6 @@ import json
 import os
 import shutil
 import subprocess
-import sys
 import threading
 from collections.abc import Iterator
 from pathlib import Path
@@ -111,9 +110,9 @@ def sphinx(
     ``python -m`` puts the working folder first on sys.path: pass ``cwd`` to keep a
     checkout's tcbviz/ from shadowing the one on PYTHONPATH.
     """
-    return subprocess.run(
-        [sys.executable, "-m", "sphinx", *args], capture_output=True, text=True, env=env, cwd=cwd
-    )
+    import warm
+
+    return warm.run("sphinx", *args, env=env, cwd=cwd, text=True)
 
 
 def build_site(project: Path, pages: dict[str, str], conf: str = "") -> Path:
@@ -158,38 +157,85 @@ def serve(folder: Path) -> Iterator[str]:
 NOTE_KEYS = [[14, 256], [14, 86], [142, 86], [142, 256], [270, 256], [270, 86]]
 
 
+class _Lease:
+    """A pooled page's context, lent to one test: ``close()`` hands the page back.
+
+    Anything else asked of the context (a CDP session, a permission) may change what the next
+    test would meet, so the page is then closed for good instead of handed back.
+    """
+
+    def __init__(self, key: tuple, context: Any, page: Any, listeners: list) -> None:
+        self._key, self._context, self._page, self._listeners = key, context, page, listeners
+        self._kept = True
+
+    def __getattr__(self, name: str) -> Any:
+        self._kept = False
+        return getattr(self._context, name)
+
+    def close(self) -> None:
+        for event, listener in self._listeners:
+            self._page.remove_listener(event, listener)
+        if self._kept and not self._page.is_closed():
+            for key in ("Shift", "Control", "Alt", "Meta"):
+                self._page.keyboard.up(key)
+            self._page.mouse.up()
+            self._page.goto("about:blank")
+            _POOL[self._key] = (self._context, self._page)
+        else:
+            self._context.close()
+
+
+#: One idle page per browser and set of context options: a new context and page cost Chromium
+#: about 0.7 s more than navigating a page it already has (a new renderer process).
+_POOL: dict[tuple, tuple[Any, Any]] = {}
+
+
 def open_page(browser: Any, url: str, wait: bool = True, clock: bool = False, init: str = "", **context: Any):
-    """A new context and page at ``url``; returns ``(context, page, problems)``, where
-    ``problems`` collects console errors, failed loads, page errors and any request that
-    leaves the site (the explorer must need no network)."""
-    ctx = browser.new_context(viewport=context.pop("viewport", {"width": 1280, "height": 1000}), **context)
-    page = ctx.new_page()
+    """A page at ``url`` in a fresh context, or in a pooled one (``about:blank`` between tests,
+    no listener, cookie-free ``file:`` and local pages); returns ``(context, page, problems)``,
+    where ``problems`` collects console errors, failed loads, page errors and any request that
+    leaves the site (the explorer must need no network). ``clock`` and ``init`` change a page
+    for good, so they always get a page of their own."""
+    context["viewport"] = context.get("viewport", {"width": 1280, "height": 1000})
+    key = (id(browser), repr(sorted(context.items())))
+    pooled = not clock and not init and key in _POOL
+    if pooled:
+        ctx, page = _POOL.pop(key)
+    else:
+        ctx = browser.new_context(**context)
+        page = ctx.new_page()
     if clock:  # Playwright's clock: performance.now and requestAnimationFrame, from t = 0
         page.clock.install(time=0)
     if init:
         page.add_init_script(init)
     problems: list[str] = []
-    page.on(
-        "console",
-        lambda m: (
-            problems.append(m.text) if m.type == "error" and "Failed to load resource" not in m.text else None
-        ),
-    )
-    # a failed load is reported by URL (the browser's own favicon.ico probe excepted)
-    page.on(
-        "response",
-        lambda r: (
-            problems.append(f"{r.status} {r.url}")
-            if r.status >= 400 and not r.url.endswith("/favicon.ico")
-            else None
-        ),
-    )
-    page.on("pageerror", lambda e: problems.append(str(e)))
     origin = url.split("/")[0] + "//" + url.split("/")[2] if url.startswith("http") else "file:"
-    page.on(
-        "request",
-        lambda r: problems.append(r.url) if not r.url.startswith(("file:", "data:", origin)) else None,
-    )
+    listeners = [
+        (
+            "console",
+            lambda m: (
+                problems.append(m.text)
+                if m.type == "error" and "Failed to load resource" not in m.text
+                else None
+            ),
+        ),
+        # a failed load is reported by URL (the browser's own favicon.ico probe excepted)
+        (
+            "response",
+            lambda r: (
+                problems.append(f"{r.status} {r.url}")
+                if r.status >= 400 and not r.url.endswith("/favicon.ico")
+                else None
+            ),
+        ),
+        ("pageerror", lambda e: problems.append(str(e))),
+        (
+            "request",
+            lambda r: problems.append(r.url) if not r.url.startswith(("file:", "data:", origin)) else None,
+        ),
+    ]
+    for event, listener in listeners:
+        page.on(event, listener)
     page.goto(url)
     if wait:
         page.wait_for_function(
@@ -197,7 +243,8 @@ def open_page(browser: Any, url: str, wait: bool = True, clock: bool = False, in
         )
     if clock:  # from here on, time moves only by page.clock.run_for
         page.clock.pause_at(60_000)
-    return ctx, page, problems
+        return ctx, page, problems
+    return _Lease(key, ctx, page, listeners), page, problems
 
 
 def page_state(page: Any) -> dict:

@@ -8,10 +8,10 @@ from __future__ import annotations
 
 import contextlib
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+import warm
 
 GOOD_CSV = "t,x,y\n0,0,0\n1,10,5\n10,0,3\n"
 
@@ -72,9 +72,7 @@ CASES = [
 
 
 def run(folder: Path, *argv: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "tcbviz", *argv], cwd=folder, capture_output=True, text=True, timeout=120
-    )
+    return warm.run("tcbviz", *argv, cwd=folder, timeout=120, text=True)
 
 
 def assert_one_line_error(result: subprocess.CompletedProcess[str], code: int, fragment: str) -> None:

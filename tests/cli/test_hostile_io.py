@@ -13,11 +13,11 @@ import json
 import os
 import stat
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+import warm
 from helpers import ROOT
 
 from tcbviz import TCBSpline
@@ -73,18 +73,9 @@ def test_dash_means_standard_output_for_export_and_vectors(keys, tmp_path):
         ["export", str(keys), "--to", "keys-csv", "--out", "-"],
         ["vectors", "--schema", "--out", "-"],
     ):
-        done = subprocess.run(
-            [sys.executable, "-m", "tcbviz", *argv],
-            capture_output=True,
-            cwd=tmp_path,
-            timeout=60,
-            check=False,
-        )
+        done = warm.run("tcbviz", *argv, cwd=tmp_path, timeout=60)
         assert done.returncode == 0 and done.stdout and not (tmp_path / "-").exists(), done.stderr
-    table = subprocess.run(
-        [sys.executable, "-m", "tcbviz", "export", str(keys), "--to", "keys-csv", "--out", "-"],
-        capture_output=True, text=True, timeout=60, check=True,
-    )  # fmt: skip
+    table = warm.run("tcbviz", "export", str(keys), "--to", "keys-csv", "--out", "-", text=True, check=True)
     assert table.stdout.splitlines()[2] == "t,x,y,in_x,in_y,out_x,out_y"
 
 

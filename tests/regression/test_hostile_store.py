@@ -14,10 +14,10 @@ import json
 import os
 import stat
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+import warm
 from helpers import copy_figures
 
 SECRET = b"hunter2-secret-of-the-runner\n"
@@ -210,9 +210,7 @@ CLI_PLACES = {
 
 
 def _tcbviz(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "tcbviz", *args], capture_output=True, text=True, timeout=180, check=False
-    )
+    return warm.run("tcbviz", *args, timeout=180, text=True)
 
 
 @pytest.mark.parametrize("kind", KINDS)

@@ -96,16 +96,16 @@ def test_every_page_in_a_real_browser(site, served, tmp_path_factory, browser):
         return route.abort()
 
     context.route("**/*", only_local)
+    page = context.new_page()  # one tab for every page: a new tab costs a new renderer process
+    showing = [""]
+    page.on(
+        "console",
+        lambda m: problems.append(f"{showing[0]}: console {m.type}: {m.text}") if m.type == "error" else None,
+    )
+    page.on("pageerror", lambda e: problems.append(f"{showing[0]}: {e}"))
+    page.on("requestfailed", lambda r: problems.append(f"{showing[0]}: failed {r.url}"))
     for page_name in pages:
-        page = context.new_page()
-        page.on(
-            "console",
-            lambda m, n=page_name: (
-                problems.append(f"{n}: console {m.type}: {m.text}") if m.type == "error" else None
-            ),
-        )
-        page.on("pageerror", lambda e, n=page_name: problems.append(f"{n}: {e}"))
-        page.on("requestfailed", lambda r, n=page_name: problems.append(f"{n}: failed {r.url}"))
+        showing[0] = page_name
         page.goto(f"{served}/{page_name}", wait_until="load")
         state = page.evaluate(CHECK_PAGE)
         for src, width in state["images"]:
@@ -117,7 +117,6 @@ def test_every_page_in_a_real_browser(site, served, tmp_path_factory, browser):
         if state["errors"]:
             problems.append(f"{page_name}: {state['errors']} MathJax errors")
         page.screenshot(path=str(shots / (page_name.replace("/", "-") + ".png")))  # the first screen
-        page.close()
     context.close()
     assert problems == []
     assert len(list(shots.glob("*.png"))) == len(pages)

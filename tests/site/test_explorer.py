@@ -11,12 +11,11 @@ from __future__ import annotations
 import contextlib
 import json
 import math
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+import warm
 from helpers import NOTE_KEYS, ROOT, build_site, key_file, open_page, page_state, screen_of, serve
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -196,11 +195,7 @@ def test_a_slider_gives_the_tangents_python_gives(browser, site, tmp_path):
     np.testing.assert_allclose(scope["spline"].outgoing, spline.outgoing, rtol=0, atol=0)
     key_path = tmp_path / "keys.json"
     key_path.write_text(page.input_value("textarea[aria-label='key file for tcbviz plot']"))
-    plotted = subprocess.run(
-        [sys.executable, "-m", "tcbviz", "plot", str(key_path), "--out", str(tmp_path / "k.png")],
-        capture_output=True,
-        text=True,
-    )
+    plotted = warm.run("tcbviz", "plot", str(key_path), "--out", str(tmp_path / "k.png"), text=True)
     assert plotted.returncode == 0, plotted.stderr
     np.testing.assert_allclose(page_tangents[0], spline.incoming, rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(page_tangents[1], spline.outgoing, rtol=1e-12, atol=1e-12)
@@ -261,12 +256,7 @@ def test_import_of_a_good_and_a_bad_key_file(browser, site, tmp_path):
     good.write_text("\ufefft,x,y\n0,10,10\n1,100,50\n3,200,10\n")
     bad = tmp_path / "bad.csv"
     bad.write_text("t,x,weight\n0,0,0\n1,1,1\n")
-    cli = subprocess.run(
-        [sys.executable, "-m", "tcbviz", "plot", "bad.csv", "--out", "x.png"],
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-    )
+    cli = warm.run("tcbviz", "plot", "bad.csv", "--out", "x.png", cwd=tmp_path, text=True)
     ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
     page.set_input_files("input[type=file]", str(good))
     page.wait_for_function(

@@ -15,11 +15,11 @@ import json
 import re
 import shutil
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+import warm
 from helpers import NOTE_KEYS, ROOT, build_site, key_file, open_page, page_state, screen_of
 
 from tcbviz import TCBSpline
@@ -437,11 +437,7 @@ def test_download_key_file_and_copy_as_code_in_python_and_javascript(page, tmp_p
     download.value.save_as(keys)
     assert keys.name == "tcb-keys.json"
     assert json.loads(keys.read_text()) == key_file(page)
-    plotted = subprocess.run(
-        [sys.executable, "-m", "tcbviz", "plot", str(keys), "--out", str(tmp_path / "k.png")],
-        capture_output=True,
-        text=True,
-    )
+    plotted = warm.run("tcbviz", "plot", str(keys), "--out", str(tmp_path / "k.png"), text=True)
     assert plotted.returncode == 0, plotted.stderr
     spline = _spline(page_state(page))
     page.click("button:has-text('copy Python')")

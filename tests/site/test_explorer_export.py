@@ -10,13 +10,13 @@ from __future__ import annotations
 import base64
 import json
 import subprocess
-import sys
 import urllib.parse
 from importlib.resources import files
 from pathlib import Path
 
 import numpy as np
 import pytest
+import warm
 from helpers import build_site, open_page
 
 import tcbviz
@@ -126,11 +126,7 @@ def test_the_buttons_download_what_the_cli_writes(browser, site, tmp_path, state
     y = "down" if state.get("yDown") else "up"
     for kind, extra in (("glb", []), ("svg", ["--y", y]), ("csv", ["--to", "keys-csv"])):
         out = tmp_path / f"cli.{kind}"
-        done = subprocess.run(
-            [sys.executable, "-m", "tcbviz", "export", str(keys), "--out", str(out), *extra],
-            capture_output=True,
-            text=True,
-        )
+        done = warm.run("tcbviz", "export", str(keys), "--out", str(out), *extra, text=True)
         assert done.returncode == 0, done.stderr
         assert got[kind] == out.read_bytes(), kind
     # blob: URLs are the downloads themselves, not a request off the page
@@ -175,11 +171,7 @@ def test_an_imported_file_downloads_what_tcbviz_export_writes_with_the_options_i
     source = tmp_path / name
     source.write_text(text)
     out = tmp_path / "cli.glb"
-    done = subprocess.run(
-        [sys.executable, "-m", "tcbviz", "export", str(source), *options, "--out", str(out)],
-        capture_output=True,
-        text=True,
-    )
+    done = warm.run("tcbviz", "export", str(source), *options, "--out", str(out), text=True)
     assert done.returncode == 0, done.stderr
     assert glb == out.read_bytes()
     assert [p for p in problems if not p.startswith("blob:")] == []

@@ -12,10 +12,10 @@ from __future__ import annotations
 import json
 import os
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+import warm
 from helpers import sphinx
 
 FIGURES = '''
@@ -57,7 +57,7 @@ def _project(tmp_path: Path, damping: float = 0.3) -> dict[str, str]:
 
 
 def _tcbviz(env: dict[str, str], *args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "tcbviz", *args], capture_output=True, text=True, env=env)
+    return warm.run("tcbviz", *args, env=env, text=True)
 
 
 def test_an_entry_point_adds_a_projects_figures_to_list_and_figures(tmp_path):
