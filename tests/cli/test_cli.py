@@ -113,16 +113,26 @@ def test_plot_missing_file_and_bad_output(tmp_path, capsys):
     assert "unknown image format '.gif'" in capsys.readouterr().err
 
 
+_KILLED_2D = [
+    "note-2-catmull-rom-tangent", "note-3-catmull-rom", "note-4-tension", "note-5-continuity",
+    "note-6-bias", "hermite-basis", "nonuniform-rules",
+]  # fmt: skip
+
+
 def test_killed_run_leaves_every_existing_file_whole(tmp_path):
-    """Kill `tcbviz figures` mid-run (SIGTERM, then SIGKILL): every file is old or new, whole."""
-    assert main(["figures", "--out", str(tmp_path), "-j", "1", "-q"]) == 0
+    """Kill `tcbviz figures` mid-run (SIGTERM, then SIGKILL): every file is old or new, whole.
+
+    Eight figures of both kinds, the slowest (a 3-D scene) last, so that the run is still
+    going when its first figure is on disk."""
+    names = [*_KILLED_2D, "space-curve"]
+    assert main(["figures", *names, "--out", str(tmp_path), "-j", "1", "-q"]) == 0
     originals = {p: p.read_bytes() for p in tmp_path.rglob("*") if p.is_file()}
     for sig in (signal.SIGTERM, signal.SIGKILL):
         for victim in originals:
             if victim.suffix == ".png" and victim.parent == tmp_path:
                 victim.write_bytes(b"stale")  # make the run rewrite every figure
         process = subprocess.Popen(
-            [sys.executable, "-m", "tcbviz", "figures", "--out", str(tmp_path), "-j", "1", "-q"]
+            [sys.executable, "-m", "tcbviz", "figures", *names, "--out", str(tmp_path), "-j", "1", "-q"]
         )
         # kill it mid-run: once it has rewritten its first figure (a sleep of a fixed time
         # proved nothing on a slow or loaded machine), and before it has finished
