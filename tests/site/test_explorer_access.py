@@ -151,6 +151,116 @@ def test_five_hundred_keys_are_one_tab_stop_with_ctrl_arrows_between_them(browse
     ctx.close()
 
 
+ACTIVE = """() => { const e = document.activeElement;
+  return [e.tagName.toLowerCase(), e.getAttribute('aria-label') || e.textContent.trim().slice(0, 40),
+          !!e.closest('.tcbviz-explorer')]; }"""
+KEY_IN_FOCUS = "tcbviz.explorer.instances[0].keyNodes.indexOf(document.activeElement)"
+CHOSEN = "tcbviz.explorer.instances[0].selection"
+
+
+def _python_spline(state: dict) -> TCBSpline:
+    """The curve a page state describes, built by Python."""
+    ends = state["ends"]
+    return TCBSpline(
+        state["points"], state["times"], tension=state["tension"], continuity=state["continuity"],
+        bias=state["bias"], rule=state["rule"], match_speed=state["matchSpeed"],
+        ends=tuple(np.array(e, dtype=float) for e in ends) if isinstance(ends, list) else ends,
+    )  # fmt: skip
+
+
+def _tab_order(page) -> list[list]:
+    """What Tab reaches, from the explorer's first control until the focus leaves it."""
+    page.focus(".tcbviz-explorer select")
+    stops = []
+    for _ in range(200):
+        stop = page.evaluate(ACTIVE)
+        if not stop[2]:
+            return stops
+        stops.append(stop[:2])
+        page.keyboard.press("Tab")
+    raise AssertionError("Tab never left the explorer")
+
+
+def test_tab_reaches_only_named_controls_and_the_end_tangent_handles(browser, site):
+    """Was: the group of keys was a tab stop of its own (nothing to do there: Chromium makes an
+    SVG element with a focus listener focusable), and the end-tangent handles were unreachable."""
+    ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
+    stops = _tab_order(page)
+    assert [tag for tag, _ in stops if tag in ("g", "svg")] == []
+    assert all(name for _, name in stops), stops
+    assert sum(name.startswith("key ") for _, name in stops) == 1  # one stop for all keys
+    assert not any("tangent handle" in name for _, name in stops)  # no given tangents yet
+    page.select_option("select[aria-label=ends]", "tangents")
+    handles = [name for _, name in _tab_order(page) if "tangent handle" in name]
+    assert handles == ["start tangent handle: arrows move it", "end tangent handle: arrows move it"]
+    assert problems == []
+    ctx.close()
+
+
+def test_the_arrows_move_an_end_tangent_handle_as_a_drag_would(browser, site):
+    """Oracle, by hand: the tip is P0 + (Δ0/3) T0, so a tip moved by (1, 0) gives
+    T0 + (3/Δ0, 0); the page's spline then leaves key 0 with that tangent (TCBSpline's)."""
+    ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
+    page.select_option("select[aria-label=ends]", "tangents")
+    before = page_state(page)
+    page.focus(".tx-tip >> nth=0")
+    page.keyboard.press("ArrowRight")
+    page.keyboard.press("Shift+ArrowUp")  # ten units up on screen: +10 in y, y pointing up
+    after = page_state(page)
+    delta = before["times"][1] - before["times"][0]
+    expected = [before["ends"][0][0] + 3 / delta, before["ends"][0][1] + 30 / delta]
+    assert after["ends"][0] == pytest.approx(expected, rel=1e-12) and after["ends"][1] == before["ends"][1]
+    assert after["points"] == before["points"]  # the keys stayed where they were
+    spline = _python_spline(after)
+    assert spline.outgoing[0] == pytest.approx(expected, rel=1e-12)
+    assert page.evaluate("document.activeElement.getAttribute('aria-label')").startswith("start tangent")
+    assert problems == []
+    ctx.close()
+
+
+def test_the_keyboard_chooses_several_keys_clears_the_choice_and_adds_a_key(browser, site):
+    ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
+    page.focus(".tx-keydot[tabindex='0']")
+    page.keyboard.press("Control+ArrowRight")  # key 1, chosen
+    page.keyboard.press("Control+Shift+ArrowRight")
+    page.keyboard.press("Control+Shift+ArrowRight")
+    assert page.evaluate(CHOSEN) == [1, 2, 3] and page.evaluate(KEY_IN_FOCUS) == 3
+    page.keyboard.press(" ")  # key 3 out again
+    assert page.evaluate(CHOSEN) == [1, 2] and page.evaluate(KEY_IN_FOCUS) == 3
+    page.keyboard.press("Control+ArrowLeft")
+    page.keyboard.press("Control+ArrowLeft")
+    page.keyboard.press("Control+ArrowLeft")  # key 0: the choice moves there
+    page.keyboard.press(" ")
+    assert page.evaluate(CHOSEN) == [], "Space takes a chosen key out"
+    page.keyboard.press(" ")
+    page.keyboard.press("Control+Shift+End")
+    assert page.evaluate(CHOSEN) == [0, 5]
+    page.keyboard.press("ArrowUp")  # both chosen keys move
+    moved = page_state(page)["points"]
+    assert moved[0] == [14, 257] and moved[5] == [270, 87] and moved[2] == NOTE_KEYS[2]
+    page.keyboard.press("Escape")
+    assert page.evaluate(CHOSEN) == [] and page.evaluate(KEY_IN_FOCUS) == 5
+    assert page.text_content(".tcbviz-explorer [aria-live=polite]") == "no key chosen"
+
+    # Insert adds a key on the curve halfway in time to the next key: Python's point there
+    state = page_state(page)
+    page.keyboard.press("Control+Home")
+    page.keyboard.press("Control+ArrowRight")
+    page.keyboard.press("Control+ArrowRight")  # key 2
+    page.keyboard.press("Insert")
+    added = page_state(page)
+    t = (state["times"][2] + state["times"][3]) / 2
+    assert len(added["points"]) == 7 and added["times"][3] == t
+    spline = _python_spline(state)
+    assert added["points"][3] == pytest.approx(spline(t), abs=1e-9)
+    assert page.evaluate(KEY_IN_FOCUS) == 3 and page.evaluate(CHOSEN) == [3]
+    page.keyboard.press("End")
+    page.keyboard.press("+")  # from the last key of an open curve: halfway to the one before
+    assert len(page_state(page)["points"]) == 8 and page.evaluate(CHOSEN) == [6]
+    assert problems == []
+    ctx.close()
+
+
 def _luminance(rgb: tuple[float, ...]) -> float:
     """WCAG 2 relative luminance of an sRGB colour (0-255 channels)."""
     c = [v / 255 for v in rgb[:3]]
@@ -203,6 +313,67 @@ def test_every_text_has_contrast_of_at_least_4_5(browser, site, scheme):
         if _contrast(_rgb(fg), _rgb(bg)) < 4.5
     ]
     assert low == []
+    assert problems == []
+    ctx.close()
+
+
+BOUNDARIES = """() => { const root = document.querySelector('.tcbviz-explorer');
+  root.querySelectorAll('details').forEach(d => d.open = true);
+  const bg = getComputedStyle(root).backgroundColor;
+  return [...root.querySelectorAll('select, input:not([type=range]):not([type=checkbox]), button, textarea,'
+                                    + ' .tx-canvas, .tx-side')]
+    .filter(e => e.getClientRects().length)
+    .map(e => [e.tagName + '.' + (e.getAttribute('class') || '') + ' ' + (e.getAttribute('aria-label') || ''),
+               getComputedStyle(e).borderTopColor, bg]); }"""
+
+
+@pytest.mark.parametrize("scheme", ["light", "dark"])
+def test_every_control_boundary_has_contrast_of_at_least_3(browser, site, scheme):
+    """Was 1.18:1 (light) and 1.45:1 (dark): the fields', buttons' and the canvas's borders
+    took the theme's hairline colour. WCAG 1.4.11 asks 3:1 for what shows a control's extent."""
+    ctx, page, problems = open_page(browser, (site / "index.html").as_uri(), color_scheme=scheme)
+    boundaries = page.evaluate(BOUNDARIES)
+    assert len(boundaries) > 20 and any("tx-canvas" in name for name, _, _ in boundaries)
+    low = [
+        (n, round(_contrast(_rgb(c), _rgb(bg)), 2))
+        for n, c, bg in boundaries
+        if _contrast(_rgb(c), _rgb(bg)) < 3
+    ]
+    assert low == []
+    assert problems == []
+    ctx.close()
+
+
+def _dial_widths(page) -> dict[str, float]:
+    return page.evaluate(
+        "() => Object.fromEntries([...document.querySelectorAll('.tx-dials input[type=range]')]"
+        ".map(e => [e.getAttribute('aria-label'), e.getBoundingClientRect().width]))"
+    )
+
+
+def _first_dial(page) -> tuple[dict, dict]:
+    """Where the first dial's name and its all-keys slider pair are."""
+    return tuple(
+        page.locator(sel).first.bounding_box() for sel in (".tx-dials > label", ".tx-dials .tx-pair")
+    )
+
+
+def test_the_dials_are_wide_on_a_phone_and_side_by_side_on_a_desk(browser, site):
+    """Was 44 px per slider at 360 px: the name, the all-keys and the chosen-keys dials shared
+    one row. On a narrow explorer the name goes above, the two sliders share the width, each
+    with its number under it."""
+    url = (site / "index.html").as_uri()
+    ctx, page, problems = open_page(browser, url, viewport={"width": 360, "height": 800})
+    narrow = _dial_widths(page)
+    assert len(narrow) == 6 and min(narrow.values()) >= 120, narrow
+    label, pair = _first_dial(page)
+    assert label["y"] + label["height"] <= pair["y"] + 1  # the name above its sliders
+    assert problems == []
+    ctx.close()
+    ctx, page, problems = open_page(browser, url, viewport={"width": 1280, "height": 800})
+    label, pair = _first_dial(page)
+    assert label["x"] + label["width"] <= pair["x"] and abs(label["y"] - pair["y"]) < pair["height"]
+    assert min(_dial_widths(page).values()) >= 80
     assert problems == []
     ctx.close()
 

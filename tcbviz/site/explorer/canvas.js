@@ -161,15 +161,18 @@
       var i = self.keyNodes.indexOf(e.target);
       if (i >= 0) self.startDrag(e, i);
     });
-    this.keyGroup.addEventListener("focusin", function (e) {
-      var i = self.keyNodes.indexOf(e.target);
-      if (i >= 0 && self.selected !== i && self.dragging === undefined) {
-        if (self.selection.indexOf(i) < 0 || self.selection.length < 2) self.select([i]); else self.selected = i;
-        self.refreshSelection();
-      }
-    });
     // a redraw replaces the key circles: keep the keyboard focus on the same key
     if (focused >= 0 && this.keyNodes[focused]) this.keyNodes[focused].focus({ preventScroll: true });
+  };
+
+  /* A key that gets the focus is chosen (one of several chosen stays in the choice). The root
+   * listens, not the group of keys: Chromium makes an SVG element with a focus listener a tab stop. */
+  P.onKeyFocus = function (e) {
+    var i = this.keyNodes ? this.keyNodes.indexOf(e.target) : -1;
+    if (i >= 0 && this.selected !== i && this.dragging === undefined) {
+      if (this.selection.indexOf(i) < 0 || this.selection.length < 2) this.select([i]); else this.selected = i;
+      this.refreshSelection();
+    }
   };
 
   P.describeKey = function (i) {
@@ -275,8 +278,22 @@
     [[0, t[1] - t[0], 1], [n - 1, t[n - 1] - t[n - 2], -1]].forEach(function (spec, which) {
       var i = spec[0], delta = spec[1], sign = spec[2], p = st.points[i], T = st.ends[which];
       var tip = [p[0] + sign * delta / 3 * T[0], (p[1] || 0) + sign * delta / 3 * (T[1] || 0)];
-      var c = el("svg:circle", { cx: tip[0], cy: tip[1], r: HIT * self.unit, tabindex: "-1", role: "button", fill: "url(#" + self.uid("tip") + ")",
-        "class": "tx-tip", "aria-label": (which ? "end" : "start") + " tangent handle" }, self.tipGroup);
+      var name = (which ? "end" : "start") + " tangent handle";
+      var c = el("svg:circle", { cx: tip[0], cy: tip[1], r: HIT * self.unit, tabindex: "0", role: "button", fill: "url(#" + self.uid("tip") + ")",
+        "class": "tx-tip", "aria-label": name + ": arrows move it" }, self.tipGroup);
+      // from the keyboard: the arrows move the tip as a drag would (Shift: 10 units)
+      c.addEventListener("keydown", function (e) {
+        var step = e.shiftKey ? 10 : 1, dx = { ArrowLeft: -step, ArrowRight: step }[e.key] || 0;
+        var dy = ({ ArrowUp: -step, ArrowDown: step }[e.key] || 0) * (st.yDown ? 1 : -1);
+        if (!dx && !dy) return;
+        e.preventDefault();
+        e.stopPropagation(); // not a move of the chosen keys
+        self.change(function (next) {
+          next.ends[which] = next.ends[which].map(function (x, k) { return k < 2 ? x + sign * 3 * [dx, dy][k] / delta : x; });
+        }, { say: name + " moved" });
+        var again = self.tipGroup.children[which];
+        if (again) again.focus();
+      });
       c.addEventListener("pointerdown", function (e) {
         self.commitPending();
         e.preventDefault();

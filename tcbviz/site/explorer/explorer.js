@@ -141,7 +141,7 @@
     // deleted or redrawn (focus then falls back to the page), and only until the reader
     // clicks or tabs elsewhere on the page: then the page's keys are the page's again
     root.addEventListener("pointerdown", function () { ACTIVE.current = self; });
-    root.addEventListener("focusin", function () { ACTIVE.current = self; });
+    root.addEventListener("focusin", function (e) { ACTIVE.current = self; self.onKeyFocus(e); });
     if (!ACTIVE.listening) {
       ACTIVE.listening = true;
       var leave = function (e) {

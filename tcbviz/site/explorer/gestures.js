@@ -155,6 +155,19 @@
     if (added >= 0) { this.select([added]); this.refreshSelection(); }
   };
 
+  /* From the keyboard (Insert or +): a key on the curve halfway in time to the next key (to the
+   * one before, from the last key of an open curve), chosen and focused. */
+  P.addKeyAfter = function (i) {
+    var st = this.state, n = st.points.length, times = S.fullTimes(st), self = this;
+    var a = st.ends === "closed" || i < n - 1 ? i : i - 1, t = (times[a] + times[a + 1]) / 2, added = a + 1;
+    var ok = this.change(function (next) { S.insertKey(next, added, self.spline.derivative(t, 0).slice(), t); },
+      { say: "added key " + added + " halfway to key " + (a === i ? (i + 1) % n : i - 1) });
+    if (!ok) return;
+    this.select([added]);
+    this.refreshSelection();
+    this.focusKey(added);
+  };
+
   /* The wheel zooms with Ctrl (a trackpad's pinch sends that too) or once the reader is in the
    * explorer (clicked or tabbed into it); else it scrolls the page, as on a map in a page,
    * and a hint says how to zoom. */
@@ -237,6 +250,26 @@
     if (mod && (e.key === "z" || e.key === "Z")) { e.preventDefault(); if (e.shiftKey) this.redo(); else this.undo(); return; }
     if (mod && (e.key === "y" || e.key === "Y")) { e.preventDefault(); this.redo(); return; }
     var i = this.selected, n = this.state.points.length, onKey = this.keyNodes && this.keyNodes.indexOf(e.target) >= 0;
+    if (e.key === "Escape" && this.selection.length) { // the choice goes; the focus stays where it was
+      e.preventDefault();
+      var at = this.keyNodes ? this.keyNodes.indexOf(e.target) : -1;
+      this.select([]);
+      this.refreshSelection();
+      if (at >= 0) this.focusKey(at);
+      this.say("no key chosen");
+      return;
+    }
+    if (onKey && (e.key === "Insert" || e.key === "+")) { e.preventDefault(); this.addKeyAfter(this.keyNodes.indexOf(e.target)); return; }
+    if (onKey && e.key === " ") { // Space adds the focused key to the choice, or takes it out
+      e.preventDefault();
+      var k = this.keyNodes.indexOf(e.target), chosen = this.selection.indexOf(k) >= 0;
+      var keep = this.selection.filter(function (j) { return j !== k; });
+      this.select(chosen ? keep : keep.concat([k]), chosen ? (keep.length ? keep[keep.length - 1] : -1) : k);
+      this.refreshSelection();
+      this.focusKey(k);
+      this.say((chosen ? "key " + k + " left out; " : "key " + k + " chosen; ") + this.selection.length + " chosen");
+      return;
+    }
     if ((e.key === "Delete" || e.key === "Backspace") && i >= 0) {
       e.preventDefault();
       this.deleteSelected();
@@ -252,10 +285,11 @@
       var from = this.keyNodes.indexOf(e.target);
       var to = e.key === "Home" ? 0 : e.key === "End" ? n - 1 : from + (e.key === "ArrowLeft" || e.key === "ArrowDown" ? -1 : 1);
       to = Math.max(0, Math.min(n - 1, to));
-      this.select([to]);
+      // with Shift the choice grows to the key reached (a keyboard multi-select), else it moves there
+      this.select(e.shiftKey ? this.selection.concat([from, to]).filter(function (j, k, all) { return all.indexOf(j) === k; }) : [to], to);
       this.refreshSelection();
       this.focusKey(to);
-      this.say(this.describeKey(to));
+      this.say(this.describeKey(to) + (this.selection.length > 1 ? "; " + this.selection.length + " chosen" : ""));
       return;
     }
     var step = e.shiftKey ? 10 : 1, dx = 0, dy = 0;
