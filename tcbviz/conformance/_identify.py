@@ -124,6 +124,9 @@ class Identification:
     assume: dict[str, Any]
     ends: list[tuple[str, float, str]] = field(default_factory=list)  # (condition, residual, note)
     verdict: str = ""
+    #: Fitting candidates that give these keys the very same tangents with the same dials: one
+    #: curve under two names (with continuity 0 at every key, a C¹ rule and its match_speed).
+    alike: list[list[Candidate]] = field(default_factory=list)
 
     @property
     def fitting(self) -> list[Candidate]:
@@ -304,6 +307,42 @@ def _fit(
     return dials, residual
 
 
+def _alike(
+    fitting: list[Candidate], around: tuple[FloatArray, ...], floor: FloatArray, scale: FloatArray
+) -> list[list[Candidate]]:
+    """Groups of two or more fitting candidates that are one curve here: each one's dials give,
+    under the other's rule and speed matching, the same tangents to the noise floor."""
+
+    def same(a: Candidate, b: Candidate) -> bool:
+        for dials in (a.dials, b.dials):
+            ain, aout = _predict(a.rule, a.match_speed, dials, around)
+            bin_, bout = _predict(b.rule, b.match_speed, dials, around)
+            gap = np.maximum(np.abs(ain - bin_).max(axis=1), np.abs(aout - bout).max(axis=1)) / scale
+            if np.any(gap > floor):
+                return False
+        return True
+
+    groups: list[list[Candidate]] = []
+    for candidate in fitting:
+        home = next((g for g in groups if same(g[0], candidate)), None)
+        if home is None:
+            groups.append([candidate])
+        else:
+            home.append(candidate)
+    return [g for g in groups if len(g) > 1]
+
+
+def _one_curve_reason(group: list[Candidate]) -> str:
+    """Why the candidates of ``group`` are one curve, as far as the dials show it."""
+    rules = {c.rule for c in group}
+    if len(rules) == 1 and len(group) == 2 and np.allclose(group[0].dials[:, 1], 0.0, atol=1e-9):
+        return (
+            "with continuity 0 at every key this rule's incoming and outgoing tangents are "
+            "already equal, so eqs (12)-(13) change none of them"
+        )
+    return "with the dials below, each gives every key the same tangents"
+
+
 def _end_conditions(
     keys: ObservedKeys, floor: float, scale0: float, scale1: float
 ) -> list[tuple[str, float, str]]:
@@ -417,13 +456,16 @@ def identify(
             candidate.fits = bool(np.all(residual <= floor)) and not _not_cubic(keys)
             candidates.append(candidate)
     result = Identification(keys, candidates, index, assumptions)
+    result.alike = _alike(result.fitting, around, floor, scale)
+    one_curve = len(result.alike) == 1 and len(result.alike[0]) == len(result.fitting) > 1
     if not keys.closed:
         end_scale = [
             max(float(np.abs((P[1] - P[0]) / (keys.times[1] - keys.times[0])).max()), 1e-300),
             max(float(np.abs((P[-1] - P[-2]) / (keys.times[-1] - keys.times[-2])).max()), 1e-300),
         ]
         result.ends = _end_conditions(keys, float(np.max(floor)), *end_scale)
-        if assumptions.get("global") and len(result.fitting) == 1:
+        if assumptions.get("global") and (len(result.fitting) == 1 or one_curve):
+            # one curve (under one name or several): its dials predict the phantom ends' tangents
             result.ends[1:2] = _phantom_ends(keys, result.fitting[0], float(np.max(floor)), end_scale)
     result.verdict = _verdict(result)
     return result
@@ -464,6 +506,17 @@ def _verdict(result: Identification) -> str:
         return (
             f"TCB with the {c.rule} rule{', match_speed' if c.match_speed else ''}{assumed}: "
             "the dials below reproduce every key's tangents within the noise floor "
+            f"({float(np.max(c.floor)):.0e} of their size)."
+        )
+    if len(fitting) > 1 and len(result.alike) == 1 and len(result.alike[0]) == len(fitting):
+        c, rules = fitting[0], sorted({c.rule for c in fitting})
+        if len(rules) == 1:
+            named = f"the {c.rule} rule, with or without match_speed"
+        else:
+            named = " or ".join(f"{c.rule}{' + match_speed' if c.match_speed else ''}" for c in fitting)
+        return (
+            f"TCB with {named}{assumed}: the same curve here ({_one_curve_reason(fitting)}); the "
+            "dials below reproduce every key's tangents within the noise floor "
             f"({float(np.max(c.floor)):.0e} of their size)."
         )
     if fitting:

@@ -13,6 +13,8 @@ import re
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from tcbviz import TCBSpline
 from tcbviz.cli import main
@@ -363,3 +365,32 @@ def test_a_1d_table_with_global_dials_is_named_at_every_rule(rule, points, times
     fitting = [c for c in result.fitting if c.rule == rule]
     assert fitting, result.verdict
     np.testing.assert_allclose(fitting[0].dials[0], dials, atol=1e-6)
+
+
+@settings(max_examples=40)
+@given(
+    rule=st.sampled_from(RULE_NAMES),
+    ends=st.sampled_from(["natural", "duplicate", "reflect"]),
+    seed=st.integers(0, 2**32 - 1),
+    tension=st.floats(-0.9, 0.9),
+    bias=st.floats(-0.9, 0.9),
+)
+def test_continuity_0_names_one_curve_and_its_ends(rule, ends, seed, tension, bias):
+    """Every tool's default. There a C¹ rule and its match_speed are one curve (the tangents
+    are already equal, so eqs (12)-(13) change nothing): that is said, not counted as two
+    hypotheses, and the end condition is decided. Oracle: the generating TCBSpline."""
+    rng = np.random.default_rng(seed)
+    points = rng.normal(size=(7, 2)) * 10
+    times = np.concatenate([[0.0], np.cumsum(rng.uniform(0.5, 2.0, 6))])
+    spline = TCBSpline(points, times, tension=tension, continuity=0.0, bias=bias, rule=rule, ends=ends)
+    h = spline.hermite_keys()
+    result = identify(ObservedKeys.of(h.times, h.values, h.incoming, h.outgoing), assume=["global"])
+    if rule == "kochanek-bartels":  # not C¹ at uneven times: match_speed is another curve
+        assert _named(result) == [(rule, False)]
+        assert result.verdict.startswith(f"TCB with the {rule} rule (assuming global)")
+    else:
+        assert sorted(_named(result)) == [(rule, False), (rule, True)]
+        assert result.verdict.startswith(f"TCB with the {rule} rule, with or without match_speed")
+        assert "continuity 0 at every key" in result.verdict
+    chosen = {name for name, _, note in result.ends if note and name != "tangents"}
+    assert chosen == {ends}, result.report()
