@@ -480,7 +480,10 @@ def _not_cubic(keys: ObservedKeys) -> str:
     if keys.fit_residual is None:
         return ""
     limit = _CUBIC_FLOOR * keys.precision
-    bad = np.flatnonzero(keys.fit_residual > limit)
+    off = keys.fit_residual > limit
+    if keys.fit_patternless is not None:
+        off &= ~keys.fit_patternless  # misses with no pattern are noise, not a wrong cubic
+    bad = np.flatnonzero(off)
     if not len(bad):
         return ""
     i = int(bad[0])
@@ -492,7 +495,12 @@ def _not_cubic(keys: ObservedKeys) -> str:
     )
 
 
+def _name(c: Candidate) -> str:
+    return f"{c.rule}{' + match_speed' if c.match_speed else ''}"
+
+
 def _verdict(result: Identification) -> str:
+    """One sentence: the rule that fits, that several fit and why none is chosen, or none."""
     not_cubic = _not_cubic(result.keys)
     if not_cubic:
         return not_cubic
@@ -501,43 +509,56 @@ def _verdict(result: Identification) -> str:
     if result.assume:
         named = [k if v is True else f"{k}={v:g}" for k, v in result.assume.items()]
         assumed = f" (assuming {', '.join(named)})"
-    if len(fitting) == 1:
-        c = fitting[0]
-        return (
-            f"TCB with the {c.rule} rule{', match_speed' if c.match_speed else ''}{assumed}: "
-            "the dials below reproduce every key's tangents within the noise floor "
-            f"({float(np.max(c.floor)):.0e} of their size)."
-        )
-    if len(fitting) > 1 and len(result.alike) == 1 and len(result.alike[0]) == len(fitting):
-        c, rules = fitting[0], sorted({c.rule for c in fitting})
-        if len(rules) == 1:
-            named = f"the {c.rule} rule, with or without match_speed"
+    noise = result.keys.sample_noise
+    noisy = f", within the samples' noise ({noise:.1g} of the curve's size)" if noise else ""
+    one_curve = len(fitting) > 1 and len(result.alike) == 1 and len(result.alike[0]) == len(fitting)
+    if len(fitting) == 1 or one_curve:
+        c, rules = fitting[0], {c.rule for c in fitting}
+        if len(fitting) == 1:
+            named, same = f"the {c.rule} rule{', match_speed' if c.match_speed else ''}", ""
         else:
-            named = " or ".join(f"{c.rule}{' + match_speed' if c.match_speed else ''}" for c in fitting)
+            named = f"the {c.rule} rule, with or without match_speed"
+            named = named if len(rules) == 1 else " or ".join(map(_name, fitting))
+            same = f"the same curve here ({_one_curve_reason(fitting)}); "
         return (
-            f"TCB with {named}{assumed}: the same curve here ({_one_curve_reason(fitting)}); the "
-            "dials below reproduce every key's tangents within the noise floor "
-            f"({float(np.max(c.floor)):.0e} of their size)."
+            f"TCB with {named}{assumed}{noisy}: {same}the dials below reproduce every key's tangents "
+            f"within the noise floor ({float(np.max(c.floor)):.0e} of their size)."
         )
     if fitting:
-        names = ", ".join(f"{c.rule}{' + match_speed' if c.match_speed else ''}" for c in fitting)
-        steps = np.diff(result.keys.times)
-        if np.allclose(steps, steps[0], rtol=1e-12):
-            reason = " The key times are uniform, and there every rule is eqs (6)-(7)."
-        elif not result.assume.get("global") and not any(k in DIAL_NAMES for k in result.assume):
-            reason = (
-                " With a τ, γ, β of its own at every key, the eberly, span and barry-goldman "
-                "rules reach the same curves (each only rescales the two chords' weights, which "
-                "the dials absorb), so only the dials' range [-1, 1] tells them apart. Name an "
-                "assumption to choose: --assume global (one τ, γ, β for every key) or a dial "
-                "fixed, e.g. --assume tension=0."
-            )
-        else:
-            reason = ""
-        return (
-            f"TCB{assumed}, but {len(fitting)} hypotheses fit within noise ({names}); these keys "
-            f"cannot tell them apart, so none is chosen.{reason}"
+        return _several_fit(result, assumed, noisy)
+    return _none_fits(result, assumed)
+
+
+def _several_fit(result: Identification, assumed: str, noisy: str) -> str:
+    """Why several hypotheses that fit cannot be told apart, and what would tell them apart."""
+    fitting = result.fitting
+    names = ", ".join(map(_name, fitting))
+    steps = np.diff(result.keys.times)
+    if np.allclose(steps, steps[0], rtol=1e-12):
+        reason = " The key times are uniform, and there every rule is eqs (6)-(7)."
+    elif not result.assume.get("global") and not any(k in DIAL_NAMES for k in result.assume):
+        reason = (
+            " With a τ, γ, β of its own at every key, the eberly, span and barry-goldman "
+            "rules reach the same curves (each only rescales the two chords' weights, which "
+            "the dials absorb), so only the dials' range [-1, 1] tells them apart. Name an "
+            "assumption to choose: --assume global (one τ, γ, β for every key) or a dial "
+            "fixed, e.g. --assume tension=0."
         )
+    elif noisy:
+        return (
+            f"TCB{assumed}{noisy}, but too noisy to tell {len(fitting)} hypotheses apart "
+            f"({names}), so none is chosen: give more samples per segment, or the keys' tangents."
+        )
+    else:
+        reason = ""
+    return (
+        f"TCB{assumed}{noisy}, but {len(fitting)} hypotheses fit within noise ({names}); these keys "
+        f"cannot tell them apart, so none is chosen.{reason}"
+    )
+
+
+def _none_fits(result: Identification, assumed: str) -> str:
+    """No hypothesis fits: too noisy to prefer the nearest two, or not a TCB curve."""
     ranked = sorted(result.candidates, key=lambda c: c.worst)
     best = ranked[0]
     rival = next((c for c in ranked[1:] if c.rule != best.rule), best)
@@ -548,8 +569,10 @@ def _verdict(result: Identification) -> str:
             "prefer either: the data are too noisy to identify (give more samples per segment, "
             "or the keys' tangents)."
         )
+    noise = result.keys.sample_noise
+    allowing = f", even allowing for the samples' noise ({noise:.1g} of the curve's size)" if noise else ""
     return (
-        f"Not a TCB curve under any of the four rules{assumed}: the closest, {best.rule}"
-        f"{' + match_speed' if best.match_speed else ''}, misses some key's tangents by "
-        f"{float(np.max(best.residual)):.3g} of their size, {best.worst:.3g} times the noise floor."
+        f"Not a TCB curve under any of the four rules{assumed}{allowing}: the closest, {_name(best)}, "
+        f"misses some key's tangents by {float(np.max(best.residual)):.3g} of their size, "
+        f"{best.worst:.3g} times the noise floor."
     )

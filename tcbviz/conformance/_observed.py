@@ -40,6 +40,12 @@ class ObservedKeys:
     fit_residual: FloatArray | None = None
     #: The float precision of the data the keys came from (default: judged from the values).
     input_precision: float | None = None
+    #: Per segment, whether the samples' misses from the fitted cubic look like noise (no
+    #: pattern along the segment: see :func:`_patternless`) rather than a wrong cubic.
+    fit_patternless: NDArray[np.bool_] | None = None
+    #: The samples' noise (the fits' RMS miss over the curve's size) where it is above what
+    #: their printed digits explain; None when the samples are exact to their digits.
+    sample_noise: float | None = None
 
     @classmethod
     def of(
@@ -54,6 +60,8 @@ class ObservedKeys:
         source: str = "key table",
         fit_residual: ArrayLike | None = None,
         input_precision: float | None = None,
+        fit_patternless: ArrayLike | None = None,
+        sample_noise: float | None = None,
     ) -> ObservedKeys:
         """Validated keys: shapes agree, times increase, every used number is finite."""
         t = np.asarray(times, dtype=np.float64)
@@ -88,7 +96,8 @@ class ObservedKeys:
                 raise IdentifyError(f"{name}[{row}] is not finite")
         noise = None if tangent_noise is None else np.asarray(tangent_noise, dtype=np.float64)
         fit = None if fit_residual is None else np.asarray(fit_residual, dtype=np.float64)
-        return cls(t, x, tin, tout, closed, noise, source, fit, input_precision)
+        patternless = None if fit_patternless is None else np.asarray(fit_patternless, dtype=bool)
+        return cls(t, x, tin, tout, closed, noise, source, fit, input_precision, patternless, sample_noise)
 
     @property
     def precision(self) -> float:
@@ -131,6 +140,47 @@ def _checked_samples(
     return t, x, keys
 
 
+def printed_precision(x: FloatArray) -> float:
+    """Half a unit of the last printed digit of the largest value: the rounding of samples
+    written with fewer digits than a float holds (``%f``'s 6 decimals, ``%g``'s 6 digits, a
+    spreadsheet's format), or float64's half ulp when they use every digit.
+
+    Each value's shortest round-trip repr (exact for a float) shows the digits it needs;
+    ``D``, the most that any value needs, is what was printed. With ``k`` fixed decimals the
+    largest value needs ``D = e + k + 1`` digits (``e`` its decade) and the bound is half of
+    ``10**-k``; with ``D`` significant digits it is half of ``10**(e - D + 1)``: one formula,
+    ``0.5 * 10**(e - D + 1)``, covers both. A value that needs 16 digits or more was printed
+    in full.
+    """
+    finite = np.abs(x[np.isfinite(x)])
+    largest = float(finite.max()) if finite.size else 0.0
+    floor = 0.5 * _EPS64 * largest
+    if largest == 0.0:
+        return floor
+    needed = 0
+    for v in np.unique(finite[finite > 0.0]):
+        mantissa = repr(float(v)).lower().split("e")[0].replace(".", "")
+        needed = max(needed, len(mantissa.lstrip("0").rstrip("0")))
+    if needed >= 16:
+        return floor
+    decade = math.floor(math.log10(largest))
+    return max(0.5 * 10.0 ** (decade - needed + 1), floor)
+
+
+def _patternless(residual: FloatArray) -> bool:
+    """Whether a fit's misses look like noise: no run along the segment. The Durbin–Watson
+    statistic (sum of squared steps over the sum of squares) is about 2 for independent
+    misses and near 0 for a smooth one, which a wrong cubic (a key time off) leaves. Needs
+    a dozen samples; with fewer, a miss is taken as a pattern."""
+    if len(residual) < 12:
+        return False
+    total = float(np.sum(residual**2))
+    if total == 0.0:
+        return True
+    steps = float(np.sum(np.diff(residual, axis=0) ** 2))
+    return steps / total > 1.0
+
+
 def keys_from_samples(
     t: ArrayLike, x: ArrayLike, key_times: ArrayLike, *, closed: bool = False
 ) -> ObservedKeys:
@@ -166,7 +216,10 @@ def keys_from_samples(
     outgoing = np.full((n_points, dim), np.nan)
     noise = np.zeros(n_points)
     fit = np.zeros(len(keys) - 1)
+    patternless = np.zeros(len(keys) - 1, dtype=bool)
+    rms = np.zeros(len(keys) - 1)
     precision = _EPS32 if np.array_equal(x.astype(np.float32).astype(np.float64), x) else _EPS64
+    precision = max(precision, printed_precision(x) / size)  # digits lost in printing
     for i in range(len(keys) - 1):
         inside = (t >= keys[i]) & (t <= keys[i + 1])
         if inside.sum() < 5:
@@ -181,6 +234,8 @@ def keys_from_samples(
         coefficients, *_ = np.linalg.lstsq(design, x[inside], rcond=None)
         residual = design @ coefficients - x[inside]
         fit[i] = float(np.abs(residual).max()) / size
+        patternless[i] = _patternless(residual)
+        rms[i] = float(np.sqrt(np.mean(residual**2))) / size
         sigma = max(float(np.sqrt(np.mean(residual**2))), precision * size)
         covariance = np.linalg.inv(design.T @ design)
         start, stop = np.array([0, 1, 0, 0.0]), np.array([0, 1, 2, 3.0])
@@ -195,6 +250,10 @@ def keys_from_samples(
         noise[i] = max(noise[i], spread)
         noise[j] = max(noise[j], spread)
     source = f"samples fitted by {len(keys) - 1} cubics"
+    # noise: misses without a pattern, above what the digits explain (a rounding to half a
+    # unit is uniform, RMS 1/sqrt(3) of that half unit: twice the half unit is well above)
+    noisy = patternless & (rms > 2.0 * precision)
+    sample_noise = float(np.median(rms[patternless])) if noisy.any() else None
     return ObservedKeys.of(
         keys,
         values,
@@ -205,4 +264,6 @@ def keys_from_samples(
         source=source,
         fit_residual=fit,
         input_precision=precision,
+        fit_patternless=patternless,
+        sample_noise=sample_noise,
     )

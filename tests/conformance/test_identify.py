@@ -138,17 +138,49 @@ def test_wrong_key_times_are_said_to_be_wrong():
     assert result.verdict.startswith("Not a TCB curve with these key times: the samples of segment 2")
 
 
-def test_noise_never_gives_a_confident_wrong_rule():
-    """Noisy samples: the verdict names the true rule, refuses to choose, or says the data are too noisy."""
+def _printed(values, spec):
+    """The samples as a spreadsheet or printf would write them, read back."""
+    return np.vectorize(lambda v: float(format(v, spec)))(values)
+
+
+@pytest.mark.parametrize("spec", [".6f", "g", ".3f", ".9e"])
+def test_rounded_samples_are_named_and_never_blame_the_key_times(spec):
+    """Samples written with 6 decimals (%f), 6 digits (%g), 3 decimals or 10 digits: the
+    rounding is read from the digits themselves, and the curve is named as exact ones are."""
+    spline = TCBSpline(POINTS, TIMES, tension=DIALS[0], continuity=DIALS[1], bias=DIALS[2], rule="eberly")
+    result = identify(keys_from_samples(SAMPLES, _printed(spline(SAMPLES), spec), TIMES), assume=["global"])
+    assert _named(result) == [("eberly", False)], result.verdict
+    assert np.abs(result.fitting[0].dials - DIALS).max() < 1e-2
+
+
+@pytest.mark.parametrize("noise", [1e-9, 1e-6, 1e-3, 1e-2])
+def test_noise_is_said_and_never_gives_a_wrong_rule_nor_blames_the_key_times(noise):
+    """Noisy samples: the true rule within the samples' noise, or "too noisy to tell"; their
+    misses have no pattern along a segment, so the key times are never blamed."""
     spline = TCBSpline(POINTS, TIMES, tension=DIALS[0], continuity=DIALS[1], bias=DIALS[2], rule="eberly")
     rng = np.random.default_rng(0)
-    for noise in (1e-9, 1e-6, 1e-3, 1e-2):
-        noisy = spline(SAMPLES) + rng.normal(scale=noise, size=(len(SAMPLES), 2))
-        result = identify(keys_from_samples(SAMPLES, noisy, TIMES), assume=["global"])
-        named = _named(result)
-        assert named in ([], [("eberly", False)]) or len(named) > 1, (noise, result.verdict)
-        if len(named) == 1:
-            assert np.abs(result.fitting[0].dials - DIALS).max() < 1e3 * noise
+    noisy = spline(SAMPLES) + rng.normal(scale=noise, size=(len(SAMPLES), 2))
+    result = identify(keys_from_samples(SAMPLES, noisy, TIMES), assume=["global"])
+    assert "key times" not in result.verdict
+    assert (
+        "within the samples' noise" in result.verdict
+        or "even allowing for the samples' noise" in result.verdict
+    )
+    named = _named(result)
+    if named == [("eberly", False)]:
+        assert np.abs(result.fitting[0].dials - DIALS).max() < 1e3 * noise
+    else:
+        assert "too noisy to tell" in result.verdict, result.verdict
+    if noise <= 1e-3:
+        assert named == [("eberly", False)], result.verdict
+
+
+def test_wrong_key_times_are_blamed_through_noise():
+    """A wrong key time leaves a smooth miss along the segment, which noise does not hide."""
+    spline = TCBSpline(POINTS, TIMES, rule="span")
+    noisy = spline(SAMPLES) + np.random.default_rng(1).normal(scale=1e-6, size=(len(SAMPLES), 2))
+    result = identify(keys_from_samples(SAMPLES, noisy, [0.0, 1.0, 2.0, 8.0]))
+    assert result.verdict.startswith("Not a TCB curve with these key times: the samples of segment 2")
 
 
 @pytest.mark.parametrize(
