@@ -426,3 +426,30 @@ def test_continuity_0_names_one_curve_and_its_ends(rule, ends, seed, tension, bi
         assert "continuity 0 at every key" in result.verdict
     chosen = {name for name, _, note in result.ends if note and name != "tangents"}
     assert chosen == {ends}, result.report()
+
+
+@settings(max_examples=30)
+@given(
+    rule=st.sampled_from(RULE_NAMES),
+    seed=st.integers(0, 2**32 - 1),
+    dials=st.tuples(st.floats(-0.8, 0.8), st.floats(-0.8, 0.8), st.floats(-0.8, 0.8)),
+    spec=st.sampled_from([".6f", "g", ".4f"]),
+)
+def test_rounded_samples_name_their_rule_or_say_too_noisy(rule, seed, dials, spec):
+    """Samples of a random curve written as %f or %g and read back: the generating rule (alone,
+    or as one curve with its match_speed), or too noisy to tell; never another rule, never the
+    key times. Oracle: the generating TCBSpline."""
+    rng = np.random.default_rng(seed)
+    points = rng.normal(size=(6, 2)) * 10
+    times = np.concatenate([[0.0], np.cumsum(rng.uniform(0.5, 2.0, 5))])
+    samples = np.union1d(np.linspace(times[0], times[-1], 301), times)
+    spline = TCBSpline(points, times, tension=dials[0], continuity=dials[1], bias=dials[2], rule=rule)
+    result = identify(keys_from_samples(samples, _printed(spline(samples), spec), times), assume=["global"])
+    assert "key times" not in result.verdict, result.verdict
+    named = _named(result)
+    if len(named) == 1 or (result.alike and len(result.alike[0]) == len(named)):
+        assert (rule, False) in named, result.verdict
+    else:
+        assert "too noisy to tell" in result.verdict or "too noisy to identify" in result.verdict, (
+            result.verdict
+        )
