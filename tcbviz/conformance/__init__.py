@@ -5,8 +5,9 @@ Its public names, each from a private module of one concern:
 - :func:`load` (``_vectors``): the cases and their exact expected outputs (the file
   ``tcbviz vectors`` writes), computed by ``_exact`` in 200-bit arithmetic from the cases of
   ``_cases``;
-- :func:`run`, :class:`CaseInputs`, :class:`Report`, :class:`NotApplicable` (``_harness``):
-  run any implementation against them (``_peers``: VTK's and the ``splines`` package's);
+- :func:`run`, :class:`CaseInputs`, :class:`Report`, :class:`CaseResult`, :class:`Failure`,
+  :class:`NotApplicable`, :class:`Supports` (``_harness``): run any implementation against
+  them, declaring what it supports (``_peers``: VTK's and the ``splines`` package's);
 - :func:`identify` (``_identify``), :class:`ObservedKeys` and :func:`keys_from_samples`
   (``_observed``): which rule, ends and dials reproduce a tool's keys or samples (read by
   ``_inputs``).
@@ -21,6 +22,8 @@ _HOMES = {
     "CaseResult": "._harness",
     "Report": "._harness",
     "NotApplicable": "._harness",
+    "Supports": "._harness",
+    "Failure": "._harness",
     "identify": "._identify",
     "Identification": "._identify",
     "ObservedKeys": "._observed",

@@ -96,9 +96,46 @@ class Built(Protocol):
 Implementation = Callable[[CaseInputs], Built]
 
 
+@dataclass(frozen=True)
+class Supports:
+    """What a tool can express; the vectors' other cases are "not applicable" to it.
+
+    Each field left as None means "everything": ``Supports(rules=("span",), ends=("natural",
+    "tangents"), per_key_dials=False, match_speed=False)`` declares VTK's spline.
+    """
+
+    rules: tuple[str, ...] | None = None
+    ends: tuple[str, ...] | None = None  # "natural", "duplicate", "reflect", "closed", "tangents"
+    per_key_dials: bool = True
+    match_speed: bool = True
+
+    def refuses(self, inputs: CaseInputs) -> str:
+        """Why the tool cannot express ``inputs`` (empty when it can)."""
+        if self.rules is not None and inputs.rule not in self.rules:
+            return f"the {inputs.rule} rule is not among the declared rules ({', '.join(self.rules)})"
+        if self.ends is not None and inputs.ends not in self.ends:
+            return f"{inputs.ends!r} ends are not among the declared ends ({', '.join(self.ends)})"
+        if not self.per_key_dials and not inputs.global_dials:
+            return "per-key dials are not declared"
+        if not self.match_speed and inputs.match_speed:
+            return "speed matching (eqs 12-13) is not declared"
+        return ""
+
+
+@dataclass(frozen=True)
+class Failure:
+    """One quantity of a case outside the tolerance: what, where, and by how much."""
+
+    quantity: str  # "incoming tangent", "outgoing tangent", "position", "velocity", "acceleration"
+    place: str  # "key 3" or "segment 2"
+    ratio: float  # the error over the tolerance
+    message: str
+
+
 @dataclass
 class CaseResult:
-    """How one case went: ``status`` is ``"pass"``, ``"fail"`` or ``"n/a"``."""
+    """How one case went: ``status`` is ``"pass"``, ``"fail"`` or ``"n/a"``; ``failures``
+    holds every quantity that failed, ``message`` the first of them (or why n/a)."""
 
     id: str
     status: str
@@ -106,6 +143,8 @@ class CaseResult:
     worst: float = 0.0  # the largest |got - expected| over the tolerance, 1 is the limit
     message: str = ""
     compared: int = 0
+    failures: list[Failure] = field(default_factory=list)
+    ends: str = ""
 
 
 @dataclass
@@ -148,15 +187,39 @@ class Report:
             )
         return table
 
+    def _scores(self) -> dict[str, int]:
+        """Per rule, its own cases passed plus the other cases failed."""
+        return {rule: row[0] + row[2] for rule, row in self.by_rule().items()}
+
     def best_rule(self) -> str | None:
-        """The rule whose own cases pass and other cases fail most often (None: no cases)."""
+        """The rule whose own cases pass and other cases fail most often; None when no case of
+        any rule passes (nothing fits) or when two rules score the same (a tie names neither)."""
         table = self.by_rule()
-        if not any(own for _, own, _, _ in table.values()):
+        if not any(passed for passed, _, _, _ in table.values()):
             return None
-        return max(table, key=lambda rule: table[rule][0] + table[rule][2])
+        scores = self._scores()
+        best = max(scores, key=lambda rule: scores[rule])
+        if sum(score == scores[best] for score in scores.values()) > 1:
+            return None
+        return best
+
+    def failures_by(self) -> dict[str, dict[str, int]]:
+        """Every failure, counted by what it means: the quantity, the key or segment, the
+        case's end condition and its rule (a tool with one fault shows it as one big count)."""
+        groups: dict[str, dict[str, int]] = {"quantity": {}, "place": {}, "ends": {}, "rule": {}}
+        for result in self.results:
+            for failure in result.failures:
+                for group, value in (("quantity", failure.quantity), ("place", failure.place)):
+                    groups[group][value] = groups[group].get(value, 0) + 1
+            if result.status == "fail":
+                groups["ends"][result.ends] = groups["ends"].get(result.ends, 0) + 1
+                for rule in result.rules:
+                    groups["rule"][rule] = groups["rule"].get(rule, 0) + 1
+        return {name: dict(sorted(counts.items(), key=lambda kv: -kv[1])) for name, counts in groups.items()}
 
     def summary(self) -> str:
-        """The counts, the fit of each rule, and every failing case with what differed."""
+        """The counts, the fit of each rule, the failures grouped by what they mean, and every
+        failing case with what differed first and how many quantities did."""
         lines = [
             f"{len(self.passed)} passed, {len(self.failed)} failed, "
             f"{len(self.not_applicable)} not applicable, of {len(self.results)} cases"
@@ -164,17 +227,37 @@ class Report:
         worst = max((r.worst for r in self.results if r.status == "pass"), default=0.0)
         lines.append(f"largest error of a passing case: {worst:.3g} of the tolerance")
         best = self.best_rule()
-        if self.failed and best is not None:
+        if self.failed:
             lines.append("by rule (its own cases passed; the other cases failed):")
             for rule, (passed, own, failed, other) in self.by_rule().items():
                 mark = "  <- the best fit" if rule == best else ""
                 lines.append(f"  {rule:<17} {passed}/{own} passed; {failed}/{other} failed{mark}")
+            if best is None:
+                lines.append(self._no_best())
+            lines.append("failures by what they are (count of failing quantities, or of cases):")
+            for group, counts in self.failures_by().items():
+                if not counts:
+                    continue
+                shown = ", ".join(f"{name} {count}" for name, count in list(counts.items())[:6])
+                more = f", and {len(counts) - 6} more" if len(counts) > 6 else ""
+                lines.append(f"  by {group}: {shown}{more}")
         failing = [r for r in self.results if r.status == "fail"]
         if best is not None:
             failing.sort(key=lambda r: best not in r.rules)  # the surprising failures first
         for result in failing:
-            lines.append(f"FAIL {result.id}: {result.message}")
+            others = len(result.failures) - 1
+            lines.append(
+                f"FAIL {result.id}: {result.message}" + (f" (and {others} more)" if others > 0 else "")
+            )
         return "\n".join(lines)
+
+    def _no_best(self) -> str:
+        if not self.passed:
+            return "no rule fits: not one case of any rule passed, so none is named"
+        scores = self._scores()
+        top = max(scores.values())
+        tied = [rule for rule, score in scores.items() if score == top]
+        return f"no rule is named: {' and '.join(tied)} fit these results equally well"
 
 
 def _compare(got: Any, expected: list[Any] | None, scale: float, rtol: float, what: str) -> tuple[float, str]:
@@ -198,10 +281,19 @@ def _compare(got: Any, expected: list[Any] | None, scale: float, rtol: float, wh
     return ratio, ""
 
 
-def run_case(implementation: Implementation, record: dict[str, Any], rtol: dict[str, float]) -> CaseResult:
+def run_case(
+    implementation: Implementation,
+    record: dict[str, Any],
+    rtol: dict[str, float],
+    supports: Supports | None = None,
+) -> CaseResult:
     """Run one case; see :func:`run`."""
     inputs = CaseInputs.from_record(record)
-    result = CaseResult(record["id"], "pass", list(record["rules"]))
+    result = CaseResult(record["id"], "pass", list(record["rules"]), ends=record["ends"])
+    refused = supports.refuses(inputs) if supports is not None else ""
+    if refused:
+        result.status, result.message = "n/a", refused
+        return result
     try:
         built = implementation(inputs)
     except NotApplicable as exc:
@@ -209,8 +301,25 @@ def run_case(implementation: Implementation, record: dict[str, Any], rtol: dict[
         return result
     except Exception as exc:  # an implementation that refuses a valid case fails it
         result.status, result.message = "fail", f"raised {type(exc).__name__}: {exc}"
+        result.failures.append(Failure("the build", "every key", np.inf, result.message))
         return result
-    checks: list[tuple[Any, Any, float, float, str]] = []
+    for got, expected, scale, tolerance, what, quantity, place in _checks(built, inputs, record, rtol):
+        ratio, message = _compare(got, expected, scale, tolerance, what)
+        if got is not None and expected is not None:
+            result.compared += 1
+        result.worst = max(result.worst, ratio)
+        if message:
+            result.failures.append(Failure(quantity, place, ratio, message))
+            if result.status == "pass":
+                result.status, result.message = "fail", message
+    if result.compared == 0:
+        result.status, result.message = "n/a", "the implementation compared no quantity"
+    return result
+
+
+def _checks(built: Built, inputs: CaseInputs, record: dict[str, Any], rtol: dict[str, float]) -> list[tuple]:
+    """Every comparison of a case: (got, expected, scale, tolerance, what, quantity, place)."""
+    checks: list[tuple] = []
     tangents = built.tangents()
     if tangents is not None:
         incoming, outgoing = (np.asarray(x, dtype=np.float64) for x in tangents)
@@ -218,7 +327,9 @@ def run_case(implementation: Implementation, record: dict[str, Any], rtol: dict[
             i, scale = key["index"], _float(key["scale"])
             for side, values in (("incoming", incoming), ("outgoing", outgoing)):
                 what = f"{side} tangent of key {i}"
-                checks.append((values[i], key[side], scale, rtol["tangent"], what))
+                checks.append(
+                    (values[i], key[side], scale, rtol["tangent"], what, f"{side} tangent", f"key {i}")
+                )
     times = inputs.times
     for sample in record["samples"]:
         segment, t = sample["segment"], _float(sample["t"])
@@ -227,20 +338,18 @@ def run_case(implementation: Implementation, record: dict[str, Any], rtol: dict[
         for order, name in enumerate(QUANTITIES):
             got = built.evaluate(segment, t, order)
             where = f"{name} of segment {segment} at t={t!r} ({sample['where']})"
-            checks.append((got, sample[name], scale / delta**order, rtol[name], where))
-    for got, expected, scale, tolerance, what in checks:
-        ratio, message = _compare(got, expected, scale, tolerance, what)
-        if got is not None and expected is not None:
-            result.compared += 1
-        result.worst = max(result.worst, ratio)
-        if message and result.status == "pass":
-            result.status, result.message = "fail", message
-    if result.compared == 0:
-        result.status, result.message = "n/a", "the implementation compared no quantity"
-    return result
+            checks.append(
+                (got, sample[name], scale / delta**order, rtol[name], where, name, f"segment {segment}")
+            )
+    return checks
 
 
-def run(implementation: Implementation, document: dict[str, Any] | None = None) -> Report:
+def run(
+    implementation: Implementation,
+    document: dict[str, Any] | None = None,
+    *,
+    supports: Supports | None = None,
+) -> Report:
     """Run ``implementation`` on every case of the vectors (default: the shipped file).
 
     Parameters
@@ -251,6 +360,8 @@ def run(implementation: Implementation, document: dict[str, Any] | None = None) 
         other exception fails the case.
     document : dict, optional
         The vectors, as :func:`tcbviz.conformance.load` returns them.
+    supports : Supports, optional
+        What the tool can express: the other cases are "not applicable" without being run.
 
     Returns
     -------
@@ -258,7 +369,7 @@ def run(implementation: Implementation, document: dict[str, Any] | None = None) 
     """
     document = _vectors.load() if document is None else document
     rtol = {name: _float(pair) for name, pair in document["tolerance"]["rtol"].items()}
-    return Report([run_case(implementation, record, rtol) for record in document["cases"]])
+    return Report([run_case(implementation, record, rtol, supports) for record in document["cases"]])
 
 
 class _TCBvizBuilt:

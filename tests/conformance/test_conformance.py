@@ -305,3 +305,95 @@ def test_a_norm_that_squares_the_coordinates_fails_the_huge_and_tiny_cases(monke
     failed = {case.split("/")[0] for case in report.failed}
     assert failed == {"huge", "tiny"}, sorted(report.failed)[:5]
     assert len(report.failed) >= 8  # the speed-matched huge and tiny case of each rule
+
+
+# ---- the report: every failure, grouped; what a tool declares; no best fit by default ----
+
+
+class _WrongStart:
+    """tcbviz, but the outgoing tangent of key 0 it reports is doubled (its curve is right)."""
+
+    def __init__(self, built):
+        self.built = built
+
+    def tangents(self):
+        incoming, outgoing = self.built.tangents()
+        outgoing = outgoing.copy()
+        outgoing[0] = 2 * outgoing[0] + 1.0
+        return incoming, outgoing
+
+    def evaluate(self, segment, t, order):
+        return self.built.evaluate(segment, t, order)
+
+
+def test_every_failure_is_kept_and_grouped_by_what_it_is():
+    """One fault, one big count: the only failing quantity is key 0's outgoing tangent, and
+    every case that checks it fails there (oracle: the vectors' own list of checked keys)."""
+    report = harness.run(lambda inputs: _WrongStart(harness.tcbviz_implementation(inputs)))
+    checked = [cid for cid, case in CASES.items() if any(key["index"] == 0 for key in case["keys"])]
+    assert sorted(report.failed) == sorted(checked)
+    groups = report.failures_by()
+    assert groups["quantity"] == {"outgoing tangent": len(checked)}
+    assert groups["place"] == {"key 0": len(checked)}
+    assert "by quantity: outgoing tangent" in report.summary()
+
+
+def test_a_case_keeps_all_its_failures_not_only_the_first():
+    """A tool whose continuity has the opposite sign fails tangents and positions of many keys
+    and segments in one case; the first failure is one of them, the count says how many."""
+    from tcbviz import TCBSpline
+
+    def flipped(inputs):
+        ends = inputs.end_tangents if inputs.ends == "tangents" else inputs.ends
+        spline = TCBSpline(
+            inputs.points, inputs.times, tension=inputs.tension, continuity=-inputs.continuity,
+            bias=inputs.bias, rule=inputs.rule, match_speed=inputs.match_speed, ends=ends,
+        )  # fmt: skip
+        return harness._TCBvizBuilt(spline)
+
+    report = harness.run(flipped)
+    case = next(r for r in report.results if r.id == "wave5/span/natural/free/global")
+    assert case.status == "fail" and len(case.failures) > 10
+    assert {f.quantity for f in case.failures} >= {"incoming tangent", "outgoing tangent", "position"}
+    assert len({f.place for f in case.failures}) > 4
+    assert f"(and {len(case.failures) - 1} more)" in report.summary()
+
+
+def test_declared_support_makes_the_rest_not_applicable_without_running_it():
+    declared = harness.Supports(
+        rules=("span",), ends=("natural", "tangents"), per_key_dials=False, match_speed=False
+    )
+    calls = []
+
+    def vtk(inputs):
+        calls.append(inputs.id)
+        return peers.vtk_kochanek_spline(inputs)
+
+    report = harness.run(vtk, supports=declared)
+    expected = {
+        cid for cid, c in CASES.items()
+        if c["rule"] == "span" and c["ends"] in ("natural", "tangents") and not c["match_speed"]
+        and all(len({x for x, _ in c[d]}) == 1 for d in ("tension", "continuity", "bias"))
+    }  # fmt: skip
+    assert set(calls) == expected
+    assert set(report.passed) | set(report.failed) == expected
+    assert report.failed == ["two/span/natural/free/global"]  # VTK's own two-key quirk
+    reasons = {r.message for r in report.results if r.status == "n/a"}
+    assert any("the eberly rule is not among the declared rules (span)" in m for m in reasons)
+    assert "'closed' ends are not among the declared ends (natural, tangents)" in reasons
+
+
+def test_no_best_fit_when_nothing_passes_or_two_rules_tie():
+    def refuses(inputs):
+        raise RuntimeError("not implemented")
+
+    report = harness.run(refuses)
+    assert report.best_rule() is None
+    summary = report.summary()
+    assert "<- the best fit" not in summary and "no rule fits: not one case" in summary
+    assert "by quantity: the build 376" in summary.replace(str(len(CASES)), "376")
+    # uniform keys and continuity 0: the cases the four rules share, and nothing else
+    shared = {cid for cid, c in CASES.items() if set(c["rules"]) == set(RULES)}
+    document = {**DOC, "cases": [c for c in DOC["cases"] if c["id"] in shared]}
+    tie = harness.run(harness.tcbviz_implementation, document)
+    assert tie.failed == [] and tie.best_rule() is None
