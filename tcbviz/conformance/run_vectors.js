@@ -1,17 +1,31 @@
 // Run the conformance vectors against tcb.js (or your own port: replace build() below).
-// Usage: node run_vectors.js VECTORS.json [path/to/tcb.js]   Exit status 0 when every case passes.
+// Usage: node run_vectors.js VECTORS.json [path/to/tcb.js] [--rules R1,R2] [--ends E1,E2]
+//          [--global-dials] [--no-match-speed]
+// The options declare what a tool supports (VTK's spline: --rules span --ends
+// natural,tangents --global-dials --no-match-speed); the other cases are not applicable.
+// Every quantity of every case is checked: one FAIL line per failing case (the first
+// quantity that differed, and how many more did), the failures counted by quantity, key or
+// segment and end condition, then the summary. Exit status 0 when every applicable case passes.
 // (Inside the tcbviz package tcb.js is found by itself; a copy elsewhere needs its path.)
 "use strict";
 const fs = require("fs");
 const path = require("path");
-const TCB_PATH = process.argv[3] || path.join(__dirname, "..", "site", "explorer", "tcb.js");
-if (!process.argv[2] || !fs.existsSync(TCB_PATH)) {
-  console.error("usage: node run_vectors.js VECTORS.json [path/to/tcb.js or your port]" +
-    (process.argv[2] ? "; no tcb.js at " + TCB_PATH : ""));
+const args = process.argv.slice(2), declared = {}, files = [];
+for (let i = 0; i < args.length; i++) {
+  if (args[i] === "--rules" || args[i] === "--ends") declared[args[i].slice(2)] = (args[++i] || "").split(",");
+  else if (args[i] === "--global-dials") declared.globalDials = true;
+  else if (args[i] === "--no-match-speed") declared.noMatchSpeed = true;
+  else if (args[i].startsWith("--")) { files.length = 0; break; }
+  else files.push(args[i]);
+}
+const TCB_PATH = files[1] || path.join(__dirname, "..", "site", "explorer", "tcb.js");
+if (!files[0] || !fs.existsSync(TCB_PATH)) {
+  console.error("usage: node run_vectors.js VECTORS.json [path/to/tcb.js or your port] [--rules R1,R2] " +
+    "[--ends E1,E2] [--global-dials] [--no-match-speed]" + (files[0] ? "; no tcb.js at " + TCB_PATH : ""));
   process.exit(2);
 }
 const TCB = require(path.resolve(TCB_PATH));
-const doc = JSON.parse(fs.readFileSync(process.argv[2], "utf8"));
+const doc = JSON.parse(fs.readFileSync(files[0], "utf8"));
 const num = (pair) => Number(pair[0]); // the shortest decimal reads back exactly in JavaScript
 const vec = (v) => v.map(num);
 const rtol = Object.fromEntries(Object.entries(doc.tolerance.rtol).map(([k, v]) => [k, num(v)]));
@@ -37,35 +51,67 @@ function build(c) { // your implementation goes here: return tangents and a segm
   };
 }
 
-function check(got, want, scale, tol, what, c) {
-  if (want === null) return null;
+// ---- every failure, counted by what it is ----
+const counts = { quantity: {}, key: {}, segment: {}, ends: {} };
+const count = (group, name) => { counts[group][name] = (counts[group][name] || 0) + 1; };
+
+function check(got, want, scale, tol, what, quantity, place, found) {
+  if (want === null) return;
   const w = vec(want);
   for (let j = 0; j < w.length; j++) {
-    if (!(Math.abs(got[j] - w[j]) <= tol * scale)) return `${c.id}: ${what}: got ${got}, expected ${w}`;
+    if (!(Math.abs(got[j] - w[j]) <= tol * scale)) {
+      found.push(`${what}: got ${got}, expected ${w}`);
+      count("quantity", quantity);
+      count(place[0], place.join(" "));
+      return;
+    }
   }
-  return null;
 }
 
-let failed = 0;
+function refused(c) { // what the tool declared it cannot express, or ""
+  const same = (v) => v.every((x) => num(x) === num(v[0]));
+  if (declared.rules && !declared.rules.includes(c.rule)) return "rule not declared";
+  if (declared.ends && !declared.ends.includes(c.ends)) return "end condition not declared";
+  if (declared.noMatchSpeed && c.match_speed) return "speed matching not declared";
+  if (declared.globalDials && !(same(c.tension) && same(c.continuity) && same(c.bias))) return "per-key dials not declared";
+  return "";
+}
+
+let failed = 0, notApplicable = 0;
 for (const c of doc.cases) {
-  let problem = null;
+  if (refused(c)) { notApplicable++; continue; }
+  const found = [];
   try {
     const b = build(c);
     for (const k of c.keys) {
-      problem = problem || check(b.incoming[k.index], k.incoming, num(k.scale), rtol.tangent, `incoming tangent ${k.index}`, c)
-        || check(b.outgoing[k.index], k.outgoing, num(k.scale), rtol.tangent, `outgoing tangent ${k.index}`, c);
+      const i = k.index;
+      check(b.incoming[i], k.incoming, num(k.scale), rtol.tangent, `incoming tangent of key ${i}`, "incoming tangent", ["key", i], found);
+      check(b.outgoing[i], k.outgoing, num(k.scale), rtol.tangent, `outgoing tangent of key ${i}`, "outgoing tangent", ["key", i], found);
     }
     for (const smp of c.samples) {
       const t = num(smp.t), i = smp.segment, d = num(c.times[i + 1]) - num(c.times[i]);
       const scale = num(c.segments[i].scale), got = b.evaluate(i, t);
       ["position", "velocity", "acceleration"].forEach((q, order) => {
-        problem = problem || check(got[order], smp[q], scale / d ** order, rtol[q], `${q} of segment ${i} at t=${t} (${smp.where})`, c);
+        check(got[order], smp[q], scale / d ** order, rtol[q], `${q} of segment ${i} at t=${t} (${smp.where})`, q, ["segment", i], found);
       });
     }
   } catch (e) {
-    problem = `${c.id}: raised ${e.name}: ${e.message}`;
+    found.push(`raised ${e.name}: ${e.message}`);
+    count("quantity", "the build");
   }
-  if (problem) { failed++; console.log("FAIL " + problem); }
+  if (found.length) {
+    failed++;
+    count("ends", c.ends);
+    console.log(`FAIL ${c.id}: ${found[0]}` + (found.length > 1 ? ` (and ${found.length - 1} more)` : ""));
+  }
 }
-console.log(`${doc.cases.length - failed} passed, ${failed} failed, of ${doc.cases.length} cases`);
+if (failed) {
+  console.log("failures by what they are (count of failing quantities, or of cases):");
+  for (const [group, names] of Object.entries(counts)) {
+    const shown = Object.entries(names).map(([name, n]) => `${name} ${n}`).join(", ");
+    if (shown) console.log(`  by ${group}: ${shown}`);
+  }
+}
+const applicable = doc.cases.length - notApplicable;
+console.log(`${applicable - failed} passed, ${failed} failed, ${notApplicable} not applicable, of ${doc.cases.length} cases`);
 process.exit(failed ? 1 : 0);

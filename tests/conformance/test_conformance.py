@@ -159,13 +159,20 @@ def test_the_checker_fails_a_value_just_outside_the_tolerance():
 NODE = shutil.which("node")
 
 
+def _all_passed(passed: int, not_applicable: int) -> str:
+    """The last line of the C and JS harnesses when no applicable case fails."""
+    return f"{passed} passed, 0 failed, {not_applicable} not applicable, of {len(CASES)} cases"
+
+
 def test_tcb_js_passes_every_case_through_the_shipped_js_harness():
     assert NODE is not None, "node runs the browser port's tests on every machine of this kind"
     done = subprocess.run(
         [NODE, str(HERE / "run_vectors.js"), str(VECTORS)], capture_output=True, text=True, timeout=120
     )
     assert done.returncode == 0, done.stdout[-2000:] + done.stderr
-    assert done.stdout.strip().endswith(f"{len(CASES)} passed, 0 failed, of {len(CASES)} cases")
+    assert done.stdout.strip().endswith(
+        f"{len(CASES)} passed, 0 failed, 0 not applicable, of {len(CASES)} cases"
+    )
 
 
 @pytest.fixture(scope="module")
@@ -194,7 +201,7 @@ def _failing_ids(stdout: str) -> set[str]:
 def test_the_c_harness_passes_every_case(c_harness):
     done = subprocess.run([c_harness, str(VECTORS)], capture_output=True, text=True, timeout=60)
     assert done.returncode == 0, done.stdout[-2000:]
-    assert done.stdout.strip() == f"{len(CASES)} passed, 0 failed, of {len(CASES)} cases"
+    assert done.stdout.strip() == _all_passed(len(CASES), 0)
 
 
 @pytest.mark.parametrize("rule", RULES)
@@ -204,6 +211,76 @@ def test_the_c_harness_with_one_fixed_rule_fails_exactly_the_other_rules_cases(c
     assert done.returncode == 1
     expected = {cid for cid, case in CASES.items() if rule not in case["rules"]}
     assert _failing_ids(done.stdout) == expected
+
+
+#: VTK's spline, declared: the span rule, natural or given ends, one τ, γ, β, no speed matching.
+VTK_DECLARED = ["--rules", "span", "--ends", "natural,tangents", "--global-dials", "--no-match-speed"]
+
+
+def _python_declared_vtk() -> harness.Report:
+    declared = harness.Supports(
+        rules=("span",), ends=("natural", "tangents"), per_key_dials=False, match_speed=False
+    )
+    return harness.run(harness.tcbviz_implementation, supports=declared)
+
+
+def _groups(stdout: str) -> dict[str, dict[str, int]]:
+    """The "by …" lines of a C or JS report, read back."""
+    groups = {}
+    for line in stdout.splitlines():
+        if line.startswith("  by "):
+            group, _, rest = line[5:].partition(": ")
+            groups[group] = {name: int(n) for name, n in (part.rsplit(" ", 1) for part in rest.split(", "))}
+    return groups
+
+
+def test_the_c_harness_counts_every_failure_and_declared_support(c_harness):
+    """Oracle: the Python harness on the same cases (tcbviz forced to one rule fails the same
+    cases; a declaration leaves the same cases applicable)."""
+    done = subprocess.run([c_harness, "--rule", "span", str(VECTORS)], capture_output=True, text=True)
+    groups = _groups(done.stdout)
+    failing = _failing_ids(done.stdout)
+    assert sum(groups["ends"].values()) == len(failing)
+    assert set(groups["quantity"]) >= {"incoming tangent", "outgoing tangent", "position"}
+    assert any(" more)" in line for line in done.stdout.splitlines() if line.startswith("FAIL "))
+    declared = subprocess.run([c_harness, *VTK_DECLARED, str(VECTORS)], capture_output=True, text=True)
+    python = _python_declared_vtk()
+    last = _all_passed(len(python.passed), len(python.not_applicable))
+    assert declared.returncode == 0 and declared.stdout.strip().splitlines()[-1] == last
+
+
+def test_the_js_harness_counts_every_failure_of_a_port_and_declared_support(tmp_path):
+    """A port with the opposite continuity sign fails the cases the Python harness fails for
+    the same port, and its report groups the failures."""
+    assert NODE is not None
+    port = tmp_path / "flipped.js"
+    tcb = (HERE.parent / "site" / "explorer" / "tcb.js").as_posix()
+    port.write_text(
+        f"const TCB = require({json.dumps(tcb)});\n"
+        "module.exports = Object.assign({}, TCB, { build: (o) => TCB.build(Object.assign({}, o, "
+        "{ continuity: o.continuity.map((x) => -x) })) });\n"
+    )
+    done = subprocess.run(
+        [NODE, str(HERE / "run_vectors.js"), str(VECTORS), str(port)], capture_output=True, text=True
+    )
+    from tcbviz import TCBSpline
+
+    def flipped(inputs):
+        ends = inputs.end_tangents if inputs.ends == "tangents" else inputs.ends
+        spline = TCBSpline(
+            inputs.points, inputs.times, tension=inputs.tension, continuity=-inputs.continuity,
+            bias=inputs.bias, rule=inputs.rule, match_speed=inputs.match_speed, ends=ends,
+        )  # fmt: skip
+        return harness._TCBvizBuilt(spline)
+
+    assert done.returncode == 1 and _failing_ids(done.stdout) == set(harness.run(flipped).failed)
+    groups = _groups(done.stdout)
+    assert sum(groups["ends"].values()) == len(_failing_ids(done.stdout))
+    declared = subprocess.run(
+        [NODE, str(HERE / "run_vectors.js"), str(VECTORS), *VTK_DECLARED], capture_output=True, text=True
+    )
+    python = _python_declared_vtk()
+    assert declared.stdout.strip().endswith(_all_passed(len(python.passed), len(python.not_applicable)))
 
 
 def test_the_c_harness_refuses_what_is_not_a_vectors_file(c_harness, tmp_path):

@@ -6,9 +6,13 @@
  *   cc -std=c99 -O2 -Wall -Wextra -o tcb_conformance tcb_conformance.c -lcjson -lm
  *   tcbviz vectors --out vectors.json && ./tcb_conformance vectors.json
  *   ./tcb_conformance --rule span vectors.json     # a tool that always uses the span rule
+ *   ./tcb_conformance --rules span --ends natural,tangents --global-dials --no-match-speed vectors.json
+ *                    # what a tool supports (VTK's spline): the other cases are not applicable
  *
- * It prints one FAIL line per failing case (with the case id and what differed) and a
- * summary; the exit status is 0 when every case passes, 1 when one fails, 2 on bad input.
+ * It checks every quantity of every case and prints one FAIL line per failing case (the case
+ * id, the first quantity that differed and how many more did), the failures counted by
+ * quantity, by key or segment and by end condition, and a summary; the exit status is 0
+ * when every applicable case passes, 1 when one fails, 2 on bad input.
  * Numbers are read from the C99 hex floats of the file (strtod reads them exactly).
  *
  * The equations are those of D. Eberly, "Kochanek-Bartels Cubic Splines (TCB Splines)"
@@ -178,18 +182,66 @@ static const cJSON *item(const cJSON *obj, const char *key) {
     return v;
 }
 
-/* 1 when got is within rtol * scale of the expected vector (null: nothing to compare). */
+/* ---- the report: every failure, counted by what it is ---- */
+
+static const char *QUANTITY[5] = {"incoming tangent", "outgoing tangent", "position", "velocity", "acceleration"};
+static const char *ENDS[5] = {"natural", "duplicate", "reflect", "closed", "tangents"};
+#define PLACES 64 /* keys and segments counted one by one; beyond, together */
+static long by_quantity[5], by_key[PLACES + 1], by_segment[PLACES + 1], by_ends[5];
+static int case_failures; /* the failures of the case being run */
+
+static int index_of(const char *name, const char **names, int count) {
+    for (int i = 0; i < count; i++)
+        if (strcmp(name, names[i]) == 0) return i;
+    return -1;
+}
+
+/* Whether got is within rtol * scale of the expected vector (null: nothing to compare); a
+ * failure is counted under its quantity and place, and the first one of a case is kept in why. */
 static int close_to(const double *got, const cJSON *want, int dim, double scale, double rtol,
-                    char *why, size_t size, const char *what) {
+                    char *why, size_t size, const char *what, int quantity, int place, int is_key) {
     if (cJSON_IsNull(want)) return 1;
     for (int k = 0; k < dim; k++) {
         double w = num(cJSON_GetArrayItem(want, k));
         if (!(fabs(got[k] - w) <= rtol * scale)) {
-            snprintf(why, size, "%s: coordinate %d is %.17g, expected %.17g", what, k, got[k], w);
+            if (case_failures++ == 0)
+                snprintf(why, size, "%s: coordinate %d is %.17g, expected %.17g", what, k, got[k], w);
+            by_quantity[quantity]++;
+            (is_key ? by_key : by_segment)[place < PLACES ? place : PLACES]++;
             return 0;
         }
     }
     return 1;
+}
+
+/* ---- what the tool declares it supports: the other cases are not applicable ---- */
+
+static const char *only_rules, *only_ends; /* comma-separated lists, or NULL: every one */
+static int global_dials_only, no_match_speed;
+
+static int listed(const char *list, const char *name) {
+    size_t len = strlen(name);
+    for (const char *at = list; (at = strstr(at, name)) != NULL; at += len)
+        if ((at == list || at[-1] == ',') && (at[len] == ',' || at[len] == '\0')) return 1;
+    return 0;
+}
+
+static int same_everywhere(const cJSON *values) {
+    const cJSON *first = cJSON_GetArrayItem(values, 0), *v;
+    cJSON_ArrayForEach(v, values)
+        if (num(v) != num(first)) return 0;
+    return 1;
+}
+
+/* Why the declared tool cannot express case c, or NULL when it can. */
+static const char *refused(const cJSON *c) {
+    if (only_rules && !listed(only_rules, text(c, "rule"))) return "rule not declared";
+    if (only_ends && !listed(only_ends, text(c, "ends"))) return "end condition not declared";
+    if (no_match_speed && cJSON_IsTrue(item(c, "match_speed"))) return "speed matching not declared";
+    if (global_dials_only && !(same_everywhere(item(c, "tension")) && same_everywhere(item(c, "continuity")) &&
+                               same_everywhere(item(c, "bias"))))
+        return "per-key dials not declared";
+    return NULL;
 }
 
 static int run_case(const cJSON *c, const cJSON *rtol, const char *forced_rule, char *why, size_t size) {
@@ -224,9 +276,9 @@ static int run_case(const cJSON *c, const cJSON *rtol, const char *forced_rule, 
         double scale = num(item(key, "scale"));
         char what[64];
         snprintf(what, sizeof what, "incoming tangent of key %d", i);
-        ok = ok && close_to(s.tin + i * s.dim, item(key, "incoming"), s.dim, scale, tol_t, why, size, what);
+        ok &= close_to(s.tin + i * s.dim, item(key, "incoming"), s.dim, scale, tol_t, why, size, what, 0, i, 1);
         snprintf(what, sizeof what, "outgoing tangent of key %d", i);
-        ok = ok && close_to(s.tout + i * s.dim, item(key, "outgoing"), s.dim, scale, tol_t, why, size, what);
+        ok &= close_to(s.tout + i * s.dim, item(key, "outgoing"), s.dim, scale, tol_t, why, size, what, 1, i, 1);
     }
     static const char *quantity[3] = {"position", "velocity", "acceleration"};
     const cJSON *sample;
@@ -234,13 +286,13 @@ static int run_case(const cJSON *c, const cJSON *rtol, const char *forced_rule, 
         int i = (int)item(sample, "segment")->valuedouble;
         double x = num(item(sample, "t")), delta = s.t[i + 1] - s.t[i];
         double scale = num(item(cJSON_GetArrayItem(item(c, "segments"), i), "scale"));
-        for (int order = 0; order < 3 && ok; order++) {
+        for (int order = 0; order < 3; order++) {
             double got[MAXD];
             char what[128];
             tcb_eval(&s, i, x, order, got);
             snprintf(what, sizeof what, "%s of segment %d at t=%.17g (%s)", quantity[order], i, x, text(sample, "where"));
-            ok = close_to(got, item(sample, quantity[order]), s.dim, scale / pow(delta, order),
-                          num(item(rtol, quantity[order])), why, size, what);
+            ok &= close_to(got, item(sample, quantity[order]), s.dim, scale / pow(delta, order),
+                           num(item(rtol, quantity[order])), why, size, what, 2 + order, i, 0);
         }
     }
 done:
@@ -267,14 +319,41 @@ static char *slurp(const char *path) {
     return buf;
 }
 
+static void print_counts(const char *what, const long *counts, const char **names, int count) {
+    int any = 0;
+    for (int i = 0; i < count; i++) any |= counts[i] != 0;
+    if (!any) return;
+    printf("  by %s:", what);
+    for (int i = 0, first = 1; i < count; i++)
+        if (counts[i]) { printf("%s %s %ld", first ? "" : ",", names[i], counts[i]); first = 0; }
+    printf("\n");
+}
+
+static void print_places(const char *what, const long *counts) {
+    char names[PLACES + 1][32];
+    const char *pointers[PLACES + 1];
+    for (int i = 0; i <= PLACES; i++) {
+        if (i < PLACES) snprintf(names[i], sizeof names[i], "%s %d", what, i);
+        else snprintf(names[i], sizeof names[i], "%ss %d and on", what, PLACES);
+        pointers[i] = names[i];
+    }
+    print_counts(what, counts, pointers, PLACES + 1);
+}
+
 int main(int argc, char **argv) {
     const char *forced_rule = NULL, *path = NULL;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--rule") == 0 && i + 1 < argc) forced_rule = argv[++i];
+        else if (strcmp(argv[i], "--rules") == 0 && i + 1 < argc) only_rules = argv[++i];
+        else if (strcmp(argv[i], "--ends") == 0 && i + 1 < argc) only_ends = argv[++i];
+        else if (strcmp(argv[i], "--global-dials") == 0) global_dials_only = 1;
+        else if (strcmp(argv[i], "--no-match-speed") == 0) no_match_speed = 1;
+        else if (argv[i][0] == '-') { path = NULL; break; } /* an unknown option: the usage */
         else path = argv[i];
     }
     if (!path) {
-        fprintf(stderr, "usage: %s [--rule eberly|kochanek-bartels|span|barry-goldman] VECTORS.json\n", argv[0]);
+        fprintf(stderr, "usage: %s [--rule RULE] [--rules R1,R2] [--ends E1,E2] [--global-dials] "
+                        "[--no-match-speed] VECTORS.json\n", argv[0]);
         return 2;
     }
     char *body = slurp(path);
@@ -283,7 +362,7 @@ int main(int argc, char **argv) {
     free(body);
     if (!doc) { fprintf(stderr, "tcb_conformance: %s is not JSON\n", path); return 2; }
     const cJSON *rtol = item(item(doc, "tolerance"), "rtol"), *cases = item(doc, "cases"), *c;
-    int passed = 0, failed = 0;
+    int passed = 0, failed = 0, not_applicable = 0;
     if (bad_input || !cJSON_IsArray(cases) || cJSON_GetArraySize(cases) == 0) {
         fprintf(stderr, "tcb_conformance: %s holds no conformance vectors (no tolerance or no cases)\n", path);
         cJSON_Delete(doc);
@@ -291,11 +370,17 @@ int main(int argc, char **argv) {
     }
     cJSON_ArrayForEach(c, cases) {
         char why[512] = "";
-        if (run_case(c, rtol, forced_rule, why, sizeof why)) {
+        case_failures = 0;
+        if (refused(c)) {
+            not_applicable++;
+        } else if (run_case(c, rtol, forced_rule, why, sizeof why)) {
             passed++;
         } else {
             failed++;
-            printf("FAIL %s: %s\n", text(c, "id"), why);
+            int ends = index_of(text(c, "ends"), ENDS, 5);
+            if (ends >= 0) by_ends[ends]++;
+            if (case_failures > 1) printf("FAIL %s: %s (and %d more)\n", text(c, "id"), why, case_failures - 1);
+            else printf("FAIL %s: %s\n", text(c, "id"), why);
         }
         if (bad_input) {
             fprintf(stderr, "tcb_conformance: case %s of %s is malformed\n", text(c, "id"), path);
@@ -303,7 +388,15 @@ int main(int argc, char **argv) {
             return 2;
         }
     }
-    printf("%d passed, %d failed, of %d cases\n", passed, failed, passed + failed);
+    if (failed) {
+        printf("failures by what they are (count of failing quantities, or of cases):\n");
+        print_counts("quantity", by_quantity, QUANTITY, 5);
+        print_places("key", by_key);
+        print_places("segment", by_segment);
+        print_counts("ends", by_ends, ENDS, 5);
+    }
+    printf("%d passed, %d failed, %d not applicable, of %d cases\n", passed, failed, not_applicable,
+           passed + failed + not_applicable);
     cJSON_Delete(doc);
     return failed ? 1 : 0;
 }
