@@ -11,8 +11,13 @@ that many keys and measures inside the page:
 - **import**: a key file of 10,000 keys, from the call to the finished drawing (the progress
   note first), and one beyond the limit, which is refused with a message.
 
-Prints the median and the 95th percentile. Targets (issue 18): drag and play under 8 ms median
-and 16 ms p95 at 2,000 keys; 500 keys keeps 1.3 ms median; a 10^4-key import under 1 s.
+- **release** and **undo**: a drag's release and an undo, from the event to the next frame
+  on screen (after the redraw);
+- the 10^4-key import again with the table of keys and the export panel open.
+
+Prints the median and the 95th percentile. Targets: drag and play under 8 ms median and 16 ms
+p95 at 2,000 keys; 500 keys keeps 1.3 ms median; a release and an undo on screen in under
+50 ms at 2,000 keys; a 10^4-key import under 1 s whatever panels are open.
 
 Run: ``.venv/bin/python benchmarks/bench_explorer.py [--keys 6 500 2000] [--moves 200]``
 """
@@ -77,6 +82,32 @@ PLAY = """async (frames) => {
   return [spent[Math.floor(spent.length / 2)], spent[Math.floor(spent.length * 0.95)]];
 }"""
 
+RELEASE_UNDO = """async ([n, times]) => {
+  // a drag's release (the full redraw after the light ones during the drag) and an undo,
+  // each from the event to the end of its redraw, then to the next frame on screen
+  const ex = tcbviz.explorer.instances[0];
+  const k = Math.floor(n / 2), release = [], undo = [];
+  for (let r = 0; r < times; r++) {
+    if (!ex.keyNodes[k]) { ex.select([k]); ex.draw(); }
+    const dot = ex.keyNodes[k], box = dot.getBoundingClientRect();
+    const x = box.left + box.width / 2, y = box.top + box.height / 2;
+    dot.dispatchEvent(new PointerEvent('pointerdown', {clientX: x, clientY: y, pointerId: 1, bubbles: true}));
+    const to = {clientX: x + 7, clientY: y - 5, pointerId: 1, bubbles: true};
+    ex.svg.dispatchEvent(new PointerEvent('pointermove', to));
+    await new Promise(res => requestAnimationFrame(res));
+    let start = performance.now();
+    ex.svg.dispatchEvent(new PointerEvent('pointerup', to));
+    await new Promise(res => requestAnimationFrame(res));
+    release.push(performance.now() - start);
+    start = performance.now();
+    ex.undo();
+    await new Promise(res => requestAnimationFrame(res));
+    undo.push(performance.now() - start);
+  }
+  const mid = (a) => a.sort((p, q) => p - q)[Math.floor(a.length / 2)];
+  return [mid(release), Math.max(...release), mid(undo), Math.max(...undo)];
+}"""
+
 IMPORT = """async (text) => {
   const ex = tcbviz.explorer.instances[0];
   const start = performance.now();
@@ -111,21 +142,31 @@ def main(argv: list[str] | None = None) -> int:
             page.wait_for_function(
                 "window.tcbviz && window.tcbviz.explorer && tcbviz.explorer.instances.length"
             )
-            print(f"{'keys':>6}{'drag median':>13}{'p95':>8}{'play median':>13}{'p95':>8}   ms")
+            head = ("drag median", "p95", "play median", "p95", "release", "max", "undo", "max")
+            print(f"{'keys':>6}" + "".join(f"{h:>13}" for h in head) + "   ms")
             for n in args.keys:
                 assert page.evaluate(LOAD, [n, page.evaluate(KEYS, n)]) == n
                 drag = page.evaluate(DRAG, [n, args.moves])
                 play = page.evaluate(PLAY, args.moves)
-                print(f"{n:>6}{drag[0]:13.2f}{drag[1]:8.2f}{play[0]:13.2f}{play[1]:8.2f}")
+                edits = page.evaluate(RELEASE_UNDO, [n, 9])
+                print(f"{n:>6}" + "".join(f"{v:13.2f}" for v in (*drag, *play, *edits)))
+            print("targets at 2,000 keys: drag 8 ms median, 16 ms p95; release and undo on screen < 50 ms")
             limit = page.evaluate("tcbviz.explorer.KEY_LIMIT")
-            for n in (10_000, limit + 1):
+            imports = [(10_000, "panels closed"), (10_000, "table and export open"), (limit + 1, "")]
+            for n, panels in imports:
+                if panels == "table and export open":
+                    page.evaluate(
+                        "() => { const r = tcbviz.explorer.instances[0].root;"
+                        " r.querySelectorAll('details').forEach(d => { d.open = true; }); }"
+                    )
                 text = page.evaluate(KEYS, n)
                 wall = time.perf_counter()
                 spent, note, drawn = page.evaluate(IMPORT, text)
                 wall = time.perf_counter() - wall
                 message = page.inner_text(".tx-error")
                 print(
-                    f"import {n} keys: {spent:.0f} ms in the page ({wall:.2f} s with the transfer); "
+                    f"import {n} keys{', ' + panels if panels else ''}: {spent:.0f} ms in the page "
+                    f"({wall:.2f} s with the transfer); "
                     f"first note {note!r}; keys drawn {drawn}"
                     + (f"; refused: {message!r}" if drawn != n else "")
                 )

@@ -241,6 +241,34 @@ def test_the_handles_follow_a_dragged_key_as_tcbviz_plot_draws_them(page):
     np.testing.assert_allclose(drawn[1], outgoing, rtol=1e-12, atol=1e-9)
 
 
+DRAWING = """() => { const ex = tcbviz.explorer.instances[0];
+  return [ex.svg.getAttribute('viewBox'), ex.svg.innerHTML, ex.speedSvg ? ex.speedSvg.innerHTML : '',
+          ex.root.getAttribute('data-state')]; }"""
+FULL_DRAWING = "() => { tcbviz.explorer.instances[0].draw(); }"
+
+
+@pytest.mark.parametrize("move", [(9, -6), (0, -260)], ids=["inside the view", "out of the view"])
+def test_a_release_and_an_undo_draw_what_a_full_redraw_draws(page, move):
+    """A release redraws only the panels (and rescales the view when the curve has left it),
+    an undone drag only the moved keys' neighbourhood: both must leave the very drawing that
+    a full redraw of the same state gives (the oracle), and the undo the state before."""
+    before = page_state(page)
+    start = screen_of(page, NOTE_KEYS[3])
+    page.mouse.move(*start)
+    page.mouse.down()
+    page.mouse.move(start[0] + move[0], start[1] + move[1], steps=3)
+    page.mouse.up()
+    released = page.evaluate(DRAWING)
+    assert page_state(page)["points"][3] != NOTE_KEYS[3]
+    page.evaluate(FULL_DRAWING)
+    assert page.evaluate(DRAWING) == released
+    page.keyboard.press("Control+z")
+    undone = page.evaluate(DRAWING)
+    assert page_state(page) == before
+    page.evaluate(FULL_DRAWING)
+    assert page.evaluate(DRAWING) == undone
+
+
 # ---- 4. 3-D keys ------------------------------------------------------------------------------
 
 

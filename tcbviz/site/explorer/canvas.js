@@ -73,6 +73,33 @@
     return { x: box.x0 - pad, y: box.y0 - pad, w: box.x1 - box.x0 + 2 * pad, h: box.y1 - box.y0 + 2 * pad };
   };
 
+  /* The same drawing in frame ``f``: the viewBox, the y flip and every size given in screen
+   * pixels (strokes, key targets, the end tips, phantoms, beads, the dot) follow; the curve's
+   * samples do not depend on the frame. False where only a full draw will do (a grid, whose
+   * lines are the frame's; thousands of keys, drawn as one path). */
+  P.rescale = function (f) {
+    var st = this.state, self = this;
+    if (st.show.grid || !this.keyNodes || st.points.length > NODES_UP_TO || !this.scene) return false;
+    this.svg.setAttribute("viewBox", [f.x, f.y, f.w, f.h].join(" "));
+    if (!st.yDown) this.scene.setAttribute("transform", "matrix(1 0 0 -1 0 " + (2 * f.y + f.h) + ")");
+    var u = this.unit = this.pixel(f);
+    this.curveLayers.forEach(function (entry) {
+      if (entry.nodes.length) entry.nodes[0].parentNode.setAttribute("stroke-width", entry.layer.width * u);
+    });
+    this.combNode.setAttribute("stroke-width", u);
+    this.handleNodes.forEach(function (pair) {
+      if (pair) pair.forEach(function (line) { line.setAttribute("stroke-width", 1.5 * u); });
+    });
+    this.keyNodes.forEach(function (c) { if (c) c.setAttribute("r", (HIT + 0.5) * u); });
+    if (st.show.comb) this.drawComb();
+    this.drawPhantoms();
+    this.drawEndTips();
+    if (st.show.beads) this.drawBeads();
+    this.placeDot();
+    self.frame = f;
+    return true;
+  };
+
   /* Data units per CSS pixel on the canvas (keys and strokes keep their screen size). */
   P.pixel = function (f) {
     // the viewBox is fitted into the canvas whole ("meet"): the tighter of the two scales
@@ -347,6 +374,7 @@
     keys.forEach(function (i) {
       self.keyNodes[i].setAttribute("cx", st.points[i][0]);
       self.keyNodes[i].setAttribute("cy", st.points[i][1] || 0);
+      self.keyNodes[i].setAttribute("aria-label", self.describeKey(i)); // where a reader hears it is
     });
     if (this.handleNodes.length) {
       var done = {};

@@ -12,7 +12,7 @@
   "use strict";
   var ns = root.tcbviz, U = ns.view.ui, V = ns.view, S = ns.state, K = ns.keyio, TCB = ns.TCB;
   var DIALS = S.DIALS;
-  var RULE_COLOURS = U.RULE_COLOURS, KEY_LIMIT = U.KEY_LIMIT, PROGRESS_FROM = U.PROGRESS_FROM, LINK_KEYS = U.LINK_KEYS, ACTIVE = U.ACTIVE, el = U.el;
+  var RULE_COLOURS = U.RULE_COLOURS, KEY_LIMIT = U.KEY_LIMIT, PROGRESS_FROM = U.PROGRESS_FROM, EXPORTS_LIVE_UP_TO = U.EXPORTS_LIVE_UP_TO, LINK_KEYS = U.LINK_KEYS, ACTIVE = U.ACTIVE, el = U.el;
 
   function Explorer(root) {
     this.root = root;
@@ -263,7 +263,8 @@
     this.timeInput.value = i >= 0 ? st.times[i] : "";
     this.refreshLength();
     this.abLabel.textContent = st.compare ? "comparing with A (dashed)" : "";
-    if (this.filesBox.open || st.points.length <= PROGRESS_FROM) this.refreshExports(); // thousands of keys: when opened
+    // the key file and the code snippets of hundreds of keys: written when their panel opens
+    if (this.filesBox.open || st.points.length <= EXPORTS_LIVE_UP_TO) this.refreshExports();
     else this.exportsStale = true;
     if (this.tableBox.open && !this.editing) this.drawTable();
     this.describeSpeed();
@@ -292,9 +293,16 @@
   /* Go to a state from the history (null: there was none), keeping the choice that still exists. */
   P.travel = function (state, say) {
     if (!state) return;
+    // an undone drag moved a few keys: redraw their neighbourhood, as the drag did
+    var moved = S.movedKeys(this.state, state);
     this.state = state;
     this.select(this.selection.filter(function (k) { return k < state.points.length; }));
-    this.update(true);
+    if (moved && moved.length && this.update(false, moved)) {
+      this.writeHash();
+      this.settle();
+    } else if (!moved || moved.length) {
+      this.update(true);
+    }
     this.say(say);
   };
 

@@ -58,11 +58,27 @@
     });
   };
 
+  /* A drag redrew the keys it moved as it went: at its end the view is fitted to the curve
+   * (rescaled, not drawn again) and the panels follow. */
   P.endDrag = function () {
     this.dragging = undefined;
-    this.frame = null;
     this.writeHash();
-    this.draw();
+    this.settle();
+  };
+
+  /* After a redraw of a few keys (a drag, an undone drag): the frame a full redraw would fit,
+   * applied by rescaling what is drawn, and the panels; a full redraw where that cannot be. */
+  P.settle = function () {
+    var fit = this.fit(), f = this.frame;
+    var same = f && f.x === fit.x && f.y === fit.y && f.w === fit.w && f.h === fit.h; // nothing to rescale
+    if (!this.keyNodes || !(this.camera || same || this.rescale(fit))) {
+      this.frame = null;
+      this.draw();
+      return;
+    }
+    this.frame = fit;
+    this.drawTimeline();
+    this.refresh();
   };
 
   /* On empty canvas: a click adds a key on the nearest segment, halfway in time (a near miss

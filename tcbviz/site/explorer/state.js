@@ -187,6 +187,34 @@
     st.times = times;
   }
 
+  /* The keys whose points alone differ between states ``a`` and ``b`` (an undone drag), or
+   * null when anything else does (then the whole curve is drawn again). Points, times and
+   * the per-key arrays are compared value by value; every other field must be the same
+   * object or equal as JSON. */
+  function movedKeys(a, b) {
+    var n = a.points.length;
+    if (b.points.length !== n || a.times.length !== b.times.length) return null;
+    for (var i = 0; i < a.times.length; i++) if (a.times[i] !== b.times[i]) return null;
+    var same = DIALS.every(function (d) {
+      return a[d].every(function (v, k) { return v === b[d][k] && a.own[d][k] === b.own[d][k]; });
+    });
+    if (!same) return null;
+    var rest = Object.keys(a).concat(Object.keys(b)).filter(function (k) {
+      return ["points", "times", "own"].indexOf(k) < 0 && DIALS.indexOf(k) < 0;
+    });
+    for (var r = 0; r < rest.length; r++) {
+      var k = rest[r];
+      if (a[k] !== b[k] && JSON.stringify(a[k]) !== JSON.stringify(b[k])) return null;
+    }
+    var moved = [];
+    for (var j = 0; j < n; j++) {
+      var p = a.points[j], q = b.points[j];
+      if (p.length !== q.length) return null;
+      if (p.some(function (x, c) { return x !== q[c]; })) moved.push(j);
+    }
+    return moved;
+  }
+
   /* ---- undo: a bounded history of whole states ---- */
 
   function History(limit) { this.limit = limit || HISTORY; this.past = []; this.future = []; }
@@ -210,7 +238,7 @@
   var api = { DIALS: DIALS, SHOW: SHOW, FIELDS: FIELDS, HISTORY: HISTORY, NOTE_KEYS: NOTE_KEYS, clone: clone,
     copy: copy, defaultState: defaultState, fullTimes: fullTimes, normalise: normalise, options: options,
     insertKey: insertKey, removeKeys: removeKeys, setDial: setDial, clearOverrides: clearOverrides,
-    setDuration: setDuration, History: History };
+    setDuration: setDuration, movedKeys: movedKeys, History: History };
   if (typeof module !== "undefined" && module.exports) module.exports = api;
   else ns.state = api;
 })(globalThis);

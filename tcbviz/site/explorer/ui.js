@@ -13,6 +13,7 @@
   var ROWS = 100; // rows of the key table shown at once
   var KEY_LIMIT = 20000; // more keys than this are refused on import, with a message
   var PROGRESS_FROM = 2000;
+  var EXPORTS_LIVE_UP_TO = 500; // keys whose export texts follow every edit while their panel is closed
   var LINK_KEYS = 2000; // curves up to this size live in the URL // imports from this size say so before they start
   var HANDLES_UP_TO = 500; // keys whose handles are all drawn; beyond, the chosen keys' only
   var TICKS_UP_TO = 200; // keys whose time ticks are each a slider node; beyond, one path and one slider
@@ -122,5 +123,5 @@
   }
 
   ns.view = ns.view || {};
-  ns.view.ui = { SVG: SVG, RULE_COLOURS: RULE_COLOURS, SYMBOL: SYMBOL, BEADS: BEADS, ROWS: ROWS, KEY_LIMIT: KEY_LIMIT, PROGRESS_FROM: PROGRESS_FROM, LINK_KEYS: LINK_KEYS, HANDLES_UP_TO: HANDLES_UP_TO, TICKS_UP_TO: TICKS_UP_TO, NODES_UP_TO: NODES_UP_TO, HIT: HIT, ACTIVE: ACTIVE, el: el, fmt: fmt, tickText: tickText, speedOf: speedOf, niceStep: niceStep, ticks: ticks, samplesFor: samplesFor, track: track, addPaints: addPaints, pointsAttr: pointsAttr, chunkSize: chunkSize, chunksOf: chunksOf, chunkPoints: chunkPoints, hullBox: hullBox };
+  ns.view.ui = { SVG: SVG, RULE_COLOURS: RULE_COLOURS, SYMBOL: SYMBOL, BEADS: BEADS, ROWS: ROWS, KEY_LIMIT: KEY_LIMIT, PROGRESS_FROM: PROGRESS_FROM, EXPORTS_LIVE_UP_TO: EXPORTS_LIVE_UP_TO, LINK_KEYS: LINK_KEYS, HANDLES_UP_TO: HANDLES_UP_TO, TICKS_UP_TO: TICKS_UP_TO, NODES_UP_TO: NODES_UP_TO, HIT: HIT, ACTIVE: ACTIVE, el: el, fmt: fmt, tickText: tickText, speedOf: speedOf, niceStep: niceStep, ticks: ticks, samplesFor: samplesFor, track: track, addPaints: addPaints, pointsAttr: pointsAttr, chunkSize: chunkSize, chunksOf: chunksOf, chunkPoints: chunkPoints, hullBox: hullBox };
 })(globalThis);

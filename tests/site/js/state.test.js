@@ -100,3 +100,28 @@ test("options are what TCB.build takes: the state's keys, the closing time, the 
   assert.deepEqual(o.times, st.times);
   assert.equal(o.matchSpeed, false);
 });
+
+test("movedKeys names the keys whose points alone changed, and null for any other change", () => {
+  const st = S.defaultState();
+  const dragged = S.copy(st);
+  dragged.points[2] = [150, 90];
+  dragged.points[4] = [271, 256];
+  assert.deepEqual(S.movedKeys(st, dragged), [2, 4]);
+  assert.deepEqual(S.movedKeys(dragged, st), [2, 4]);
+  assert.deepEqual(S.movedKeys(st, S.copy(st)), []);
+  const timed = S.copy(dragged);
+  timed.times[3] = 3.5;
+  assert.equal(S.movedKeys(dragged, timed), null);
+  const dialled = S.copy(dragged);
+  S.setDial(dialled, "bias", 0.3, [1]);
+  assert.equal(S.movedKeys(dragged, dialled), null);
+  const ruled = S.copy(dragged);
+  ruled.rule = "span";
+  assert.equal(S.movedKeys(dragged, ruled), null);
+  const added = S.copy(dragged);
+  S.insertKey(added, 1, [0, 0], 0.5);
+  assert.equal(S.movedKeys(dragged, added), null);
+  const shown = S.copy(dragged);
+  shown.show.grid = !shown.show.grid;
+  assert.equal(S.movedKeys(dragged, shown), null);
+});
