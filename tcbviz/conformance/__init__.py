@@ -7,7 +7,8 @@ Its public names, each from a private module of one concern:
   ``_cases``;
 - :func:`run`, :class:`CaseInputs`, :class:`Report`, :class:`CaseResult`, :class:`Failure`,
   :class:`NotApplicable`, :class:`Supports` (``_harness``): run any implementation against
-  them, declaring what it supports (``_peers``: VTK's and the ``splines`` package's);
+  them, declaring what it supports (``_peers``: VTK's and the ``splines`` package's;
+  ``_diagnose``: which known variant of TCB reproduces a tool that fails);
 - :func:`identify` (``_identify``), :class:`ObservedKeys` and :func:`keys_from_samples`
   (``_observed``): which rule, ends and dials reproduce a tool's keys or samples (read by
   ``_inputs``).

@@ -145,6 +145,8 @@ class CaseResult:
     compared: int = 0
     failures: list[Failure] = field(default_factory=list)
     ends: str = ""
+    #: What the tool gave at each check, for :meth:`Report.diagnosis` (empty when not run).
+    observed: list[tuple] = field(default_factory=list, repr=False)
 
 
 @dataclass
@@ -228,6 +230,7 @@ class Report:
         lines.append(f"largest error of a passing case: {worst:.3g} of the tolerance")
         best = self.best_rule()
         if self.failed:
+            lines.insert(0, self.diagnosis())
             lines.append("by rule (its own cases passed; the other cases failed):")
             for rule, (passed, own, failed, other) in self.by_rule().items():
                 mark = "  <- the best fit" if rule == best else ""
@@ -250,6 +253,13 @@ class Report:
                 f"FAIL {result.id}: {result.message}" + (f" (and {others} more)" if others > 0 else "")
             )
         return "\n".join(lines)
+
+    def diagnosis(self) -> str:
+        """One sentence: the known variant of TCB that reproduces what the tool gave
+        (:func:`tcbviz.conformance._diagnose.diagnose`), or the nearest and where all break."""
+        from tcbviz.conformance._diagnose import diagnose
+
+        return diagnose(self).sentence()
 
     def _no_best(self) -> str:
         if not self.passed:
@@ -303,7 +313,9 @@ def run_case(
         result.status, result.message = "fail", f"raised {type(exc).__name__}: {exc}"
         result.failures.append(Failure("the build", "every key", np.inf, result.message))
         return result
-    for got, expected, scale, tolerance, what, quantity, place in _checks(built, inputs, record, rtol):
+    for got, expected, scale, tolerance, what, quantity, place, where in _checks(built, inputs, record, rtol):
+        if got is not None:
+            result.observed.append((*where, np.array(got, dtype=np.float64), scale, tolerance, what))
         ratio, message = _compare(got, expected, scale, tolerance, what)
         if got is not None and expected is not None:
             result.compared += 1
@@ -318,7 +330,8 @@ def run_case(
 
 
 def _checks(built: Built, inputs: CaseInputs, record: dict[str, Any], rtol: dict[str, float]) -> list[tuple]:
-    """Every comparison of a case: (got, expected, scale, tolerance, what, quantity, place)."""
+    """Every comparison of a case: (got, expected, scale, tolerance, what, quantity, place,
+    where), ``where`` saying how to compute the same quantity again (:mod:`._diagnose`)."""
     checks: list[tuple] = []
     tangents = built.tangents()
     if tangents is not None:
@@ -326,9 +339,13 @@ def _checks(built: Built, inputs: CaseInputs, record: dict[str, Any], rtol: dict
         for key in record["keys"]:
             i, scale = key["index"], _float(key["scale"])
             for side, values in (("incoming", incoming), ("outgoing", outgoing)):
-                what = f"{side} tangent of key {i}"
+                what, place, where = (
+                    f"{side} tangent of key {i}",
+                    f"key {i}",
+                    ("tangent", i, side == "outgoing", None),
+                )
                 checks.append(
-                    (values[i], key[side], scale, rtol["tangent"], what, f"{side} tangent", f"key {i}")
+                    (values[i], key[side], scale, rtol["tangent"], what, f"{side} tangent", place, where)
                 )
     times = inputs.times
     for sample in record["samples"]:
@@ -337,10 +354,9 @@ def _checks(built: Built, inputs: CaseInputs, record: dict[str, Any], rtol: dict
         scale = _float(record["segments"][segment]["scale"])
         for order, name in enumerate(QUANTITIES):
             got = built.evaluate(segment, t, order)
-            where = f"{name} of segment {segment} at t={t!r} ({sample['where']})"
-            checks.append(
-                (got, sample[name], scale / delta**order, rtol[name], where, name, f"segment {segment}")
-            )
+            what = f"{name} of segment {segment} at t={t!r} ({sample['where']})"
+            place, where = f"segment {segment}", ("sample", segment, order, t)
+            checks.append((got, sample[name], scale / delta**order, rtol[name], what, name, place, where))
     return checks
 
 

@@ -351,7 +351,7 @@ def test_cli_unwritable_output_is_one_error_line(tmp_path, capsys):
 def test_cli_run_names_the_best_rule_and_the_failing_cases(capsys):
     assert main(["vectors", "--run", "vtk"]) == 1
     out = capsys.readouterr().out
-    assert "<- the best fit" in out.split("span", 1)[1].splitlines()[0]
+    assert "<- the best fit" in next(line for line in out.splitlines() if line.startswith("  span "))
     assert "FAIL two/span/natural/free/global" in out
     assert main(["vectors", "--run", "tcbviz"]) == 0
     assert capsys.readouterr().out.startswith(f"{len(CASES)} passed, 0 failed")
@@ -474,3 +474,59 @@ def test_no_best_fit_when_nothing_passes_or_two_rules_tie():
     document = {**DOC, "cases": [c for c in DOC["cases"] if c["id"] in shared]}
     tie = harness.run(harness.tcbviz_implementation, document)
     assert tie.failed == [] and tie.best_rule() is None
+
+
+# ---- the diagnosis: which known variant reproduces the tool ----------------------------------
+
+
+def _variant_tool(convention=None, rule=None, ends=None):
+    """tcbviz read as a shipped variant would: a dial convention, a fixed rule or fixed ends."""
+    from tcbviz import TCBSpline
+
+    def implementation(inputs):
+        tension, continuity, bias = inputs.tension, inputs.continuity, inputs.bias
+        if convention == "flipped continuity":  # Westwood's WWMath TCBSpline3DClass reads it so
+            continuity = -continuity
+        elif convention == "swapped":
+            continuity, bias = bias, continuity
+        kind = inputs.ends if ends is None or inputs.ends in ("closed", "tangents") else ends
+        spline = TCBSpline(
+            inputs.points, inputs.times, tension=tension, continuity=continuity, bias=bias,
+            rule=rule or inputs.rule, match_speed=inputs.match_speed,
+            ends=inputs.end_tangents if kind == "tangents" else kind,
+        )  # fmt: skip
+        return harness._TCBvizBuilt(spline)
+
+    return implementation
+
+
+@pytest.mark.parametrize(
+    ("tool", "sentence"),
+    [
+        (_variant_tool("flipped continuity"), "continuity with the opposite sign reproduces all"),
+        (_variant_tool("swapped"), "continuity and bias swapped reproduces all"),
+        (
+            _variant_tool(rule="span", ends="reflect"),
+            "the span rule for every case, reflect ends for every open curve reproduces all",
+        ),
+    ],
+    ids=["flipped continuity", "continuity and bias swapped", "span rule and reflect ends"],
+)
+def test_the_diagnosis_names_the_variant_a_tool_implements(tool, sentence):
+    """Oracle: the planted variant itself. The report says it in one sentence, at the top."""
+    report = harness.run(tool)
+    assert report.failed, "the variant differs from the reference somewhere"
+    assert sentence in report.diagnosis()
+    assert report.summary().splitlines()[0] == report.diagnosis()
+
+
+def test_where_no_variant_fits_the_nearest_and_its_misses_are_named():
+    """VTK: the span rule but for its two-key natural ends (test_vtk_passes_exactly_the_span_cases
+    names those four cases); they are what the nearest variant does not reproduce."""
+    from tcbviz.conformance._diagnose import diagnose
+
+    found = diagnose(harness.run(peers.vtk_kochanek_spline))
+    assert not found.fits and found.variant.rule == "span" and found.variant.changes == 1
+    assert sorted(found.missed) == sorted(f"two/{rule}/natural/free/global" for rule in RULES)
+    assert found.reproduced == found.applicable - 4
+    assert harness.run(harness.tcbviz_implementation).diagnosis().startswith("diagnosis: nothing to diagnose")

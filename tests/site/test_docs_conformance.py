@@ -39,6 +39,6 @@ def test_the_page_quotes_the_counts_the_vectors_give():
 
     report = harness.run(peers.vtk_kochanek_spline)
     head = report.summary().splitlines()
-    assert f"   $ tcbviz vectors --run vtk\n   {head[0]}\n" in PAGE
-    for line in head[3:12]:  # the rules, and the failures grouped
+    assert f"   $ tcbviz vectors --run vtk\n   {head[0]}\n   {head[1]}\n" in PAGE  # the diagnosis, the counts
+    for line in head[4:13]:  # the rules, and the failures grouped
         assert f"   {line}\n" in PAGE
