@@ -156,21 +156,26 @@ def _pairs(values: Any) -> list[list[str]]:
     return [[repr(float(x)), float(x).hex()] for x in np.ravel(values)]
 
 
-def _missed(results: list[Any], inputs: dict[str, Any], variant: Variant) -> list[tuple[str, str]]:
-    """(case id, first check it breaks) of each case that ``variant`` does not reproduce."""
+def _missed(results: list[Any], inputs: dict[str, Any], variant: Variant, most: float = np.inf) -> list:
+    """(case id, first check it breaks) of each case that ``variant`` does not reproduce; the
+    count stops past ``most`` (a variant that misses more cannot be the one looked for)."""
     missed = []
     for result in results:
         where = _reproduces(_read(inputs[result.id], variant), result.observed)
         if where:
             missed.append((result.id, where))
+            if len(missed) > most:
+                break
     return missed
 
 
 def diagnose(report: Report, document: dict[str, Any] | None = None) -> Diagnosis:
     """The simplest variant that reproduces every applicable case of ``report``, or the nearest.
 
-    Every variant is scored on the failing cases (where the tool and the reference differ);
-    one that reproduces all of them is then checked on the passing cases too.
+    First pass: each variant until its first failing case that it does not reproduce (most
+    are refuted at once, where the tool and the reference differ); one that reproduces them
+    all is checked on the passing cases too. Second pass, when none fits: the variant that
+    misses the fewest failing cases (each count stops once it passes the best so far).
     """
     from tcbviz.conformance._harness import CaseInputs
 
@@ -182,15 +187,16 @@ def diagnose(report: Report, document: dict[str, Any] | None = None) -> Diagnosi
     if not failing:
         return Diagnosis(None, applicable, applicable, False)
     inputs = {r.id: CaseInputs.from_record(records[r.id]) for r in failing + passing}
-    tally: dict[Variant, int] = {}
+    for variant in variants():
+        if not _missed(failing, inputs, variant, most=0) and not _missed(passing, inputs, variant, most=0):
+            return Diagnosis(variant, applicable, applicable, True)
+    nearest, fewest = None, np.inf
     breaks: Counter[str] = Counter()
     for variant in variants():
-        missed = _missed(failing, inputs, variant)
-        tally[variant] = len(failing) - len(missed)
+        missed = _missed(failing, inputs, variant, most=fewest)
         breaks.update(where for _, where in missed)
-        if not missed and not _missed(passing, inputs, variant):
-            return Diagnosis(variant, applicable, applicable, True)
-    nearest = max(tally, key=lambda v: (tally[v], -v.changes))
+        if len(missed) < fewest:
+            nearest, fewest = variant, len(missed)
     missed_ids = [cid for cid, _ in _missed(failing + passing, inputs, nearest)]
     first = breaks.most_common(1)[0][0] if breaks else "no check"
     return Diagnosis(replace(nearest), applicable - len(missed_ids), applicable, False, first, missed_ids)

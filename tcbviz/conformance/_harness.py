@@ -109,6 +109,21 @@ class Supports:
     per_key_dials: bool = True
     match_speed: bool = True
 
+    def __post_init__(self) -> None:
+        known = {"rules": ("eberly", "kochanek-bartels", "span", "barry-goldman"),
+                 "ends": ("natural", "duplicate", "reflect", "closed", "tangents")}  # fmt: skip
+        for name, allowed in known.items():
+            given = getattr(self, name)
+            if given is None:
+                continue
+            if isinstance(given, str) or not len(given):
+                raise ValueError(f"Supports {name} must be a non-empty tuple of names, got {given!r}")
+            for index, value in enumerate(given):
+                if value not in allowed:
+                    raise ValueError(
+                        f"Supports {name}[{index}] is {value!r}, not one of {', '.join(allowed)}"
+                    )
+
     def refuses(self, inputs: CaseInputs) -> str:
         """Why the tool cannot express ``inputs`` (empty when it can)."""
         if self.rules is not None and inputs.rule not in self.rules:

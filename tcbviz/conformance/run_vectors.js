@@ -113,5 +113,10 @@ if (failed) {
   }
 }
 const applicable = doc.cases.length - notApplicable;
+if (applicable === 0) { // nothing was run: no pass to report
+  console.error("run_vectors: no case is applicable to what was declared (" + args.join(" ") +
+    "); rules are eberly, kochanek-bartels, span, barry-goldman; ends natural, duplicate, reflect, closed, tangents");
+  process.exit(2);
+}
 console.log(`${applicable - failed} passed, ${failed} failed, ${notApplicable} not applicable, of ${doc.cases.length} cases`);
 process.exit(failed ? 1 : 0);

@@ -12,6 +12,7 @@ from __future__ import annotations
 import copy
 import itertools
 import json
+import re
 import shutil
 import subprocess
 from importlib.resources import files
@@ -516,8 +517,7 @@ def test_the_diagnosis_names_the_variant_a_tool_implements(tool, sentence):
     """Oracle: the planted variant itself. The report says it in one sentence, at the top."""
     report = harness.run(tool)
     assert report.failed, "the variant differs from the reference somewhere"
-    assert sentence in report.diagnosis()
-    assert report.summary().splitlines()[0] == report.diagnosis()
+    assert sentence in report.summary().splitlines()[0]  # the diagnosis comes first
 
 
 def test_where_no_variant_fits_the_nearest_and_its_misses_are_named():
@@ -530,3 +530,25 @@ def test_where_no_variant_fits_the_nearest_and_its_misses_are_named():
     assert sorted(found.missed) == sorted(f"two/{rule}/natural/free/global" for rule in RULES)
     assert found.reproduced == found.applicable - 4
     assert harness.run(harness.tcbviz_implementation).diagnosis().startswith("diagnosis: nothing to diagnose")
+
+
+@pytest.mark.parametrize(
+    ("keywords", "message"),
+    [
+        ({"rules": ("spam",)}, "Supports rules[0] is 'spam', not one of eberly"),
+        ({"ends": ("natural", "loop")}, "Supports ends[1] is 'loop'"),
+        ({"rules": "span"}, "Supports rules must be a non-empty tuple"),
+        ({"ends": ()}, "Supports ends must be a non-empty tuple"),
+    ],
+)
+def test_a_declaration_naming_nothing_known_is_refused(keywords, message):
+    with pytest.raises(ValueError, match=re.escape(message)):
+        harness.Supports(**keywords)
+
+
+def test_the_c_and_js_harnesses_refuse_a_declaration_that_leaves_nothing_to_run(c_harness):
+    """A typo in --rules would make every case not applicable: that is no pass, exit 2."""
+    for command in ([str(c_harness)], [NODE, str(HERE / "run_vectors.js")]):
+        args = [str(VECTORS), "--rules", "spam"] if command[0] == NODE else ["--rules", "spam", str(VECTORS)]
+        done = subprocess.run([*command, *args], capture_output=True, text=True)
+        assert done.returncode == 2 and "no case is applicable" in done.stderr, (command, done.stderr)

@@ -388,6 +388,12 @@ int main(int argc, char **argv) {
             return 2;
         }
     }
+    if (passed + failed == 0) { /* nothing was run: no pass to report */
+        fprintf(stderr, "tcb_conformance: no case is applicable to what was declared; rules are eberly, "
+                        "kochanek-bartels, span, barry-goldman; ends natural, duplicate, reflect, closed, tangents\n");
+        cJSON_Delete(doc);
+        return 2;
+    }
     if (failed) {
         printf("failures by what they are (count of failing quantities, or of cases):\n");
         print_counts("quantity", by_quantity, QUANTITY, 5);
