@@ -264,16 +264,7 @@ def test_the_js_harness_counts_every_failure_of_a_port_and_declared_support(tmp_
     done = subprocess.run(
         [NODE, str(HERE / "run_vectors.js"), str(VECTORS), str(port)], capture_output=True, text=True
     )
-    from tcbviz import TCBSpline
-
-    def flipped(inputs):
-        ends = inputs.end_tangents if inputs.ends == "tangents" else inputs.ends
-        spline = TCBSpline(
-            inputs.points, inputs.times, tension=inputs.tension, continuity=-inputs.continuity,
-            bias=inputs.bias, rule=inputs.rule, match_speed=inputs.match_speed, ends=ends,
-        )  # fmt: skip
-        return harness._TCBvizBuilt(spline)
-
+    flipped = _variant_tool("flipped continuity")
     assert done.returncode == 1 and _failing_ids(done.stdout) == set(harness.run(flipped).failed)
     groups = _groups(done.stdout)
     assert sum(groups["ends"].values()) == len(_failing_ids(done.stdout))
@@ -419,16 +410,7 @@ def test_every_failure_is_kept_and_grouped_by_what_it_is():
 def test_a_case_keeps_all_its_failures_not_only_the_first():
     """A tool whose continuity has the opposite sign fails tangents and positions of many keys
     and segments in one case; the first failure is one of them, the count says how many."""
-    from tcbviz import TCBSpline
-
-    def flipped(inputs):
-        ends = inputs.end_tangents if inputs.ends == "tangents" else inputs.ends
-        spline = TCBSpline(
-            inputs.points, inputs.times, tension=inputs.tension, continuity=-inputs.continuity,
-            bias=inputs.bias, rule=inputs.rule, match_speed=inputs.match_speed, ends=ends,
-        )  # fmt: skip
-        return harness._TCBvizBuilt(spline)
-
+    flipped = _variant_tool("flipped continuity")
     report = harness.run(flipped)
     case = next(r for r in report.results if r.id == "wave5/span/natural/free/global")
     assert case.status == "fail" and len(case.failures) > 10
