@@ -20,6 +20,7 @@ lines: the child's pid when it starts, and its exit status when it ends.
 
 from __future__ import annotations
 
+import atexit
 import contextlib
 import json
 import os
@@ -126,8 +127,20 @@ class _Helper:
             cwd=tempfile.gettempdir(),
         )
         self.startup = {k: v for k, v in os.environ.items() if k.startswith(_STARTUP) and k != "PYTHONPATH"}
+        atexit.register(self.close)
         if self._line(timeout=120) != "ready":
             raise RuntimeError("the warm helper did not start")
+
+    def close(self) -> None:
+        """End the helper: its input closed, it leaves its loop (killed if it does not)."""
+        assert self.process.stdin is not None and self.process.stdout is not None
+        self.process.stdin.close()
+        try:
+            self.process.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            self.process.kill()
+            self.process.wait()
+        self.process.stdout.close()
 
     def _line(self, timeout: float | None) -> str | None:
         """The helper's next line, or None when ``timeout`` passes first."""
