@@ -247,6 +247,23 @@ def open_page(browser: Any, url: str, wait: bool = True, clock: bool = False, in
     return _Lease(key, ctx, page, listeners), page, problems
 
 
+def spline_of(state: dict) -> Any:
+    """The curve a page state describes, built by Python (:class:`tcbviz.TCBSpline`)."""
+    from tcbviz import TCBSpline
+
+    ends = state["ends"]
+    return TCBSpline(
+        state["points"],
+        state["times"] if ends != "closed" or len(state["times"]) > len(state["points"]) else None,
+        tension=state["tension"],
+        continuity=state["continuity"],
+        bias=state["bias"],
+        rule=state["rule"],
+        ends=tuple(ends) if isinstance(ends, list) else ends,
+        match_speed=state["matchSpeed"],
+    )
+
+
 def page_state(page: Any) -> dict:
     """The first explorer's state, as its data-state attribute shows it."""
     return json.loads(page.get_attribute(".tcbviz-explorer", "data-state"))

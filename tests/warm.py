@@ -196,7 +196,7 @@ class WarmRun:
         return self.returncode
 
     def poll(self) -> int | None:
-        return self.returncode if self.returncode is not None else None
+        return self.returncode
 
     def kill(self) -> None:
         if self.returncode is None:

@@ -20,13 +20,15 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from tcbviz.conformance import _vectors as _vectors
+from tcbviz.core._ends import END_CONDITIONS
+from tcbviz.core._tangents import RULES
 
 if TYPE_CHECKING:
     from tcbviz.conformance._harness import CaseInputs, Report
 
-RULE_NAMES = ("eberly", "kochanek-bartels", "span", "barry-goldman")
+RULE_NAMES = tuple(RULES)
 #: The end conditions a tool may use for every open curve whatever it is asked.
-PHANTOM_FREE_ENDS = ("natural", "duplicate", "reflect")
+PHANTOM_FREE_ENDS = tuple(e for e in END_CONDITIONS if e != "closed")
 #: Dial conventions seen in shipped engines, as (name, transform of (τ, γ, β)).
 CONVENTIONS = {
     "": lambda t, c, b: (t, c, b),
@@ -134,7 +136,7 @@ def _read(inputs: CaseInputs, variant: Variant) -> Any:
 
 def _reproduces(spline: Any, checks: list[tuple]) -> str:
     """Empty when ``spline`` gives what the tool gave at every check; else where it first does not."""
-    from tcbviz.conformance._harness import _compare, _TCBvizBuilt
+    from tcbviz.conformance._harness import _compare_values, _TCBvizBuilt
 
     if spline is None:
         return "the build"
@@ -145,15 +147,12 @@ def _reproduces(spline: Any, checks: list[tuple]) -> str:
             if kind == "tangent"
             else built.evaluate(index, t, order)
         )
-        ratio, _ = _compare(got, _pairs(mine), scale, tolerance, place)
+        ratio, _ = _compare_values(
+            got, np.asarray(mine, dtype=np.float64).reshape(-1), scale, tolerance, place
+        )
         if ratio > 1.0:
             return place
     return ""
-
-
-def _pairs(values: Any) -> list[list[str]]:
-    """Values as the vectors write them (decimal and hex), for the harness's comparison."""
-    return [[repr(float(x)), float(x).hex()] for x in np.ravel(values)]
 
 
 def _missed(results: list[Any], inputs: dict[str, Any], variant: Variant, most: float = np.inf) -> list:

@@ -110,8 +110,10 @@ class Supports:
     match_speed: bool = True
 
     def __post_init__(self) -> None:
-        known = {"rules": ("eberly", "kochanek-bartels", "span", "barry-goldman"),
-                 "ends": ("natural", "duplicate", "reflect", "closed", "tangents")}  # fmt: skip
+        from tcbviz.core._ends import END_CONDITIONS
+        from tcbviz.core._tangents import RULES
+
+        known = {"rules": tuple(RULES), "ends": (*END_CONDITIONS, "tangents")}
         for name, allowed in known.items():
             given = getattr(self, name)
             if given is None:
@@ -288,7 +290,11 @@ class Report:
 def _compare(got: Any, expected: list[Any] | None, scale: float, rtol: float, what: str) -> tuple[float, str]:
     if expected is None:
         return 0.0, ""
-    want = _array(expected)
+    return _compare_values(got, _array(expected), scale, rtol, what)
+
+
+def _compare_values(got: Any, want: FloatArray, scale: float, rtol: float, what: str) -> tuple[float, str]:
+    """The error of ``got`` against ``want`` over the tolerance, and a message beyond 1."""
     if got is None:
         return 0.0, ""
     got = np.asarray(got, dtype=np.float64).reshape(-1)

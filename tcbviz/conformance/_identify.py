@@ -132,6 +132,12 @@ class Identification:
     def fitting(self) -> list[Candidate]:
         return [c for c in self.candidates if c.fits]
 
+    @property
+    def one_curve(self) -> bool:
+        """Whether several hypotheses fit and all of them are the same curve here."""
+        fitting = self.fitting
+        return len(fitting) > 1 and len(self.alike) == 1 and len(self.alike[0]) == len(fitting)
+
     def to_json(self) -> dict[str, Any]:
         """Everything, as plain JSON values (``tcbviz identify --json``)."""
         return {
@@ -457,14 +463,13 @@ def identify(
             candidates.append(candidate)
     result = Identification(keys, candidates, index, assumptions)
     result.alike = _alike(result.fitting, around, floor, scale)
-    one_curve = len(result.alike) == 1 and len(result.alike[0]) == len(result.fitting) > 1
     if not keys.closed:
         end_scale = [
             max(float(np.abs((P[1] - P[0]) / (keys.times[1] - keys.times[0])).max()), 1e-300),
             max(float(np.abs((P[-1] - P[-2]) / (keys.times[-1] - keys.times[-2])).max()), 1e-300),
         ]
         result.ends = _end_conditions(keys, float(np.max(floor)), *end_scale)
-        if assumptions.get("global") and (len(result.fitting) == 1 or one_curve):
+        if assumptions.get("global") and (len(result.fitting) == 1 or result.one_curve):
             # one curve (under one name or several): its dials predict the phantom ends' tangents
             result.ends[1:2] = _phantom_ends(keys, result.fitting[0], float(np.max(floor)), end_scale)
     result.verdict = _verdict(result)
@@ -511,8 +516,7 @@ def _verdict(result: Identification) -> str:
         assumed = f" (assuming {', '.join(named)})"
     noise = result.keys.sample_noise
     noisy = f", within the samples' noise ({noise:.1g} of the curve's size)" if noise else ""
-    one_curve = len(fitting) > 1 and len(result.alike) == 1 and len(result.alike[0]) == len(fitting)
-    if len(fitting) == 1 or one_curve:
+    if len(fitting) == 1 or result.one_curve:
         c, rules = fitting[0], {c.rule for c in fitting}
         if len(fitting) == 1:
             named, same = f"the {c.rule} rule{', match_speed' if c.match_speed else ''}", ""

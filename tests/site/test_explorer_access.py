@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers import NOTE_KEYS, ROOT, build_site, open_page, page_state, require, screen_of
+from helpers import NOTE_KEYS, ROOT, build_site, open_page, page_state, require, screen_of, spline_of
 
 from tcbviz import TCBSpline
 
@@ -158,16 +158,6 @@ KEY_IN_FOCUS = "tcbviz.explorer.instances[0].keyNodes.indexOf(document.activeEle
 CHOSEN = "tcbviz.explorer.instances[0].selection"
 
 
-def _python_spline(state: dict) -> TCBSpline:
-    """The curve a page state describes, built by Python."""
-    ends = state["ends"]
-    return TCBSpline(
-        state["points"], state["times"], tension=state["tension"], continuity=state["continuity"],
-        bias=state["bias"], rule=state["rule"], match_speed=state["matchSpeed"],
-        ends=tuple(np.array(e, dtype=float) for e in ends) if isinstance(ends, list) else ends,
-    )  # fmt: skip
-
-
 def _tab_order(page) -> list[list]:
     """What Tab reaches, from the explorer's first control until the focus leaves it."""
     page.focus(".tcbviz-explorer select")
@@ -211,7 +201,7 @@ def test_the_arrows_move_an_end_tangent_handle_as_a_drag_would(browser, site):
     expected = [before["ends"][0][0] + 3 / delta, before["ends"][0][1] + 30 / delta]
     assert after["ends"][0] == pytest.approx(expected, rel=1e-12) and after["ends"][1] == before["ends"][1]
     assert after["points"] == before["points"]  # the keys stayed where they were
-    spline = _python_spline(after)
+    spline = spline_of(after)
     assert spline.outgoing[0] == pytest.approx(expected, rel=1e-12)
     assert page.evaluate("document.activeElement.getAttribute('aria-label')").startswith("start tangent")
     assert problems == []
@@ -251,7 +241,7 @@ def test_the_keyboard_chooses_several_keys_clears_the_choice_and_adds_a_key(brow
     added = page_state(page)
     t = (state["times"][2] + state["times"][3]) / 2
     assert len(added["points"]) == 7 and added["times"][3] == t
-    spline = _python_spline(state)
+    spline = spline_of(state)
     assert added["points"][3] == pytest.approx(spline(t), abs=1e-9)
     assert page.evaluate(KEY_IN_FOCUS) == 3 and page.evaluate(CHOSEN) == [3]
     page.keyboard.press("End")

@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import warm
-from helpers import NOTE_KEYS, ROOT, build_site, key_file, open_page, page_state, screen_of
+from helpers import NOTE_KEYS, ROOT, build_site, key_file, open_page, page_state, screen_of, spline_of
 
 from tcbviz import TCBSpline
 from tcbviz.core._ends import neighbours
@@ -42,21 +42,6 @@ def page(browser, site):
     ctx.close()
 
 
-def _spline(state: dict) -> TCBSpline:
-    """The curve a page state describes, built by Python."""
-    ends = state["ends"]
-    return TCBSpline(
-        state["points"],
-        state["times"] if ends != "closed" or len(state["times"]) > len(state["points"]) else None,
-        tension=state["tension"],
-        continuity=state["continuity"],
-        bias=state["bias"],
-        rule=state["rule"],
-        ends=tuple(ends) if isinstance(ends, list) else ends,
-        match_speed=state["matchSpeed"],
-    )
-
-
 def _page_spline(page, field: str = "spline"):
     return page.evaluate(
         f"() => {{ const s = tcbviz.explorer.instances[0].{field}; "
@@ -66,7 +51,7 @@ def _page_spline(page, field: str = "spline"):
 
 def _assert_same_curve(page, state: dict | None = None) -> None:
     state = state or page_state(page)
-    spline = _spline(state)
+    spline = spline_of(state)
     incoming, outgoing, times = _page_spline(page)
     np.testing.assert_allclose(incoming, spline.incoming, rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(outgoing, spline.outgoing, rtol=1e-12, atol=1e-12)
@@ -236,7 +221,7 @@ def test_the_handles_follow_a_dragged_key_as_tcbviz_plot_draws_them(page):
         """() => ["tx-in", "tx-out"].map(c => Array.from(document.querySelectorAll("polyline." + c),
              l => l.getAttribute("points").split(" ").map(p => p.split(",").map(Number))))"""
     )
-    incoming, outgoing = handle_segments(_spline(state))
+    incoming, outgoing = handle_segments(spline_of(state))
     np.testing.assert_allclose(drawn[0], incoming, rtol=1e-12, atol=1e-9)
     np.testing.assert_allclose(drawn[1], outgoing, rtol=1e-12, atol=1e-9)
 
@@ -319,7 +304,7 @@ def test_a_loops_closing_time_and_the_durations_are_typed_in_the_table(page):
     page.fill(_cell(page, 1, "Δt"), "2.5")  # key 1 to key 2 now takes 2.5: later keys keep their steps
     page.keyboard.press("Tab")
     assert page_state(page)["times"] == [0, 1, 3.5, 4.5, 5.5, 6.5, 9.0]
-    spline = _spline(page_state(page))
+    spline = spline_of(page_state(page))
     assert spline.times[2] - spline.times[1] == 2.5
     assert page.locator(".tx-duration").count() == 6  # the durations, shown on the timeline
 
@@ -355,7 +340,7 @@ def test_ab_draws_a_over_b_with_the_speed_difference(page):
     assert state["compare"]["tension"] == [0] * 6 and state["tension"][3] == 0.9
     assert page.locator(".tx-compare polyline").count() >= 1
     assert page.locator(".tx-speedcompare").count() == 1 and page.locator(".tx-diff").count() == 1
-    a, b = _spline(state["compare"]), _spline(state)
+    a, b = spline_of(state["compare"]), spline_of(state)
     t = np.linspace(0, 5, 401)
     diff = np.abs(np.linalg.norm(b.derivative(t), axis=1) - np.linalg.norm(a.derivative(t), axis=1))
     text = page.inner_text(".tx-speedtext")
@@ -388,7 +373,7 @@ def test_the_vectors_at_the_play_dot_are_the_derivatives(page):
     page.evaluate("() => document.querySelector('input[aria-label=\"velocity and acceleration\"]').click()")
     page.fill("input[aria-label='scrub the time']", "0.37")
     t = page.evaluate("tcbviz.explorer.instances[0].playTime")
-    spline = _spline(page_state(page))
+    spline = spline_of(page_state(page))
     h = 5 / 5 / 3  # the drawing scale: the mean step over 3, as a handle
     for kind, order, scale in (("velocity", 1, h), ("acceleration", 2, h * h)):
         line = page.evaluate(
@@ -405,7 +390,7 @@ def test_the_curvature_comb_teeth_are_the_curvature(page):
     teeth = [
         [float(v) for v in re.split(r"[ L]", m)] for m in re.findall(r"M([^ML]+ [^ML]+L[^ML]+ [^ML]+)", d)
     ]
-    spline = _spline(page_state(page))
+    spline = spline_of(page_state(page))
     per = 4000 // 5
     times = np.concatenate([i + np.arange(per) / per for i in range(5)])
     v, a = spline.derivative(times, 1), spline.derivative(times, 2)
@@ -437,13 +422,13 @@ def test_the_speed_plot_has_ticks_a_readout_and_both_one_sided_speeds(page):
     page.mouse.move(box["x"] + box["width"] * 0.6, box["y"] + box["height"] / 2)
     read = page.text_content(".tx-readout")
     t, v = (float(x) for x in re.fullmatch(r"t = ([\d.e+-]+), speed ([\d.e+-]+)", read).groups())
-    spline = _spline(page_state(page))
+    spline = spline_of(page_state(page))
     assert v == pytest.approx(np.linalg.norm(spline.derivative(t)), rel=1e-5)
     # key 2 with continuity -0.6: a corner, two speeds
     page.focus(".tx-keydot >> nth=2")
     page.fill("input[aria-label='continuity value']", "-0.6")
     page.dispatch_event("input[aria-label='continuity value']", "change")
-    spline = _spline(page_state(page))
+    spline = spline_of(page_state(page))
     text = page.inner_text(".tx-speedtext")
     before, after = (float(x) for x in re.search(r"arriving ([\d.e+-]+), leaving ([\d.e+-]+)", text).groups())
     assert before == pytest.approx(np.linalg.norm(spline.incoming[2]), rel=1e-5)
@@ -467,7 +452,7 @@ def test_download_key_file_and_copy_as_code_in_python_and_javascript(page, tmp_p
     assert json.loads(keys.read_text()) == key_file(page)
     plotted = warm.run("tcbviz", "plot", str(keys), "--out", str(tmp_path / "k.png"), text=True)
     assert plotted.returncode == 0, plotted.stderr
-    spline = _spline(page_state(page))
+    spline = spline_of(page_state(page))
     page.click("button:has-text('copy Python')")
     scope: dict = {}
     exec(page.evaluate("tcbviz.explorer.instances[0].lastCopied"), scope)

@@ -78,7 +78,7 @@
    * samples do not depend on the frame. False where only a full draw will do (a grid, whose
    * lines are the frame's; thousands of keys, drawn as one path). */
   P.rescale = function (f) {
-    var st = this.state, self = this;
+    var st = this.state;
     if (st.show.grid || !this.keyNodes || st.points.length > NODES_UP_TO || !this.scene) return false;
     this.svg.setAttribute("viewBox", [f.x, f.y, f.w, f.h].join(" "));
     if (!st.yDown) this.scene.setAttribute("transform", "matrix(1 0 0 -1 0 " + (2 * f.y + f.h) + ")");
@@ -96,7 +96,6 @@
     this.drawEndTips();
     if (st.show.beads) this.drawBeads();
     this.placeDot();
-    self.frame = f;
     return true;
   };
 

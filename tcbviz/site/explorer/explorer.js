@@ -297,11 +297,11 @@
     var moved = S.movedKeys(this.state, state);
     this.state = state;
     this.select(this.selection.filter(function (k) { return k < state.points.length; }));
-    if (moved && moved.length && this.update(false, moved)) {
+    if (!moved) {
+      this.update(true);
+    } else if (moved.length && this.update(false, moved)) {
       this.writeHash();
       this.settle();
-    } else if (!moved || moved.length) {
-      this.update(true);
     }
     this.say(say);
   };
