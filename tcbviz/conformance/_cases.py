@@ -69,6 +69,18 @@ KEY_SETS: dict[str, KeySet] = {
         "wave5 scaled by 1e-160: squares of the coordinates are subnormal (below about "
         "1.5e-154 they are), so a norm taken as sqrt(x*x + y*y) keeps a few bits only",
     ),
+    "huge32": KeySet(
+        [[x * 1e30 for x in row] for row in _WAVE],
+        [0.0, 1.0, 3.5, 4.0, 7.0],
+        "wave5 scaled by 1e30: within float32, but squares of the coordinates overflow it "
+        "(beyond about 1.8e19 they do), so a float32 norm taken as sqrt(x*x + y*y) is infinite",
+    ),
+    "tiny32": KeySet(
+        [[x * 1e-30 for x in row] for row in _WAVE],
+        [0.0, 1.0, 3.5, 4.0, 7.0],
+        "wave5 scaled by 1e-30: within float32, but squares of the coordinates underflow it "
+        "(below about 1.1e-19 they do), so a float32 norm taken as sqrt(x*x + y*y) is zero",
+    ),
     "closed2": KeySet([[0.0, 0.0], [2.0, 1.0]], [0.0, 1.0, 3.0], "a closed curve of two keys", True),
     "closed3": KeySet(
         [[0.0, 0.0], [2.0, 1.0], [1.0, 3.0]], [0.0, 1.0, 3.0, 3.5], "a closed curve of three keys", True
@@ -167,7 +179,7 @@ def catalogue() -> Iterator[Case]:
         ):  # fmt: skip
             for ends in ("natural", "tangents"):
                 yield _case(keys, rule, ends, False, "global")
-        for keys in ("collinear", "repeated", "helix3d", "huge", "tiny"):
+        for keys in ("collinear", "repeated", "helix3d", "huge", "tiny", "huge32", "tiny32"):
             yield _case(keys, rule, "natural", True, "per-key")
         for ends in ("duplicate", "reflect"):
             yield _case("two", rule, ends, False, "global")

@@ -25,6 +25,8 @@ from tcbviz.conformance import _vectors as _vectors
 
 FloatArray = NDArray[np.float64]
 QUANTITIES = ("position", "velocity", "acceleration")
+#: The precision profiles: the float64 tolerance of the file, or each case's float32 one.
+PRECISIONS = ("float64", "float32")
 
 
 class NotApplicable(Exception):
@@ -171,6 +173,8 @@ class Report:
     """Every case's result, and what the pattern of passes says about the implementation."""
 
     results: list[CaseResult]
+    #: The precision profile the cases were judged by (:data:`PRECISIONS`).
+    precision: str = "float64"
 
     @property
     def passed(self) -> list[str]:
@@ -242,6 +246,7 @@ class Report:
         lines = [
             f"{len(self.passed)} passed, {len(self.failed)} failed, "
             f"{len(self.not_applicable)} not applicable, of {len(self.results)} cases"
+            + (f" (the {self.precision} profile)" if self.precision != "float64" else "")
         ]
         worst = max((r.worst for r in self.results if r.status == "pass"), default=0.0)
         lines.append(f"largest error of a passing case: {worst:.3g} of the tolerance")
@@ -312,16 +317,36 @@ def _compare_values(got: Any, want: FloatArray, scale: float, rtol: float, what:
     return ratio, ""
 
 
+def case_tolerance(
+    record: dict[str, Any], rtol: dict[str, float], precision: str
+) -> tuple[dict[str, float], str]:
+    """The relative tolerance per quantity of one case under ``precision``, or why the case
+    cannot be judged in it (float32: coordinates outside its range)."""
+    if precision == "float64":
+        return rtol, ""
+    profile = record.get("float32")
+    if profile is None:
+        raise ValueError(
+            f"case {record['id']} has no float32 profile: the vectors file is older than version 2"
+        )
+    if "rtol" not in profile:
+        return rtol, f"not in float32: {profile['not_applicable']}"
+    value = _float(profile["rtol"])
+    return dict.fromkeys(rtol, value), ""
+
+
 def run_case(
     implementation: Implementation,
     record: dict[str, Any],
     rtol: dict[str, float],
     supports: Supports | None = None,
+    precision: str = "float64",
 ) -> CaseResult:
     """Run one case; see :func:`run`."""
     inputs = CaseInputs.from_record(record)
     result = CaseResult(record["id"], "pass", list(record["rules"]), ends=record["ends"])
-    refused = supports.refuses(inputs) if supports is not None else ""
+    rtol, refused = case_tolerance(record, rtol, precision)
+    refused = refused or (supports.refuses(inputs) if supports is not None else "")
     if refused:
         result.status, result.message = "n/a", refused
         return result
@@ -335,7 +360,7 @@ def run_case(
         result.failures.append(Failure("the build", "every key", np.inf, result.message))
         return result
     for got, expected, scale, tolerance, what, quantity, place, where in _checks(built, inputs, record, rtol):
-        if got is not None:
+        if got is not None and expected is not None:  # what the vectors judge, and only that
             result.observed.append((*where, np.array(got, dtype=np.float64), scale, tolerance, what))
         ratio, message = _compare(got, expected, scale, tolerance, what)
         if got is not None and expected is not None:
@@ -386,6 +411,7 @@ def run(
     document: dict[str, Any] | None = None,
     *,
     supports: Supports | None = None,
+    precision: str = "float64",
 ) -> Report:
     """Run ``implementation`` on every case of the vectors (default: the shipped file).
 
@@ -399,14 +425,22 @@ def run(
         The vectors, as :func:`tcbviz.conformance.load` returns them.
     supports : Supports, optional
         What the tool can express: the other cases are "not applicable" without being run.
+    precision : {"float64", "float32"}, optional
+        The tool's arithmetic. ``"float32"`` judges each case by its own float32 tolerance
+        (the float64 one scaled by float32's epsilon, plus the case's input rounding: see
+        the docs' "Check your implementation"); cases outside float32's range are not
+        applicable. The inputs are still given as float64: the tool rounds them as it reads.
 
     Returns
     -------
     Report
     """
+    if precision not in PRECISIONS:
+        raise ValueError(f"precision must be one of {', '.join(PRECISIONS)}; got {precision!r}")
     document = _vectors.load() if document is None else document
     rtol = {name: _float(pair) for name, pair in document["tolerance"]["rtol"].items()}
-    return Report([run_case(implementation, record, rtol, supports) for record in document["cases"]])
+    results = [run_case(implementation, record, rtol, supports, precision) for record in document["cases"]]
+    return Report(results, precision)
 
 
 class _TCBvizBuilt:

@@ -11,7 +11,9 @@ so the file is the same bytes whoever regenerates it.
 from __future__ import annotations
 
 import json
+import math
 import random
+import struct
 from collections.abc import Iterable
 from importlib import resources
 from typing import Any
@@ -21,7 +23,7 @@ from tcbviz.conformance._cases import DIALS, KEY_SETS, Case, catalogue
 from tcbviz.core._tangents import RULES
 
 FORMAT = "tcbviz-conformance-vectors"
-VERSION = 1
+VERSION = 2
 
 #: Relative tolerance per quantity: a result passes when, in every coordinate,
 #: ``|got - expected| <= rtol * scale`` with the case's scale for that sample or key.
@@ -30,6 +32,20 @@ VERSION = 1
 #: the file for tcbviz and tcb.js, reported by ``tests/conformance/test_conformance.py``), while a
 #: different rule, end condition or speed rule moves the values by 1e-6 of the scale or more.
 TOLERANCE = {"position": 1e-12, "velocity": 1e-12, "acceleration": 1e-12, "tangent": 1e-12}
+
+#: The float32 profile. An engine in float32 first rounds every input to float32 (a
+#: relative error of up to 2**-24 each) and then rounds at every operation, with float32's
+#: epsilon 2**-23 in place of float64's 2**-52. Its tolerance per case is the float64 one
+#: scaled by that ratio (the same count of roundings of the scale, about 4,500), plus twice
+#: the case's own input rounding: how far the exact outputs move when every input, and the
+#: sample times, are rounded to float32 (computed in 200-bit arithmetic like the expected
+#: values). Every variant a diagnosis tells apart differs from the case by at least 10 times
+#: this tolerance (checked below for the rules), so a float32 build passes exactly the cases
+#: its float64 build passes.
+FLOAT32_RTOL = TOLERANCE["position"] * 2.0**29  # 1e-12 * eps32 / eps64, about 5.4e-4
+_FLOAT32_MAX = (2.0 - 2.0**-23) * 2.0**127  # about 3.4e38
+_FLOAT32_SMALLEST_NORMAL = 2.0**-126  # about 1.2e-38
+_FLOAT32_MARGIN = 10.0  # a rule that differs must differ by this many float32 tolerances
 
 _RULES_AGREE = 1e-40  # normalised differences below this are exactly equal mathematics
 _RULES_APART = 1e-9  # ... and above this clearly different; between the two the case is ambiguous
@@ -108,14 +124,91 @@ def _largest_difference(case: Case, reference: Any, other: Any) -> float:
     return float(worst)
 
 
-def _agreeing_rules(case: Case, reference: Any) -> list[str]:
+def _to_float32(x: float) -> float:
+    """``x`` rounded to the nearest float32 (ties to even), as a float64."""
+    return struct.unpack("<f", struct.pack("<f", x))[0]
+
+
+def _outside_float32(case: Case) -> str:
+    """Why ``case`` cannot be read in float32 (empty when it can)."""
+    values = [abs(x) for row in case.points for x in row if x != 0.0]
+    if case.end_tangents is not None:
+        values += [abs(x) for v in case.end_tangents for x in v if x != 0.0]
+    if max(values, default=0.0) > _FLOAT32_MAX:
+        return "its coordinates exceed float32's largest number, about 3.4e38"
+    if min(values, default=1.0) < _FLOAT32_SMALLEST_NORMAL:
+        return "its coordinates are below float32's smallest normal number, about 1.2e-38"
+    return ""
+
+
+def _float32_case(case: Case) -> Case:
+    """``case`` with every input rounded to float32, as an engine in float32 reads it."""
+    from dataclasses import replace
+
+    def rounded(values: list[float]) -> list[float]:
+        return [_to_float32(x) for x in values]
+
+    return replace(
+        case,
+        points=[rounded(row) for row in case.points],
+        times=rounded(case.times),
+        tension=rounded(case.tension),
+        continuity=rounded(case.continuity),
+        bias=rounded(case.bias),
+        end_tangents=None if case.end_tangents is None else tuple(rounded(v) for v in case.end_tangents),
+    )
+
+
+def _input_rounding(case: Case, reference: Any) -> float:
+    """How far the exact outputs move, over the case's scales, when every input and every
+    sample time is rounded to float32."""
+    import mpmath
+
+    from tcbviz.conformance._exact import PRECISION
+
+    rounded = _exact(_float32_case(case))
+    with mpmath.workprec(PRECISION):
+        worst = mpmath.mpf(0)
+        for i, pair in enumerate(zip(reference.incoming, reference.outgoing)):
+            scale = reference.key_scale(i)
+            for u, v in zip(pair, (rounded.incoming[i], rounded.outgoing[i])):
+                if u is not None:
+                    worst = max(worst, *(abs(x - y) / scale for x, y in zip(u, v)))
+        for segment in range(reference.segments):
+            delta = mpmath.mpf(case.times[segment + 1]) - case.times[segment]
+            scale = reference.segment_scale(segment)
+            for _, t in _sample_times(case, segment):
+                exact, moved = reference.evaluate(segment, t), rounded.evaluate(segment, _to_float32(t))
+                for order, (u, v) in enumerate(zip(exact, moved)):
+                    worst = max(worst, *(abs(x - y) * delta**order / scale for x, y in zip(u, v)))
+        return float(worst)
+
+
+def _round_up(x: float, digits: int = 2) -> float:
+    """``x`` rounded up to ``digits`` significant decimal digits (a tolerance that reads well)."""
+    exponent = math.floor(math.log10(x)) - digits + 1
+    return math.ceil(x / 10.0**exponent) * 10.0**exponent
+
+
+def _float32_profile(case: Case, reference: Any) -> dict[str, Any]:
+    """The case's float32 tolerance and the input rounding behind it, or why it has none."""
+    outside = _outside_float32(case)
+    if outside:
+        return {"not_applicable": outside}
+    moved = _input_rounding(case, reference)
+    moved = float(f"{_round_up(moved):.2g}") if moved else 0.0  # as recorded: rtol follows from it
+    rtol = float(f"{_round_up(FLOAT32_RTOL + 2 * moved):.2g}")
+    return {"rtol": encode(rtol), "input_rounding": encode(moved)}
+
+
+def _agreeing_rules(case: Case, reference: Any, float32_rtol: float = 0.0) -> list[str]:
     agree = []
     for rule in RULES:
         if rule == case.rule:
             agree.append(rule)
             continue
         gap = _difference(case, reference, _exact(case, rule))
-        if _RULES_AGREE < gap < _RULES_APART:
+        if _RULES_AGREE < gap < max(_RULES_APART, _FLOAT32_MARGIN * float32_rtol):
             raise ValueError(f"case {case.id}: the {rule} rule differs by only {gap:.3g} of the scale")
         if gap <= _RULES_AGREE:
             agree.append(rule)
@@ -164,6 +257,10 @@ def _mismatch(case: Case, rules: list[str]) -> str:
         "(use a scaled norm, or scale the keys by a power of two)",
         "tiny": "a failure here only means underflow: squared coordinates of 1e-160 are subnormal "
         "(use a scaled norm, or scale the keys by a power of two)",
+        "huge32": "in float64 nothing is special here; in float32 a failure means overflow: "
+        "squared coordinates of 1e30 leave float32 (use a scaled norm)",
+        "tiny32": "in float64 nothing is special here; in float32 a failure means underflow: "
+        "squared coordinates of 1e-30 are zero in float32 (use a scaled norm)",
         "repeated": "a zero chord: a division by its length, or by a zero tangent length",
         "two": "a curve of one segment: both keys are ends",
         "closed2": "a loop of two keys: each key is the other's previous and next neighbour",
@@ -173,11 +270,16 @@ def _mismatch(case: Case, rules: list[str]) -> str:
     return "; ".join(parts) + "."
 
 
+def _float(pair: list[str]) -> float:
+    return float(pair[0])
+
+
 def _case_record(case: Case) -> dict[str, Any]:
     from tcbviz.conformance._exact import nearest_float
 
     spline = _exact(case)
-    rules = _agreeing_rules(case, spline)
+    float32 = _float32_profile(case, spline)
+    rules = _agreeing_rules(case, spline, _float(float32["rtol"]) if "rtol" in float32 else 0.0)
     keys, samples = _outputs(spline, case)
     return {
         "id": case.id,
@@ -210,6 +312,7 @@ def _case_record(case: Case) -> dict[str, Any]:
             {"index": s, "scale": encode(nearest_float(spline.segment_scale(s)))}
             for s in range(spline.segments)
         ],
+        "float32": float32,
         "samples": [
             {
                 "segment": segment,
@@ -248,6 +351,11 @@ def generate() -> dict[str, Any]:
             "a sample of order k (0 position, 1 velocity, 2 acceleration) is the segment's scale "
             "divided by its duration to the power k; of a tangent, the key's scale",
             "rtol": {name: encode(value) for name, value in TOLERANCE.items()},
+            "float32": "a tool that computes in float32 passes a case when |got - expected| <= "
+            "rtol * scale with the case's own float32.rtol for every quantity: the float64 rtol "
+            f"times 2**29 (float32's epsilon over float64's, {FLOAT32_RTOL:.3g}) plus twice the "
+            "case's input_rounding (how far the exact outputs move when every input and sample "
+            "time is rounded to float32); cases with float32.not_applicable cannot be read in float32",
         },
         "cases": cases,
     }
@@ -256,7 +364,7 @@ def generate() -> dict[str, Any]:
 def dumps(document: dict[str, Any]) -> bytes:
     """The document as the bytes of the file: the header indented, then one case per line.
 
-    One line per case keeps the file small (2.4 MB) and a change of one case one line of diff.
+    One line per case keeps the file small (3.8 MB) and a change of one case one line of diff.
     """
     head = {k: v for k, v in document.items() if k != "cases"}
     text = json.dumps(head, indent=1, ensure_ascii=False)[:-2]

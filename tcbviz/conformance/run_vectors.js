@@ -1,11 +1,13 @@
 // Run the conformance vectors against tcb.js (or your own port: replace build() below).
 // Usage: node run_vectors.js VECTORS.json [path/to/tcb.js] [--rules R1,R2] [--ends E1,E2]
-//          [--global-dials] [--no-match-speed]
+//          [--global-dials] [--no-match-speed] [--precision float64|float32]
 // The options declare what a tool supports (VTK's spline: --rules span --ends
 // natural,tangents --global-dials --no-match-speed); the other cases are not applicable.
 // Every quantity of every case is checked: one FAIL line per failing case (the first
 // quantity that differed, and how many more did), the failures counted by quantity, key or
 // segment and end condition, then the summary. Exit status 0 when every applicable case passes.
+// --precision float32 judges a port that computes in float32 (Math.fround, Float32Array) by
+// each case's own float32 tolerance; cases outside float32's range are not applicable.
 // (Inside the tcbviz package tcb.js is found by itself; a copy elsewhere needs its path.)
 "use strict";
 const fs = require("fs");
@@ -15,13 +17,14 @@ for (let i = 0; i < args.length; i++) {
   if (args[i] === "--rules" || args[i] === "--ends") declared[args[i].slice(2)] = (args[++i] || "").split(",");
   else if (args[i] === "--global-dials") declared.globalDials = true;
   else if (args[i] === "--no-match-speed") declared.noMatchSpeed = true;
+  else if (args[i] === "--precision" && ["float64", "float32"].includes(args[i + 1])) declared.precision = args[++i];
   else if (args[i].startsWith("--")) { files.length = 0; break; }
   else files.push(args[i]);
 }
 const TCB_PATH = files[1] || path.join(__dirname, "..", "site", "explorer", "tcb.js");
 if (!files[0] || !fs.existsSync(TCB_PATH)) {
   console.error("usage: node run_vectors.js VECTORS.json [path/to/tcb.js or your port] [--rules R1,R2] " +
-    "[--ends E1,E2] [--global-dials] [--no-match-speed]" + (files[0] ? "; no tcb.js at " + TCB_PATH : ""));
+    "[--ends E1,E2] [--global-dials] [--no-match-speed] [--precision float64|float32]" + (files[0] ? "; no tcb.js at " + TCB_PATH : ""));
   process.exit(2);
 }
 const TCB = require(path.resolve(TCB_PATH));
@@ -68,6 +71,17 @@ function check(got, want, scale, tol, what, quantity, place, found) {
   }
 }
 
+// The case's tolerance per quantity under the chosen precision, or why it has none: float32
+// takes the case's own float32.rtol (the file's rtol scaled by float32's epsilon, plus twice
+// what rounding the inputs to float32 does to this case).
+function tolerance(c) {
+  if (declared.precision !== "float32") return { tol: rtol };
+  if (!c.float32) throw new Error(`case ${c.id} has no float32 profile: the file is older than version 2`);
+  if (!c.float32.rtol) return { why: c.float32.not_applicable };
+  const own = num(c.float32.rtol);
+  return { tol: Object.fromEntries(Object.keys(rtol).map((k) => [k, own])) };
+}
+
 function refused(c) { // what the tool declared it cannot express, or ""
   const same = (v) => v.every((x) => num(x) === num(v[0]));
   if (declared.rules && !declared.rules.includes(c.rule)) return "rule not declared";
@@ -79,20 +93,21 @@ function refused(c) { // what the tool declared it cannot express, or ""
 
 let failed = 0, notApplicable = 0;
 for (const c of doc.cases) {
-  if (refused(c)) { notApplicable++; continue; }
+  const { tol, why } = tolerance(c);
+  if (why || refused(c)) { notApplicable++; continue; }
   const found = [];
   try {
     const b = build(c);
     for (const k of c.keys) {
       const i = k.index;
-      check(b.incoming[i], k.incoming, num(k.scale), rtol.tangent, `incoming tangent of key ${i}`, "incoming tangent", ["key", i], found);
-      check(b.outgoing[i], k.outgoing, num(k.scale), rtol.tangent, `outgoing tangent of key ${i}`, "outgoing tangent", ["key", i], found);
+      check(b.incoming[i], k.incoming, num(k.scale), tol.tangent, `incoming tangent of key ${i}`, "incoming tangent", ["key", i], found);
+      check(b.outgoing[i], k.outgoing, num(k.scale), tol.tangent, `outgoing tangent of key ${i}`, "outgoing tangent", ["key", i], found);
     }
     for (const smp of c.samples) {
       const t = num(smp.t), i = smp.segment, d = num(c.times[i + 1]) - num(c.times[i]);
       const scale = num(c.segments[i].scale), got = b.evaluate(i, t);
       ["position", "velocity", "acceleration"].forEach((q, order) => {
-        check(got[order], smp[q], scale / d ** order, rtol[q], `${q} of segment ${i} at t=${t} (${smp.where})`, q, ["segment", i], found);
+        check(got[order], smp[q], scale / d ** order, tol[q], `${q} of segment ${i} at t=${t} (${smp.where})`, q, ["segment", i], found);
       });
     }
   } catch (e) {
@@ -118,5 +133,6 @@ if (applicable === 0) { // nothing was run: no pass to report
     "); rules are eberly, kochanek-bartels, span, barry-goldman; ends natural, duplicate, reflect, closed, tangents");
   process.exit(2);
 }
-console.log(`${applicable - failed} passed, ${failed} failed, ${notApplicable} not applicable, of ${doc.cases.length} cases`);
+console.log(`${applicable - failed} passed, ${failed} failed, ${notApplicable} not applicable, of ${doc.cases.length} cases` +
+  (declared.precision === "float32" ? " (the float32 profile)" : ""));
 process.exit(failed ? 1 : 0);

@@ -176,8 +176,7 @@ def test_tcb_js_passes_every_case_through_the_shipped_js_harness():
     )
 
 
-@pytest.fixture(scope="module")
-def c_harness(tmp_path_factory) -> Path:
+def _compile_c_harness(directory: Path, *defines: str) -> Path:
     """The C reference harness, compiled with cc against Debian's libcjson (.ci/setup --tests)."""
     from helpers import require
 
@@ -185,14 +184,62 @@ def c_harness(tmp_path_factory) -> Path:
     require(
         cc is not None and Path("/usr/include/cjson/cJSON.h").exists(), "cc (Debian's gcc) with libcjson-dev"
     )
-    binary = tmp_path_factory.mktemp("c") / "tcb_conformance"
+    binary = directory / "tcb_conformance"
     source = str(HERE / "c" / "tcb_conformance.c")
-    flags = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Wpedantic", "-Werror"]
+    flags = ["-std=c99", "-O2", "-Wall", "-Wextra", "-Wpedantic", "-Werror", *defines]
     done = subprocess.run(
         [cc, *flags, "-o", str(binary), source, "-lcjson", "-lm"], capture_output=True, text=True
     )
     assert done.returncode == 0, done.stderr
     return binary
+
+
+@pytest.fixture(scope="module")
+def c_harness(tmp_path_factory) -> Path:
+    return _compile_c_harness(tmp_path_factory.mktemp("c"))
+
+
+OUTSIDE_FLOAT32 = {cid for cid, case in CASES.items() if "rtol" not in case["float32"]}
+
+
+def test_the_c_harness_built_in_float32_passes_the_float32_profile_and_only_it(c_harness, tmp_path):
+    """Oracle: the same C code in float (-DTCB_FLOAT32), as most engines are. At float64's
+    tolerance it fails every case; at each case's float32 tolerance it passes every case
+    float32 can hold; with one fixed rule it fails what the float64 build fails."""
+    in_float = _compile_c_harness(tmp_path, "-DTCB_FLOAT32")
+    strict = subprocess.run([in_float, str(VECTORS)], capture_output=True, text=True, timeout=60)
+    everything_fails = f"0 passed, {len(CASES)} failed, 0 not applicable, of {len(CASES)} cases"
+    assert strict.returncode == 1 and strict.stdout.strip().endswith(everything_fails)
+    done = subprocess.run([in_float, "--precision", "float32", str(VECTORS)], capture_output=True, text=True)
+    expected = _all_passed(len(CASES) - len(OUTSIDE_FLOAT32), len(OUTSIDE_FLOAT32))
+    assert done.returncode == 0 and done.stdout.strip() == expected + " (the float32 profile)"
+    span32 = subprocess.run(
+        [in_float, "--precision", "float32", "--rule", "span", str(VECTORS)], capture_output=True, text=True
+    )
+    span64 = subprocess.run([c_harness, "--rule", "span", str(VECTORS)], capture_output=True, text=True)
+    assert _failing_ids(span32.stdout) == _failing_ids(span64.stdout) - OUTSIDE_FLOAT32
+
+
+def test_the_js_harness_judges_a_float32_port_by_the_float32_profile(tmp_path):
+    """A port that reads and writes float32 (Math.fround) passes the float32 profile, not float64's."""
+    port = tmp_path / "float32.js"
+    tcb = (HERE.parent / "site" / "explorer" / "tcb.js").as_posix()
+    port.write_text(
+        f"const TCB = require({json.dumps(tcb)});\n"
+        "const f = (v) => Array.isArray(v) ? v.map(f) : (typeof v === 'number' ? Math.fround(v) : v);\n"
+        "module.exports = Object.assign({}, TCB, { build(o) {\n"
+        "  const r = {}; for (const k of Object.keys(o)) r[k] = f(o[k]);\n"
+        "  const s = TCB.build(r);\n"
+        "  return Object.assign({}, s, { incoming: f(s.incoming), outgoing: f(s.outgoing) });\n"
+        "} });\n"
+    )
+    run = [NODE, str(HERE / "run_vectors.js"), str(VECTORS), str(port)]
+    strict = subprocess.run(run, capture_output=True, text=True, timeout=120)
+    assert strict.returncode == 1
+    done = subprocess.run([*run, "--precision", "float32"], capture_output=True, text=True, timeout=120)
+    expected = _all_passed(len(CASES) - len(OUTSIDE_FLOAT32), len(OUTSIDE_FLOAT32))
+    assert done.returncode == 0, done.stdout[-1500:]
+    assert done.stdout.strip() == expected + " (the float32 profile)"
 
 
 def _failing_ids(stdout: str) -> set[str]:

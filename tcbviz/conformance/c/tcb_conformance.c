@@ -8,6 +8,9 @@
  *   ./tcb_conformance --rule span vectors.json     # a tool that always uses the span rule
  *   ./tcb_conformance --rules span --ends natural,tangents --global-dials --no-match-speed vectors.json
  *                    # what a tool supports (VTK's spline): the other cases are not applicable
+ *   cc -std=c99 -O2 -DTCB_FLOAT32 -o tcb_conformance32 tcb_conformance.c -lcjson -lm
+ *   ./tcb_conformance32 --precision float32 vectors.json
+ *                    # a tool that computes in float32, judged by each case's float32 tolerance
  *
  * It checks every quantity of every case and prints one FAIL line per failing case (the case
  * id, the first quantity that differed and how many more did), the failures counted by
@@ -20,26 +23,34 @@
  * the two rules shipped by VTK and the splines package), eqs (12)-(13) and eq (1).
  */
 #include <cjson/cJSON.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <tgmath.h> /* fabs, fmax, sqrt in the precision of their argument */
 
 #define MAXD 3
+
+/* The arithmetic of the implementation under test: -DTCB_FLOAT32 builds it in float, as
+ * most game and SDK engines are (run it with --precision float32). */
+#ifdef TCB_FLOAT32
+typedef float real;
+#else
+typedef double real;
+#endif
 
 typedef struct {
     int n, dim, closed, match_speed;
     const char *rule, *ends;
-    double *P, *t, *tau, *gam, *bet; /* P: n x dim; t: n (n + 1 when closed) */
-    double given[2][MAXD];           /* end tangents, when ends is "tangents" */
-    double *tin, *tout;              /* n x dim: incoming and outgoing tangents */
+    real *P, *t, *tau, *gam, *bet; /* P: n x dim; t: n (n + 1 when closed) */
+    real given[2][MAXD];           /* end tangents, when ends is "tangents" */
+    real *tin, *tout;              /* n x dim: incoming and outgoing tangents */
 } Spline;
 
 /* ---- the implementation under test ---------------------------------------------------- */
 
 /* the largest-component-scaled Euclidean length: no overflow at 1e160, no underflow at 1e-160 */
-static double length(const double *v, int dim) {
-    double big = 0.0, sum = 0.0;
+static real length(const real *v, int dim) {
+    real big = 0.0, sum = 0.0;
     for (int k = 0; k < dim; k++) big = fmax(big, fabs(v[k]));
     if (big == 0.0) return 0.0;
     for (int k = 0; k < dim; k++) sum += (v[k] / big) * (v[k] / big);
@@ -47,12 +58,12 @@ static double length(const double *v, int dim) {
 }
 
 /* Key i's neighbours: previous and next point and step, with the phantom keys of the ends. */
-static void neighbours(const Spline *s, int i, double *prev, double *dp, double *next, double *dn) {
+static void neighbours(const Spline *s, int i, real *prev, real *dp, real *next, real *dn) {
     int n = s->n, d = s->dim;
-    const double *P = s->P, *t = s->t;
+    const real *P = s->P, *t = s->t;
     if (s->closed) {
-        memcpy(prev, P + ((i + n - 1) % n) * d, d * sizeof(double));
-        memcpy(next, P + ((i + 1) % n) * d, d * sizeof(double));
+        memcpy(prev, P + ((i + n - 1) % n) * d, d * sizeof(real));
+        memcpy(next, P + ((i + 1) % n) * d, d * sizeof(real));
         *dp = i > 0 ? t[i] - t[i - 1] : t[n] - t[n - 1];
         *dn = t[i + 1] - t[i];
         return;
@@ -60,15 +71,15 @@ static void neighbours(const Spline *s, int i, double *prev, double *dp, double 
     int dup = strcmp(s->ends, "duplicate") == 0;
     if (i == 0) { /* phantom: the end point again, or its mirror 2 P0 - P1; other ends replace it */
         for (int k = 0; k < d; k++) prev[k] = dup ? P[k] : 2 * P[k] - P[d + k];
-        memcpy(next, P + d, d * sizeof(double));
+        memcpy(next, P + d, d * sizeof(real));
         *dp = *dn = t[1] - t[0];
     } else if (i == n - 1) {
-        memcpy(prev, P + (n - 2) * d, d * sizeof(double));
+        memcpy(prev, P + (n - 2) * d, d * sizeof(real));
         for (int k = 0; k < d; k++) next[k] = dup ? P[i * d + k] : 2 * P[i * d + k] - P[(n - 2) * d + k];
         *dp = *dn = t[n - 1] - t[n - 2];
     } else {
-        memcpy(prev, P + (i - 1) * d, d * sizeof(double));
-        memcpy(next, P + (i + 1) * d, d * sizeof(double));
+        memcpy(prev, P + (i - 1) * d, d * sizeof(real));
+        memcpy(next, P + (i + 1) * d, d * sizeof(real));
         *dp = t[i] - t[i - 1];
         *dn = t[i + 1] - t[i];
     }
@@ -76,22 +87,22 @@ static void neighbours(const Spline *s, int i, double *prev, double *dp, double 
 
 static int tcb_build(Spline *s) {
     int n = s->n, d = s->dim;
-    s->tin = calloc((size_t)n * d, sizeof(double));
-    s->tout = calloc((size_t)n * d, sizeof(double));
+    s->tin = calloc((size_t)n * d, sizeof(real));
+    s->tout = calloc((size_t)n * d, sizeof(real));
     if (!s->tin || !s->tout) return -1;
     for (int i = 0; i < n; i++) {
-        double prev[MAXD], next[MAXD], dp, dn;
+        real prev[MAXD], next[MAXD], dp, dn;
         neighbours(s, i, prev, &dp, next, &dn);
-        double k1 = 1 - s->tau[i]; /* eqs (6)-(7): the chord weights a, b, c, d */
-        double a = k1 * (1 + s->gam[i]) * (1 + s->bet[i]), b = k1 * (1 - s->gam[i]) * (1 - s->bet[i]);
-        double c = k1 * (1 - s->gam[i]) * (1 + s->bet[i]), e = k1 * (1 + s->gam[i]) * (1 - s->bet[i]);
-        double wp = dp / (dp + dn), wn = dn / (dp + dn); /* each step's share of the span */
+        real k1 = 1 - s->tau[i]; /* eqs (6)-(7): the chord weights a, b, c, d */
+        real a = k1 * (1 + s->gam[i]) * (1 + s->bet[i]), b = k1 * (1 - s->gam[i]) * (1 - s->bet[i]);
+        real c = k1 * (1 - s->gam[i]) * (1 + s->bet[i]), e = k1 * (1 + s->gam[i]) * (1 - s->bet[i]);
+        real wp = dp / (dp + dn), wn = dn / (dp + dn); /* each step's share of the span */
         for (int k = 0; k < d; k++) {
-            double cp = s->P[i * d + k] - prev[k], cn = next[k] - s->P[i * d + k];
-            double vp = cp / dp, vn = cn / dn, *ti = s->tin + i * d + k, *to = s->tout + i * d + k;
+            real cp = s->P[i * d + k] - prev[k], cn = next[k] - s->P[i * d + k];
+            real vp = cp / dp, vn = cn / dn, *ti = s->tin + i * d + k, *to = s->tout + i * d + k;
             if (strcmp(s->rule, "eberly") == 0) { /* eqs (10)-(11) */
-                *ti = 0.5 * (c * vp + e * vn);
-                *to = 0.5 * (a * vp + b * vn);
+                *ti = (real)0.5 * (c * vp + e * vn);
+                *to = (real)0.5 * (a * vp + b * vn);
             } else if (strcmp(s->rule, "kochanek-bartels") == 0) { /* eqs (8)-(9), per segment */
                 *ti = wn * (c * vp + e * (dn / dp) * vn);
                 *to = wp * (a * vp * (dp / dn) + b * vn);
@@ -106,10 +117,10 @@ static int tcb_build(Spline *s) {
             }
         }
         if (s->match_speed) { /* eqs (12)-(13): both sides to the harmonic mean of the lengths */
-            double li = length(s->tin + i * d, d), lo = length(s->tout + i * d, d);
-            double big = fmax(li, lo);
+            real li = length(s->tin + i * d, d), lo = length(s->tout + i * d, d);
+            real big = fmax(li, lo);
             if (big > 0.0) {
-                double ri = li / big, ro = lo / big;
+                real ri = li / big, ro = lo / big;
                 for (int k = 0; k < d; k++) {
                     s->tin[i * d + k] *= 2 * ro / (ri + ro);
                     s->tout[i * d + k] *= 2 * ri / (ri + ro);
@@ -119,13 +130,13 @@ static int tcb_build(Spline *s) {
     }
     if (strcmp(s->ends, "natural") == 0) { /* second derivative zero at both ends */
         for (int k = 0; k < d; k++) {
-            double d0 = s->t[1] - s->t[0], d1 = s->t[n - 1] - s->t[n - 2];
-            double c0 = s->P[d + k] - s->P[k], c1 = s->P[(n - 1) * d + k] - s->P[(n - 2) * d + k];
+            real d0 = s->t[1] - s->t[0], d1 = s->t[n - 1] - s->t[n - 2];
+            real c0 = s->P[d + k] - s->P[k], c1 = s->P[(n - 1) * d + k] - s->P[(n - 2) * d + k];
             if (n == 2) {
                 s->tout[k] = s->tin[d + k] = c0 / d0;
             } else {
-                s->tout[k] = 0.5 * (3 * c0 / d0 - s->tin[d + k]);
-                s->tin[(n - 1) * d + k] = 0.5 * (3 * c1 / d1 - s->tout[(n - 2) * d + k]);
+                s->tout[k] = (real)0.5 * (3 * c0 / d0 - s->tin[d + k]);
+                s->tin[(n - 1) * d + k] = (real)0.5 * (3 * c1 / d1 - s->tout[(n - 2) * d + k]);
             }
         }
     } else if (strcmp(s->ends, "tangents") == 0) {
@@ -138,13 +149,13 @@ static int tcb_build(Spline *s) {
 }
 
 /* Eq (1) on segment i at time x: position, velocity and acceleration (order 0, 1, 2). */
-static void tcb_eval(const Spline *s, int i, double x, int order, double *out) {
+static void tcb_eval(const Spline *s, int i, real x, int order, double *out) {
     int d = s->dim, j = (i + 1) % s->n;
-    double t0 = s->t[i], delta = s->t[i + 1] - t0, u = (x - t0) / delta;
+    real t0 = s->t[i], delta = s->t[i + 1] - t0, u = (x - t0) / delta;
     for (int k = 0; k < d; k++) {
-        double p0 = s->P[i * d + k], chord = s->P[j * d + k] - p0;
-        double B = delta * s->tout[i * d + k], E = delta * s->tin[j * d + k];
-        double C = 3 * chord - 2 * B - E, D = -2 * chord + B + E;
+        real p0 = s->P[i * d + k], chord = s->P[j * d + k] - p0;
+        real B = delta * s->tout[i * d + k], E = delta * s->tin[j * d + k];
+        real C = 3 * chord - 2 * B - E, D = -2 * chord + B + E;
         if (order == 0) out[k] = p0 + u * (B + u * (C + u * D));
         else if (order == 1) out[k] = (B + u * (2 * C + 3 * u * D)) / delta;
         else out[k] = (2 * C + 6 * u * D) / (delta * delta);
@@ -167,6 +178,15 @@ static double *nums(const cJSON *array, int *count) {
     if (!out) { bad_input = 1; return NULL; }
     for (int i = 0; i < m; i++) out[i] = num(cJSON_GetArrayItem(array, i));
     if (count) *count = m;
+    return out;
+}
+
+/* The same numbers as the tool reads them: rounded to its precision. */
+static real *reals(const cJSON *array) {
+    int m = cJSON_GetArraySize(array);
+    real *out = calloc(m ? (size_t)m : 1, sizeof(real));
+    if (!out) { bad_input = 1; return NULL; }
+    for (int i = 0; i < m; i++) out[i] = (real)num(cJSON_GetArrayItem(array, i));
     return out;
 }
 
@@ -244,7 +264,29 @@ static const char *refused(const cJSON *c) {
     return NULL;
 }
 
-static int run_case(const cJSON *c, const cJSON *rtol, const char *forced_rule, char *why, size_t size) {
+/* The case's tolerance per quantity (tangent, position, velocity, acceleration) under the
+ * chosen precision, or why the case cannot be judged in it (NULL when it can). float32 uses
+ * the case's own float32.rtol: the file's rtol scaled by float32's epsilon, plus twice what
+ * rounding the inputs to float32 does to this case. */
+static const char *case_tolerance(const cJSON *c, const cJSON *rtol, int float32, double tol[4]) {
+    static const char *names[4] = {"tangent", "position", "velocity", "acceleration"};
+    if (!float32) {
+        for (int q = 0; q < 4; q++) tol[q] = num(item(rtol, names[q]));
+        return NULL;
+    }
+    const cJSON *profile = item(c, "float32");
+    if (!profile) return NULL; /* malformed: bad_input is set */
+    const cJSON *own = cJSON_GetObjectItemCaseSensitive(profile, "rtol");
+    if (!own) return text(profile, "not_applicable");
+    for (int q = 0; q < 4; q++) tol[q] = num(own);
+    return NULL;
+}
+
+static void free_spline(Spline *s) {
+    free(s->P); free(s->t); free(s->tau); free(s->gam); free(s->bet); free(s->tin); free(s->tout);
+}
+
+static int run_case(const cJSON *c, const double tol[4], const char *forced_rule, char *why, size_t size) {
     Spline s = {0};
     int ok = 1, nt = 0;
     const cJSON *points = item(c, "points");
@@ -255,48 +297,53 @@ static int run_case(const cJSON *c, const cJSON *rtol, const char *forced_rule, 
     s.ends = text(c, "ends");
     s.closed = strcmp(s.ends, "closed") == 0;
     s.match_speed = cJSON_IsTrue(item(c, "match_speed"));
-    s.P = calloc((size_t)s.n * s.dim, sizeof(double));
+    s.P = calloc((size_t)s.n * s.dim, sizeof(real));
+    double *times = nums(item(c, "times"), &nt); /* the file's times, for the scales */
+    if (!s.P || !times) { bad_input = 1; free(times); free_spline(&s); return 0; }
     for (int i = 0; i < s.n; i++)
-        for (int k = 0; k < s.dim; k++) s.P[i * s.dim + k] = num(cJSON_GetArrayItem(cJSON_GetArrayItem(points, i), k));
-    s.t = nums(item(c, "times"), &nt);
-    s.tau = nums(item(c, "tension"), NULL);
-    s.gam = nums(item(c, "continuity"), NULL);
-    s.bet = nums(item(c, "bias"), NULL);
+        for (int k = 0; k < s.dim; k++)
+            s.P[i * s.dim + k] = (real)num(cJSON_GetArrayItem(cJSON_GetArrayItem(points, i), k));
+    s.t = reals(item(c, "times"));
+    s.tau = reals(item(c, "tension"));
+    s.gam = reals(item(c, "continuity"));
+    s.bet = reals(item(c, "bias"));
     if (strcmp(s.ends, "tangents") == 0) {
         const cJSON *given = item(c, "end_tangents");
         for (int e = 0; e < 2; e++)
-            for (int k = 0; k < s.dim; k++) s.given[e][k] = num(cJSON_GetArrayItem(cJSON_GetArrayItem(given, e), k));
+            for (int k = 0; k < s.dim; k++)
+                s.given[e][k] = (real)num(cJSON_GetArrayItem(cJSON_GetArrayItem(given, e), k));
     }
     if (bad_input || tcb_build(&s) != 0) { bad_input = 1; ok = 0; goto done; }
 
     const cJSON *key;
-    double tol_t = num(item(rtol, "tangent"));
     cJSON_ArrayForEach(key, item(c, "keys")) {
         int i = (int)item(key, "index")->valuedouble;
-        double scale = num(item(key, "scale"));
+        double scale = num(item(key, "scale")), tin[MAXD], tout[MAXD];
+        for (int k = 0; k < s.dim; k++) tin[k] = s.tin[i * s.dim + k], tout[k] = s.tout[i * s.dim + k];
         char what[64];
         snprintf(what, sizeof what, "incoming tangent of key %d", i);
-        ok &= close_to(s.tin + i * s.dim, item(key, "incoming"), s.dim, scale, tol_t, why, size, what, 0, i, 1);
+        ok &= close_to(tin, item(key, "incoming"), s.dim, scale, tol[0], why, size, what, 0, i, 1);
         snprintf(what, sizeof what, "outgoing tangent of key %d", i);
-        ok &= close_to(s.tout + i * s.dim, item(key, "outgoing"), s.dim, scale, tol_t, why, size, what, 1, i, 1);
+        ok &= close_to(tout, item(key, "outgoing"), s.dim, scale, tol[0], why, size, what, 1, i, 1);
     }
     static const char *quantity[3] = {"position", "velocity", "acceleration"};
     const cJSON *sample;
     cJSON_ArrayForEach(sample, item(c, "samples")) {
         int i = (int)item(sample, "segment")->valuedouble;
-        double x = num(item(sample, "t")), delta = s.t[i + 1] - s.t[i];
+        double x = num(item(sample, "t")), delta = times[i + 1] - times[i];
         double scale = num(item(cJSON_GetArrayItem(item(c, "segments"), i), "scale"));
         for (int order = 0; order < 3; order++) {
             double got[MAXD];
             char what[128];
-            tcb_eval(&s, i, x, order, got);
+            tcb_eval(&s, i, (real)x, order, got);
             snprintf(what, sizeof what, "%s of segment %d at t=%.17g (%s)", quantity[order], i, x, text(sample, "where"));
-            ok &= close_to(got, item(sample, quantity[order]), s.dim, scale / pow(delta, order),
-                           num(item(rtol, quantity[order])), why, size, what, 2 + order, i, 0);
+            ok &= close_to(got, item(sample, quantity[order]), s.dim, scale / pow(delta, order), tol[1 + order],
+                           why, size, what, 2 + order, i, 0);
         }
     }
 done:
-    free(s.P); free(s.t); free(s.tau); free(s.gam); free(s.bet); free(s.tin); free(s.tout);
+    free(times);
+    free_spline(&s);
     return ok;
 }
 
@@ -342,8 +389,12 @@ static void print_places(const char *what, const long *counts) {
 
 int main(int argc, char **argv) {
     const char *forced_rule = NULL, *path = NULL;
+    int float32 = 0;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--rule") == 0 && i + 1 < argc) forced_rule = argv[++i];
+        else if (strcmp(argv[i], "--precision") == 0 && i + 1 < argc && strcmp(argv[i + 1], "float64") == 0) i++;
+        else if (strcmp(argv[i], "--precision") == 0 && i + 1 < argc && strcmp(argv[i + 1], "float32") == 0)
+            float32 = 1, i++;
         else if (strcmp(argv[i], "--rules") == 0 && i + 1 < argc) only_rules = argv[++i];
         else if (strcmp(argv[i], "--ends") == 0 && i + 1 < argc) only_ends = argv[++i];
         else if (strcmp(argv[i], "--global-dials") == 0) global_dials_only = 1;
@@ -353,7 +404,7 @@ int main(int argc, char **argv) {
     }
     if (!path) {
         fprintf(stderr, "usage: %s [--rule RULE] [--rules R1,R2] [--ends E1,E2] [--global-dials] "
-                        "[--no-match-speed] VECTORS.json\n", argv[0]);
+                        "[--no-match-speed] [--precision float64|float32] VECTORS.json\n", argv[0]);
         return 2;
     }
     char *body = slurp(path);
@@ -370,10 +421,12 @@ int main(int argc, char **argv) {
     }
     cJSON_ArrayForEach(c, cases) {
         char why[512] = "";
+        double tol[4];
         case_failures = 0;
-        if (refused(c)) {
+        const char *outside = case_tolerance(c, rtol, float32, tol);
+        if (outside || refused(c)) {
             not_applicable++;
-        } else if (run_case(c, rtol, forced_rule, why, sizeof why)) {
+        } else if (run_case(c, tol, forced_rule, why, sizeof why)) {
             passed++;
         } else {
             failed++;
@@ -401,8 +454,8 @@ int main(int argc, char **argv) {
         print_places("segment", by_segment);
         print_counts("ends", by_ends, ENDS, 5);
     }
-    printf("%d passed, %d failed, %d not applicable, of %d cases\n", passed, failed, not_applicable,
-           passed + failed + not_applicable);
+    printf("%d passed, %d failed, %d not applicable, of %d cases%s\n", passed, failed, not_applicable,
+           passed + failed + not_applicable, float32 ? " (the float32 profile)" : "");
     cJSON_Delete(doc);
     return failed ? 1 : 0;
 }
