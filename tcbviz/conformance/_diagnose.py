@@ -1,13 +1,17 @@
 """A diagnosis of a harness report: which known variant of TCB reproduces what a tool gave.
 
 tcbviz is the reference, so it can compute the candidates. A variant changes how a case is
-read: the rule for uneven key times, speed matching (eqs 12-13) or the end condition fixed
-whatever the case asks, or a dial convention (a dial with the opposite sign, continuity
-and bias swapped, a dial ignored). Each variant's outputs are tcbviz's for the case so read,
+read: the rule for uneven key times (tcbviz's four, or a shipped reading of
+:mod:`._shipped`), speed matching (eqs 12-13) or the end condition fixed whatever the case
+asks, or a dial convention (a dial with the opposite sign, continuity and bias swapped, a
+dial ignored). Each variant's outputs are tcbviz's for the case so read,
 and they are compared with what the tool gave, at the vectors' own tolerance. The simplest
 variant that reproduces every applicable case is the diagnosis, in one sentence; where none
-does, the nearest is named with how many cases it reproduces, and the key and quantity that
-break every variant first.
+does, the nearest is named with how many cases it reproduces and where it breaks. When even
+the nearest misses most failing cases, a variant that reproduces every check away from the
+end keys names the tool, with an end condition of its own. A tool judged in float64 that no
+variant reproduces is judged again at each case's float32 tolerance: a tool that computes
+in float32 is then named so.
 """
 
 from __future__ import annotations
@@ -19,6 +23,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from tcbviz.conformance import _shipped as _shipped
 from tcbviz.conformance import _vectors as _vectors
 from tcbviz.core._ends import END_CONDITIONS
 from tcbviz.core._tangents import RULES
@@ -27,8 +32,10 @@ if TYPE_CHECKING:
     from tcbviz.conformance._harness import CaseInputs, Report
 
 RULE_NAMES = tuple(RULES)
+#: tcbviz's rules and the shipped readings that are none of them (:mod:`._shipped`).
+READING_NAMES = (*RULE_NAMES, *_shipped.READINGS)
 #: The end conditions a tool may use for every open curve whatever it is asked.
-PHANTOM_FREE_ENDS = tuple(e for e in END_CONDITIONS if e != "closed")
+PHANTOM_FREE_ENDS = (*(e for e in END_CONDITIONS if e != "closed"), *_shipped.EXTRA_ENDS)
 #: Dial conventions seen in shipped engines, as (name, transform of (τ, γ, β)).
 CONVENTIONS = {
     "": lambda t, c, b: (t, c, b),
@@ -50,6 +57,7 @@ class Variant:
     match_speed: bool | None = None
     ends: str | None = None
     dials: str = ""
+    precision: str = ""  # "float32" when only float32's tolerance reproduces the tool
 
     @property
     def changes(self) -> int:
@@ -57,28 +65,33 @@ class Variant:
 
     def describe(self) -> str:
         parts = []
-        if self.rule is not None:
+        if self.rule in _shipped.READINGS:
+            parts.append(f"{_shipped.READINGS[self.rule]} for every case")
+        elif self.rule is not None:
             parts.append(f"the {self.rule} rule for every case")
-        if self.ends is not None:
+        if self.ends in _shipped.EXTRA_ENDS:
+            parts.append(f"{_shipped.EXTRA_ENDS[self.ends]} for every open curve")
+        elif self.ends is not None:
             parts.append(f"{self.ends} ends for every open curve")
         if self.match_speed is not None:
             parts.append("speed matching always on" if self.match_speed else "no speed matching")
         if self.dials:
             parts.append(self.dials)
-        return ", ".join(parts) or "the cases as they are"
+        said = ", ".join(parts) or "the cases as they are"
+        if self.precision:
+            said += f", computed in {self.precision} (judge it with precision={self.precision!r})"
+        return said
 
 
 def variants() -> list[Variant]:
     """The candidates, simplest first: one change, then a rule with a second change."""
-    single = [Variant(rule=r) for r in RULE_NAMES]
+    single = [Variant(rule=r) for r in READING_NAMES]
     single += [Variant(match_speed=m) for m in (False, True)]
     single += [Variant(ends=e) for e in PHANTOM_FREE_ENDS]
     single += [Variant(dials=d) for d in CONVENTIONS if d]
-    double = [Variant(rule=r, dials=d) for r, d in itertools.product(RULE_NAMES, CONVENTIONS) if d]
-    double += [
-        Variant(rule=r, ends=e) for r, e in itertools.product(RULE_NAMES, ("natural", "duplicate", "reflect"))
-    ]
-    double += [Variant(rule=r, match_speed=m) for r, m in itertools.product(RULE_NAMES, (False, True))]
+    double = [Variant(rule=r, dials=d) for r, d in itertools.product(READING_NAMES, CONVENTIONS) if d]
+    double += [Variant(rule=r, ends=e) for r, e in itertools.product(READING_NAMES, PHANTOM_FREE_ENDS)]
+    double += [Variant(rule=r, match_speed=m) for r, m in itertools.product(READING_NAMES, (False, True))]
     return single + double
 
 
@@ -90,8 +103,10 @@ class Diagnosis:
     reproduced: int
     applicable: int
     fits: bool
-    first_break: str = ""  # the check that breaks the variants most often
+    first_break: str = ""  # the check that breaks the nearest most often
     missed: list[str] = field(default_factory=list)  # the cases the nearest does not reproduce
+    ends_only: bool = False  # the nearest breaks only at the end keys' tangents
+    interior: bool = False  # the variant reproduces every check away from the end keys
 
     def sentence(self) -> str:
         if self.variant is None:
@@ -101,13 +116,25 @@ class Diagnosis:
                 f"diagnosis: {self.variant.describe()} reproduces all {self.applicable} applicable "
                 "cases (tcbviz's curves so read, within the vectors' tolerance)"
             )
+        if self.interior:
+            return (
+                f"diagnosis: {self.variant.describe()} reproduces every key but the end keys in all "
+                f"{self.applicable} applicable cases; at the ends (key 0's outgoing, the last key's "
+                "incoming tangent) the tool has an end condition of its own, none of natural, "
+                "duplicate, reflect, doubled duplicate"
+            )
         shown = ", ".join(self.missed[:3]) + (
             f" and {len(self.missed) - 3} more" if len(self.missed) > 3 else ""
         )
+        where = (
+            "it differs only at the end keys' tangents (key 0's outgoing, the last key's incoming): "
+            "the tool's end condition is none of natural, duplicate, reflect, doubled duplicate"
+            if self.ends_only
+            else f"what breaks it most often: {self.first_break}"
+        )
         return (
             f"diagnosis: no known variant reproduces this tool; the nearest, {self.variant.describe()}, "
-            f"reproduces {self.reproduced} of {self.applicable} applicable cases (not {shown}); "
-            f"what breaks the variants most often: {self.first_break}"
+            f"reproduces {self.reproduced} of {self.applicable} applicable cases (not {shown}); {where}"
         )
 
 
@@ -119,6 +146,13 @@ def _read(inputs: CaseInputs, variant: Variant) -> Any:
     if variant.ends is not None and ends not in ("closed", "tangents"):
         ends = variant.ends
     tension, continuity, bias = CONVENTIONS[variant.dials](inputs.tension, inputs.continuity, inputs.bias)
+    rule = variant.rule or inputs.rule
+    matched = inputs.match_speed if variant.match_speed is None else variant.match_speed
+    if rule in _shipped.READINGS or ends in _shipped.EXTRA_ENDS:
+        try:
+            return _shipped.read(inputs, rule, ends, (tension, continuity, bias), matched)
+        except ValueError:
+            return None
     try:
         return TCBSpline(
             inputs.points,
@@ -126,22 +160,25 @@ def _read(inputs: CaseInputs, variant: Variant) -> Any:
             tension=tension,
             continuity=continuity,
             bias=bias,
-            rule=variant.rule or inputs.rule,
-            match_speed=inputs.match_speed if variant.match_speed is None else variant.match_speed,
+            rule=rule,
+            match_speed=matched,
             ends=inputs.end_tangents if ends == "tangents" else ends,
         )
     except ValueError:
         return None
 
 
-def _reproduces(spline: Any, checks: list[tuple]) -> str:
-    """Empty when ``spline`` gives what the tool gave at every check; else where it first does not."""
+def _differences(spline: Any, checks: list[tuple], every: bool = False) -> list[tuple]:
+    """The checks at which ``spline`` does not give what the tool gave: the first only, or
+    ``every`` one."""
     from tcbviz.conformance._harness import _compare_values, _TCBvizBuilt
 
     if spline is None:
-        return "the build"
+        return [("build", -1, 0, None, None, 0.0, 0.0, "the build")]
     built = _TCBvizBuilt(spline)
-    for kind, index, order, t, got, scale, tolerance, place in checks:
+    found = []
+    for check in checks:
+        kind, index, order, t, got, scale, tolerance, place = check
         mine = (
             (spline.incoming, spline.outgoing)[order][index]
             if kind == "tangent"
@@ -151,8 +188,36 @@ def _reproduces(spline: Any, checks: list[tuple]) -> str:
             got, np.asarray(mine, dtype=np.float64).reshape(-1), scale, tolerance, place
         )
         if ratio > 1.0:
-            return place
-    return ""
+            found.append(check)
+            if not every:
+                break
+    return found
+
+
+def _reproduces(spline: Any, checks: list[tuple]) -> str:
+    """Empty when ``spline`` gives what the tool gave at every check; else where it first does not."""
+    found = _differences(spline, checks)
+    return found[0][-1] if found else ""
+
+
+def _at_end_keys_only(results: list[Any], inputs: dict[str, Any], variant: Variant) -> bool:
+    """Whether ``variant`` breaks each case it misses at an open curve's end-key tangents,
+    and its interior keys' tangents all agree (the segments next to the ends follow)."""
+    tangents_seen = False
+    for result in results:
+        case = inputs[result.id]
+        checks = [c for c in result.observed if c[0] == "tangent"]
+        differ = _differences(_read(case, variant), checks, every=True)
+        last = len(case.points) - 1
+        if not differ:
+            continue
+        tangents_seen = True
+        if case.ends == "closed" or any(
+            (kind, index, order) not in (("tangent", 0, 1), ("tangent", last, 0))
+            for kind, index, order, *_ in differ
+        ):
+            return False
+    return tangents_seen
 
 
 def _missed(results: list[Any], inputs: dict[str, Any], variant: Variant, most: float = np.inf) -> list:
@@ -186,16 +251,84 @@ def diagnose(report: Report, document: dict[str, Any] | None = None) -> Diagnosi
     if not failing:
         return Diagnosis(None, applicable, applicable, False)
     inputs = {r.id: CaseInputs.from_record(records[r.id]) for r in failing + passing}
-    for variant in variants():
-        if not _missed(failing, inputs, variant, most=0) and not _missed(passing, inputs, variant, most=0):
-            return Diagnosis(variant, applicable, applicable, True)
-    nearest, fewest = None, np.inf
-    breaks: Counter[str] = Counter()
+    found = _fitting(failing, passing, inputs)
+    if found is not None:
+        return Diagnosis(found, applicable, applicable, True)
+    if report.precision == "float64":  # a tool in float32, judged at float64's tolerance?
+        wide = [_judged_in_float32(r, records[r.id]) for r in failing + passing]
+        wide = [r for r in wide if r is not None]
+        found = _fitting(wide, [], inputs, [Variant(), *variants()])
+        if found is not None:
+            return Diagnosis(replace(found, precision="float32"), len(wide), len(wide), True)
+    nearest = _nearest(failing, passing, inputs)
+    if len(nearest.missed) <= len(failing) / 2:  # it explains most of what failed: say so
+        return nearest
+    found, count = _interior_fit(failing + passing, inputs, records, report.precision)
+    if found is not None:  # every variant misses most cases, one only at the end keys
+        return Diagnosis(found, count, count, False, interior=True)
+    return nearest
+
+
+def _nearest(failing: list[Any], passing: list[Any], inputs: dict[str, Any]) -> Diagnosis:
+    """The variant that misses the fewest failing cases, what it misses and where it breaks."""
+    applicable = len(failing) + len(passing)
+    nearest, fewest = Variant(), np.inf
     for variant in variants():
         missed = _missed(failing, inputs, variant, most=fewest)
-        breaks.update(where for _, where in missed)
         if len(missed) < fewest:
             nearest, fewest = variant, len(missed)
-    missed_ids = [cid for cid, _ in _missed(failing + passing, inputs, nearest)]
+    missed = _missed(failing + passing, inputs, nearest)
+    breaks = Counter(where for _, where in missed)
     first = breaks.most_common(1)[0][0] if breaks else "no check"
-    return Diagnosis(replace(nearest), applicable - len(missed_ids), applicable, False, first, missed_ids)
+    missed_ids = [cid for cid, _ in missed]
+    missed_results = [r for r in failing + passing if r.id in set(missed_ids)]
+    ends_only = _at_end_keys_only(missed_results, inputs, nearest)
+    return Diagnosis(nearest, applicable - len(missed), applicable, False, first, missed_ids, ends_only)
+
+
+def _fitting(
+    failing: list[Any], passing: list[Any], inputs: dict[str, Any], candidates: list[Variant] | None = None
+) -> Variant | None:
+    """The simplest variant that reproduces every case (the failing ones first), or None."""
+    for variant in variants() if candidates is None else candidates:
+        if not _missed(failing, inputs, variant, most=0) and not _missed(passing, inputs, variant, most=0):
+            return variant
+    return None
+
+
+def _interior(result: Any, case: Any) -> Any:
+    """``result`` with only the checks away from an open curve's end keys (None: no such check):
+    the tangents of keys 1 to n-2 and the samples of the segments between them."""
+    if case.ends == "closed":
+        return result
+    last = len(case.points) - 1
+    inner = {"tangent": range(1, last), "sample": range(1, last - 1)}  # keys; segments
+    kept = [check for check in result.observed if check[1] in inner[check[0]]]
+    return replace(result, observed=kept) if kept else None
+
+
+def _interior_fit(results: list[Any], inputs: dict[str, Any], records: dict, precision: str) -> tuple:
+    """The simplest variant (no change of ends) that reproduces every check away from the end
+    keys, at the report's tolerance or, for a float64 report, at float32's; with the number of
+    cases it was judged on. (None, 0) when there is none."""
+    candidates = [Variant(), *(v for v in variants() if v.ends is None)]
+    judged = [results]
+    if precision == "float64":
+        judged.append([r for r in (_judged_in_float32(r, records[r.id]) for r in results) if r is not None])
+    for tolerance, group in zip(("", "float32"), judged):
+        inner = [r for r in (_interior(r, inputs[r.id]) for r in group) if r is not None]
+        found = _fitting(inner, [], inputs, candidates) if inner else None
+        if found is not None:
+            return replace(found, precision=tolerance), len(inner)
+    return None, 0
+
+
+def _judged_in_float32(result: Any, record: dict[str, Any]) -> Any:
+    """``result`` with every check's tolerance the case's float32 one (None: not in float32)."""
+    from tcbviz.conformance._harness import _float
+
+    profile = record.get("float32") or {}
+    if "rtol" not in profile:
+        return None
+    rtol = _float(profile["rtol"])
+    return replace(result, observed=[(*check[:6], rtol, check[7]) for check in result.observed])

@@ -1,0 +1,144 @@
+"""Real engines' TCB splines, modelled from their sources (``engines.py``), through the harness.
+
+Oracle: each engine's own source, as read for its model: the diagnosis must name what that
+source does (its rule, its ends, its dial conventions, its precision), and an engine's
+float32 build must pass exactly the cases its float64 build passes. The controls (three.js's
+Catmull-Rom and scipy's natural cubic) are not TCB with times: one is named as the uniform
+spline it is, the other as nothing known.
+"""
+
+from __future__ import annotations
+
+import warnings
+from functools import partial
+
+import engines
+import numpy as np
+import pytest
+
+from tcbviz.conformance import _harness as harness
+from tcbviz.conformance import _vectors as vectors
+
+DOC = vectors.load()
+OUTSIDE_FLOAT32 = {case["id"] for case in DOC["cases"] if "rtol" not in case["float32"]}
+
+#: (model, what it declares, computes in float32, what the diagnosis must say)
+ENGINES = {
+    "Doom 3": (
+        engines.doom3, engines.DOOM3_SUPPORTS, True,
+        "the span rule for every case, reflect ends for every open curve reproduces all",
+    ),
+    "LightWave envelope.c": (
+        engines.lightwave, engines.LIGHTWAVE_SUPPORTS, True,
+        "the span rule for every case, duplicate ends with the end tangents doubled "
+        "(LightWave's first key) for every open curve reproduces all",
+    ),
+    "lib3ds": (
+        engines.lib3ds, engines.LIB3DS_SUPPORTS, True,
+        "span factors blended toward 1 by |continuity| (lib3ds) for every case, reflect ends for "
+        "every open curve reproduces all",
+    ),
+    "Westwood WWMath": (
+        engines.westwood, engines.WESTWOOD_SUPPORTS, True,
+        "the span rule for every case, continuity with the opposite sign reproduces every key but "
+        "the end keys",
+    ),
+    "three.js CatmullRomCurve3": (
+        engines.threejs_catmullrom, engines.THREEJS_SUPPORTS, False,
+        "a uniform spline stretched over the key times (eqs 6-7 per segment) for every case, "
+        "reflect ends for every open curve reproduces all",
+    ),
+    "scipy natural cubic": (
+        engines.scipy_natural_cubic, engines.SCIPY_SUPPORTS, False,
+        "no known variant reproduces this tool",
+    ),
+}  # fmt: skip
+
+
+def _run(model, supports, precision):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # float32 overflow in the 1e30 case is the point
+        return harness.run(model, supports=supports, precision=precision)
+
+
+@pytest.mark.parametrize("name", ENGINES)
+def test_each_engine_gets_the_diagnosis_its_source_says(name):
+    model, supports, in_float32, sentence = ENGINES[name]
+    report = _run(model, supports, "float32" if in_float32 else "float64")
+    assert report.failed, "each engine differs from the cases somewhere"
+    first = report.summary().splitlines()[0]
+    assert first.startswith("diagnosis: ") and sentence in first, first
+
+
+@pytest.mark.parametrize("name", [name for name, row in ENGINES.items() if row[2]])
+def test_a_float32_engine_passes_what_its_float64_build_passes(name):
+    """The float32 profile changes no verdict: the same cases pass, but those float32 cannot hold."""
+    model, supports, _, _ = ENGINES[name]
+    in_float32 = _run(model, supports, "float32")
+    in_float64 = _run(partial(model, dtype=np.float64), supports, "float64")
+    assert set(in_float32.passed) == set(in_float64.passed) - OUTSIDE_FLOAT32
+    assert set(in_float32.failed) == set(in_float64.failed) - OUTSIDE_FLOAT32
+    assert set(in_float32.not_applicable) >= OUTSIDE_FLOAT32
+
+
+@pytest.mark.parametrize("name", [name for name, row in ENGINES.items() if row[2]])
+def test_a_float32_engine_judged_in_float64_is_named_as_float32(name):
+    """Judged at float64's tolerance every case fails; the diagnosis says why and what to run."""
+    model, supports, _, sentence = ENGINES[name]
+    report = _run(model, supports, "float64")
+    assert not report.passed
+    diagnosis = report.diagnosis()
+    assert "computed in float32 (judge it with precision='float32')" in diagnosis, diagnosis
+    assert sentence.split(" reproduces")[0] in diagnosis
+
+
+class _Float32Storage:
+    """tcbviz's curve with every input and output rounded to float32."""
+
+    def __init__(self, built):
+        self.built = built
+
+    def tangents(self):
+        return tuple(np.float32(x) for x in self.built.tangents())
+
+    def evaluate(self, segment, t, order):
+        return np.float32(self.built.evaluate(segment, float(np.float32(t)), order))
+
+
+def _float32_reference(inputs):
+    from dataclasses import replace
+
+    rounded = {
+        name: np.asarray(getattr(inputs, name), dtype=np.float32).astype(np.float64)
+        for name in ("points", "times", "tension", "continuity", "bias")
+    }
+    if inputs.end_tangents is not None:
+        rounded["end_tangents"] = tuple(np.float32(v).astype(np.float64) for v in inputs.end_tangents)
+    if not np.all(np.isfinite(rounded["points"])) or np.any((rounded["points"] == 0) != (inputs.points == 0)):
+        raise AssertionError("the float32 profile ran a case float32 cannot hold")
+    return _Float32Storage(harness.tcbviz_implementation(replace(inputs, **rounded)))
+
+
+def test_the_reference_read_and_written_in_float32_passes_every_float32_case_and_no_float64_one():
+    """Oracle: the tolerance's own derivation. Rounding every input and output to float32 is
+    the input-rounding part of the profile; it must pass all of it and fail float64's."""
+    report = _run(_float32_reference, None, "float32")
+    assert not report.failed and set(report.not_applicable) == OUTSIDE_FLOAT32
+    assert max(r.worst for r in report.results if r.status == "pass") < 0.6
+    assert len(_run(_float32_reference, None, "float64").passed) < len(DOC["cases"]) // 10
+
+
+def test_every_case_has_a_float32_profile_derived_from_its_input_rounding():
+    for case in DOC["cases"]:
+        profile = case["float32"]
+        if case["id"] in OUTSIDE_FLOAT32:
+            assert case["keys"] and profile["not_applicable"].startswith("its coordinates ")
+            assert case["id"].split("/")[0] in ("huge", "tiny")
+            continue
+        rtol, moved = float(profile["rtol"][0]), float(profile["input_rounding"][0])
+        assert vectors.FLOAT32_RTOL + 2 * moved <= rtol <= 1.1 * (vectors.FLOAT32_RTOL + 2 * moved) + 1e-5
+
+
+def test_an_unknown_precision_is_refused():
+    with pytest.raises(ValueError, match="precision must be one of float64, float32; got 'float16'"):
+        harness.run(harness.tcbviz_implementation, precision="float16")
