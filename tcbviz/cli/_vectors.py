@@ -37,6 +37,12 @@ def add_vectors(commands: Any) -> None:
         help="run this implementation against the vectors and print which cases fail (exit 1 when one does)",
     )
     what.add_argument(
+        "--diagnose",
+        metavar="RECORDING",
+        help="say which known variant of TCB reproduces the outputs a C or JavaScript harness "
+        "recorded (its --record FILE), in one sentence",
+    )
+    what.add_argument(
         "--regenerate",
         action="store_true",
         help="compute the vectors afresh in 200-bit arithmetic (needs mpmath) instead of "
@@ -49,6 +55,8 @@ def _vectors(args: argparse.Namespace) -> int:
 
     from tcbviz.conformance import _vectors as vectors
 
+    if args.diagnose is not None:
+        return _diagnose(args)
     if args.run is not None:
         from tcbviz.conformance import _harness as harness
         from tcbviz.conformance import _peers as peers
@@ -78,4 +86,20 @@ def _vectors(args: argparse.Namespace) -> int:
         return 1
     if str(args.out) != STDOUT:
         print(f"tcbviz: wrote {args.out} ({len(blob):,} bytes)")
+    return 0
+
+
+def _diagnose(args: argparse.Namespace) -> int:
+    from tcbviz._files import FileRefused
+    from tcbviz.conformance import _recorded as recorded
+
+    if args.out is not None:
+        _error("--diagnose prints one sentence; --out does not apply", sys.stderr)
+        return 2
+    try:
+        report = recorded.replay(recorded.load(args.diagnose))
+    except (FileRefused, recorded.RecordingError) as exc:
+        _error(str(exc), sys.stderr)
+        return 2
+    print(report.diagnosis())
     return 0

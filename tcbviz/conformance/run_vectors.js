@@ -8,23 +8,31 @@
 // segment and end condition, then the summary. Exit status 0 when every applicable case passes.
 // --precision float32 judges a port that computes in float32 (Math.fround, Float32Array) by
 // each case's own float32 tolerance; cases outside float32's range are not applicable.
+// When a case fails, the first line is a diagnosis: which known variant of TCB reproduces
+// what the port gave. tcbviz computes it from a recording of the outputs (--record FILE
+// keeps one): the harness runs `tcbviz vectors --diagnose` (or the command in the TCBVIZ
+// environment variable, e.g. "python3 -m tcbviz"); --no-diagnosis leaves it out.
 // (Inside the tcbviz package tcb.js is found by itself; a copy elsewhere needs its path.)
 "use strict";
 const fs = require("fs");
+const os = require("os");
 const path = require("path");
+const { spawnSync } = require("child_process");
 const args = process.argv.slice(2), declared = {}, files = [];
 for (let i = 0; i < args.length; i++) {
   if (args[i] === "--rules" || args[i] === "--ends") declared[args[i].slice(2)] = (args[++i] || "").split(",");
   else if (args[i] === "--global-dials") declared.globalDials = true;
   else if (args[i] === "--no-match-speed") declared.noMatchSpeed = true;
   else if (args[i] === "--precision" && ["float64", "float32"].includes(args[i + 1])) declared.precision = args[++i];
+  else if (args[i] === "--record" && args[i + 1]) declared.record = args[++i];
+  else if (args[i] === "--no-diagnosis") declared.noDiagnosis = true;
   else if (args[i].startsWith("--")) { files.length = 0; break; }
   else files.push(args[i]);
 }
 const TCB_PATH = files[1] || path.join(__dirname, "..", "site", "explorer", "tcb.js");
 if (!files[0] || !fs.existsSync(TCB_PATH)) {
   console.error("usage: node run_vectors.js VECTORS.json [path/to/tcb.js or your port] [--rules R1,R2] " +
-    "[--ends E1,E2] [--global-dials] [--no-match-speed] [--precision float64|float32]" + (files[0] ? "; no tcb.js at " + TCB_PATH : ""));
+    "[--ends E1,E2] [--global-dials] [--no-match-speed] [--precision float64|float32] [--record FILE] [--no-diagnosis]" + (files[0] ? "; no tcb.js at " + TCB_PATH : ""));
   process.exit(2);
 }
 const TCB = require(path.resolve(TCB_PATH));
@@ -91,6 +99,34 @@ function refused(c) { // what the tool declared it cannot express, or ""
   return "";
 }
 
+// ---- what the port gave, recorded for tcbviz's diagnosis; the report is held back for it ----
+const recorded = {}, report = [];
+const say = (line) => report.push(line);
+const finite = (key, v) => (typeof v === "number" && !Number.isFinite(v) ? (Number.isNaN(v) ? "NaN" : v > 0 ? "Infinity" : "-Infinity") : v);
+
+function writeRecording(file) { // whole or not at all: a partial file beside it, renamed once written
+  const json = JSON.stringify({ format: "tcbviz-conformance-recording", version: 1, vectors_version: doc.version,
+    precision: declared.precision || "float64", cases: recorded }, finite);
+  fs.writeFileSync(file + ".partial", json);
+  fs.renameSync(file + ".partial", file);
+}
+
+function diagnosis() { // tcbviz's one sentence, or why there is none
+  const command = (process.env.TCBVIZ || "tcbviz").trim().split(/\s+/);
+  const folder = fs.mkdtempSync(path.join(os.tmpdir(), "run_vectors-"));
+  const file = declared.record || path.join(folder, "recording.json");
+  try {
+    if (!declared.record) writeRecording(file);
+    const done = spawnSync(command[0], [...command.slice(1), "vectors", "--diagnose", file], { encoding: "utf8" });
+    const line = ((done.stdout || "") + (done.stderr || "")).split("\n")[0];
+    if (done.status === 0 && line.startsWith("diagnosis: ")) return line;
+    return `diagnosis: unavailable: \`${command.join(" ")} vectors --diagnose\` did not run (${done.error ? done.error.message : line || "no output"}); ` +
+      'set TCBVIZ to tcbviz\'s command, e.g. TCBVIZ="python3 -m tcbviz", or keep --record FILE for later';
+  } finally {
+    fs.rmSync(folder, { recursive: true, force: true });
+  }
+}
+
 let failed = 0, notApplicable = 0;
 for (const c of doc.cases) {
   const { tol, why } = tolerance(c);
@@ -98,6 +134,11 @@ for (const c of doc.cases) {
   const found = [];
   try {
     const b = build(c);
+    const outputs = recorded[c.id] = { incoming: [], outgoing: [], samples: [] };
+    for (const k of c.keys) {
+      outputs.incoming.push(b.incoming[k.index] || null);
+      outputs.outgoing.push(b.outgoing[k.index] || null);
+    }
     for (const k of c.keys) {
       const i = k.index;
       check(b.incoming[i], k.incoming, num(k.scale), tol.tangent, `incoming tangent of key ${i}`, "incoming tangent", ["key", i], found);
@@ -106,25 +147,27 @@ for (const c of doc.cases) {
     for (const smp of c.samples) {
       const t = num(smp.t), i = smp.segment, d = num(c.times[i + 1]) - num(c.times[i]);
       const scale = num(c.segments[i].scale), got = b.evaluate(i, t);
+      outputs.samples.push(got.map((v) => v || null));
       ["position", "velocity", "acceleration"].forEach((q, order) => {
         check(got[order], smp[q], scale / d ** order, tol[q], `${q} of segment ${i} at t=${t} (${smp.where})`, q, ["segment", i], found);
       });
     }
   } catch (e) {
+    recorded[c.id] = { raised: `${e.name}: ${e.message}` };
     found.push(`raised ${e.name}: ${e.message}`);
     count("quantity", "the build");
   }
   if (found.length) {
     failed++;
     count("ends", c.ends);
-    console.log(`FAIL ${c.id}: ${found[0]}` + (found.length > 1 ? ` (and ${found.length - 1} more)` : ""));
+    say(`FAIL ${c.id}: ${found[0]}` + (found.length > 1 ? ` (and ${found.length - 1} more)` : ""));
   }
 }
 if (failed) {
-  console.log("failures by what they are (count of failing quantities, or of cases):");
+  say("failures by what they are (count of failing quantities, or of cases):");
   for (const [group, names] of Object.entries(counts)) {
     const shown = Object.entries(names).map(([name, n]) => `${name} ${n}`).join(", ");
-    if (shown) console.log(`  by ${group}: ${shown}`);
+    if (shown) say(`  by ${group}: ${shown}`);
   }
 }
 const applicable = doc.cases.length - notApplicable;
@@ -133,6 +176,9 @@ if (applicable === 0) { // nothing was run: no pass to report
     "); rules are eberly, kochanek-bartels, span, barry-goldman; ends natural, duplicate, reflect, closed, tangents");
   process.exit(2);
 }
-console.log(`${applicable - failed} passed, ${failed} failed, ${notApplicable} not applicable, of ${doc.cases.length} cases` +
+say(`${applicable - failed} passed, ${failed} failed, ${notApplicable} not applicable, of ${doc.cases.length} cases` +
   (declared.precision === "float32" ? " (the float32 profile)" : ""));
+if (declared.record) writeRecording(declared.record);
+if (failed && !declared.noDiagnosis) console.log(diagnosis());
+console.log(report.join("\n"));
 process.exit(failed ? 1 : 0);

@@ -207,16 +207,22 @@ def test_the_c_harness_built_in_float32_passes_the_float32_profile_and_only_it(c
     tolerance it fails every case; at each case's float32 tolerance it passes every case
     float32 can hold; with one fixed rule it fails what the float64 build fails."""
     in_float = _compile_c_harness(tmp_path, "-DTCB_FLOAT32")
-    strict = subprocess.run([in_float, str(VECTORS)], capture_output=True, text=True, timeout=60)
+    strict = subprocess.run(
+        [in_float, "--no-diagnosis", str(VECTORS)], capture_output=True, text=True, timeout=60
+    )
     everything_fails = f"0 passed, {len(CASES)} failed, 0 not applicable, of {len(CASES)} cases"
     assert strict.returncode == 1 and strict.stdout.strip().endswith(everything_fails)
     done = subprocess.run([in_float, "--precision", "float32", str(VECTORS)], capture_output=True, text=True)
     expected = _all_passed(len(CASES) - len(OUTSIDE_FLOAT32), len(OUTSIDE_FLOAT32))
     assert done.returncode == 0 and done.stdout.strip() == expected + " (the float32 profile)"
     span32 = subprocess.run(
-        [in_float, "--precision", "float32", "--rule", "span", str(VECTORS)], capture_output=True, text=True
+        [in_float, "--no-diagnosis", "--precision", "float32", "--rule", "span", str(VECTORS)],
+        capture_output=True,
+        text=True,
     )
-    span64 = subprocess.run([c_harness, "--rule", "span", str(VECTORS)], capture_output=True, text=True)
+    span64 = subprocess.run(
+        [c_harness, "--no-diagnosis", "--rule", "span", str(VECTORS)], capture_output=True, text=True
+    )
     assert _failing_ids(span32.stdout) == _failing_ids(span64.stdout) - OUTSIDE_FLOAT32
 
 
@@ -233,7 +239,7 @@ def test_the_js_harness_judges_a_float32_port_by_the_float32_profile(tmp_path):
         "  return Object.assign({}, s, { incoming: f(s.incoming), outgoing: f(s.outgoing) });\n"
         "} });\n"
     )
-    run = [NODE, str(HERE / "run_vectors.js"), str(VECTORS), str(port)]
+    run = [NODE, str(HERE / "run_vectors.js"), str(VECTORS), str(port), "--no-diagnosis"]
     strict = subprocess.run(run, capture_output=True, text=True, timeout=120)
     assert strict.returncode == 1
     done = subprocess.run([*run, "--precision", "float32"], capture_output=True, text=True, timeout=120)
@@ -255,7 +261,9 @@ def test_the_c_harness_passes_every_case(c_harness):
 @pytest.mark.parametrize("rule", RULES)
 def test_the_c_harness_with_one_fixed_rule_fails_exactly_the_other_rules_cases(c_harness, rule):
     """A tool with one rule for uneven times: the FAIL lines name exactly the cases it cannot pass."""
-    done = subprocess.run([c_harness, "--rule", rule, str(VECTORS)], capture_output=True, text=True)
+    done = subprocess.run(
+        [c_harness, "--no-diagnosis", "--rule", rule, str(VECTORS)], capture_output=True, text=True
+    )
     assert done.returncode == 1
     expected = {cid for cid, case in CASES.items() if rule not in case["rules"]}
     assert _failing_ids(done.stdout) == expected
@@ -285,7 +293,9 @@ def _groups(stdout: str) -> dict[str, dict[str, int]]:
 def test_the_c_harness_counts_every_failure_and_declared_support(c_harness):
     """Oracle: the Python harness on the same cases (tcbviz forced to one rule fails the same
     cases; a declaration leaves the same cases applicable)."""
-    done = subprocess.run([c_harness, "--rule", "span", str(VECTORS)], capture_output=True, text=True)
+    done = subprocess.run(
+        [c_harness, "--no-diagnosis", "--rule", "span", str(VECTORS)], capture_output=True, text=True
+    )
     groups = _groups(done.stdout)
     failing = _failing_ids(done.stdout)
     assert sum(groups["ends"].values()) == len(failing)
@@ -309,7 +319,9 @@ def test_the_js_harness_counts_every_failure_of_a_port_and_declared_support(tmp_
         "{ continuity: o.continuity.map((x) => -x) })) });\n"
     )
     done = subprocess.run(
-        [NODE, str(HERE / "run_vectors.js"), str(VECTORS), str(port)], capture_output=True, text=True
+        [NODE, str(HERE / "run_vectors.js"), str(VECTORS), str(port), "--no-diagnosis"],
+        capture_output=True,
+        text=True,
     )
     flipped = _variant_tool("flipped continuity")
     assert done.returncode == 1 and _failing_ids(done.stdout) == set(harness.run(flipped).failed)
@@ -581,3 +593,116 @@ def test_the_c_and_js_harnesses_refuse_a_declaration_that_leaves_nothing_to_run(
         args = [str(VECTORS), "--rules", "spam"] if command[0] == NODE else ["--rules", "spam", str(VECTORS)]
         done = subprocess.run([*command, *args], capture_output=True, text=True)
         assert done.returncode == 2 and "no case is applicable" in done.stderr, (command, done.stderr)
+
+
+# ---- the C and JS harnesses' diagnosis: what the tool gave, recorded and replayed ----------
+
+
+def _tcbviz_command() -> dict[str, str]:
+    """The environment under which a harness finds tcbviz (this interpreter's)."""
+    import os
+    import sys
+
+    return {**os.environ, "TCBVIZ": f"{sys.executable} -m tcbviz"}
+
+
+def test_the_c_harness_puts_the_diagnosis_first_from_a_recording_of_the_tool(c_harness, tmp_path):
+    """Oracle: the planted tool itself (the C reference forced to the span rule, and its
+    float32 build). The first line is tcbviz's diagnosis of the recording, which replays to
+    the report the Python harness gives the same outputs."""
+    from tcbviz.conformance import _recorded as recorded
+
+    record = tmp_path / "span.json"
+    command = [c_harness, "--rule", "span", "--record", str(record), str(VECTORS)]
+    done = subprocess.run(command, capture_output=True, text=True, env=_tcbviz_command(), timeout=120)
+    assert done.returncode == 1
+    lines = done.stdout.splitlines()
+    assert lines[0].startswith("diagnosis: the span rule for every case reproduces all 384 applicable cases")
+    assert lines[1].startswith("FAIL ") and not (tmp_path / "span.json.partial").exists()
+    replayed = recorded.replay(recorded.load(record))
+    assert set(replayed.failed) == _failing_ids(done.stdout)
+    assert lines[-1] == replayed.summary().splitlines()[1]  # the same counts, in both harnesses
+
+
+def test_the_js_harness_puts_the_diagnosis_first(tmp_path):
+    """Oracle: a port with the opposite continuity sign, planted."""
+    port = tmp_path / "flipped.js"
+    tcb = (HERE.parent / "site" / "explorer" / "tcb.js").as_posix()
+    port.write_text(
+        f"const TCB = require({json.dumps(tcb)});\n"
+        "module.exports = Object.assign({}, TCB, { build: (o) => TCB.build(Object.assign({}, o, "
+        "{ continuity: o.continuity.map((x) => -x) })) });\n"
+    )
+    command = [NODE, str(HERE / "run_vectors.js"), str(VECTORS), str(port)]
+    done = subprocess.run(command, capture_output=True, text=True, env=_tcbviz_command(), timeout=120)
+    assert done.returncode == 1
+    first = done.stdout.splitlines()[0]
+    assert first.startswith("diagnosis: continuity with the opposite sign reproduces all 384"), first
+
+
+def test_a_harness_that_cannot_reach_tcbviz_says_so_and_reports_as_before(c_harness):
+    import os
+
+    env = {**os.environ, "TCBVIZ": "/nonexistent/tcbviz"}
+    done = subprocess.run(
+        [c_harness, "--rule", "eberly", str(VECTORS)], capture_output=True, text=True, env=env
+    )
+    assert done.returncode == 1
+    first, *rest = done.stdout.splitlines()
+    assert first.startswith("diagnosis: unavailable: `/nonexistent/tcbviz vectors --diagnose` did not run")
+    plain = subprocess.run(
+        [c_harness, "--no-diagnosis", "--rule", "eberly", str(VECTORS)], capture_output=True, text=True
+    )
+    assert rest == plain.stdout.splitlines()
+
+
+def test_a_non_finite_output_is_recorded_and_fails_on_replay(tmp_path):
+    """JSON has no NaN: a port returning one must not replay as "not given" and pass."""
+    from tcbviz.conformance import _recorded as recorded
+
+    port = tmp_path / "nan.js"
+    tcb = (HERE.parent / "site" / "explorer" / "tcb.js").as_posix()
+    port.write_text(
+        f"const TCB = require({json.dumps(tcb)});\n"
+        "module.exports = Object.assign({}, TCB, { build(o) { const s = TCB.build(o);\n"
+        "  s.outgoing = s.outgoing.map((v, i) => (i === 1 && v ? v.map(() => NaN) : v)); return s; } });\n"
+    )
+    record = tmp_path / "nan.json"
+    command = [
+        NODE,
+        str(HERE / "run_vectors.js"),
+        str(VECTORS),
+        str(port),
+        "--no-diagnosis",
+        "--record",
+        str(record),
+    ]
+    done = subprocess.run(command, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 1 and '"NaN"' in record.read_text()
+    assert set(recorded.replay(recorded.load(record)).failed) == _failing_ids(done.stdout)
+
+
+@pytest.mark.parametrize(
+    ("content", "message"),
+    [
+        ("[", "not JSON"),
+        ('{"format": "something else", "cases": {}}', "not a recording"),
+        ('{"format": "tcbviz-conformance-recording", "precision": "half", "cases": {}}', "precision must be"),
+        ('{"format": "tcbviz-conformance-recording", "cases": {"x/y": {}}}', "cases the vectors do not: x/y"),
+        (
+            '{"format": "tcbviz-conformance-recording", "vectors_version": 1, "cases": {}}',
+            "made with vectors of version 1; this tcbviz ships version 2",
+        ),
+        (
+            '{"format": "tcbviz-conformance-recording", "cases": {"two/span/natural/free/global": '
+            '{"incoming": [[1, 2], [true, 0]], "outgoing": [null, null]}}}',
+            ".incoming[1][0] must be a number, got True",
+        ),
+    ],
+)
+def test_a_bad_recording_is_one_clear_error(tmp_path, capsys, content, message):
+    path = tmp_path / "recording.json"
+    path.write_text(content)
+    assert main(["vectors", "--diagnose", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1, err

@@ -11,6 +11,14 @@
  *   cc -std=c99 -O2 -DTCB_FLOAT32 -o tcb_conformance32 tcb_conformance.c -lcjson -lm
  *   ./tcb_conformance32 --precision float32 vectors.json
  *                    # a tool that computes in float32, judged by each case's float32 tolerance
+ *   ./tcb_conformance --record what-it-gave.json vectors.json
+ *                    # keep every output the tool gave, for `tcbviz vectors --diagnose FILE`
+ *
+ * When a case fails, the first line is a diagnosis: which known variant of TCB reproduces
+ * what the tool gave (a rule, ends, a dial convention, float32). tcbviz computes it, from a
+ * recording of the tool's outputs: the harness runs `tcbviz vectors --diagnose` (or the
+ * command in the TCBVIZ environment variable, e.g. "python3 -m tcbviz"); --no-diagnosis
+ * leaves it out.
  *
  * It checks every quantity of every case and prints one FAIL line per failing case (the case
  * id, the first quantity that differed and how many more did), the failures counted by
@@ -22,11 +30,13 @@
  * (2003): the chord weights of eqs (6)-(7), the rules for uneven key times (eqs 8-11 and
  * the two rules shipped by VTK and the splines package), eqs (12)-(13) and eq (1).
  */
+#define _POSIX_C_SOURCE 200809L /* popen, mkstemp: the diagnosis runs tcbviz */
 #include <cjson/cJSON.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <tgmath.h> /* fabs, fmax, sqrt in the precision of their argument */
+#include <unistd.h>
 
 #define MAXD 3
 
@@ -264,6 +274,21 @@ static const char *refused(const cJSON *c) {
     return NULL;
 }
 
+/* ---- the recording of what the tool gave, for tcbviz's diagnosis ---- */
+
+static cJSON *recorded; /* case id -> outputs, or NULL when nothing is recorded */
+
+static cJSON *number(double x) { /* JSON has no infinities or NaN: those become strings */
+    if (isfinite(x)) return cJSON_CreateNumber(x);
+    return cJSON_CreateString(isnan(x) ? "NaN" : x > 0 ? "Infinity" : "-Infinity");
+}
+
+static cJSON *vector(const double *v, int dim) {
+    cJSON *out = cJSON_CreateArray();
+    for (int k = 0; k < dim; k++) cJSON_AddItemToArray(out, number(v[k]));
+    return out;
+}
+
 /* The case's tolerance per quantity (tangent, position, velocity, acceleration) under the
  * chosen precision, or why the case cannot be judged in it (NULL when it can). float32 uses
  * the case's own float32.rtol: the file's rtol scaled by float32's epsilon, plus twice what
@@ -315,11 +340,22 @@ static int run_case(const cJSON *c, const double tol[4], const char *forced_rule
     }
     if (bad_input || tcb_build(&s) != 0) { bad_input = 1; ok = 0; goto done; }
 
+    cJSON *record = NULL, *incoming = NULL, *outgoing = NULL, *samples = NULL;
+    if (recorded) {
+        record = cJSON_AddObjectToObject(recorded, text(c, "id"));
+        incoming = cJSON_AddArrayToObject(record, "incoming");
+        outgoing = cJSON_AddArrayToObject(record, "outgoing");
+        samples = cJSON_AddArrayToObject(record, "samples");
+    }
     const cJSON *key;
     cJSON_ArrayForEach(key, item(c, "keys")) {
         int i = (int)item(key, "index")->valuedouble;
         double scale = num(item(key, "scale")), tin[MAXD], tout[MAXD];
         for (int k = 0; k < s.dim; k++) tin[k] = s.tin[i * s.dim + k], tout[k] = s.tout[i * s.dim + k];
+        if (record) {
+            cJSON_AddItemToArray(incoming, vector(tin, s.dim));
+            cJSON_AddItemToArray(outgoing, vector(tout, s.dim));
+        }
         char what[64];
         snprintf(what, sizeof what, "incoming tangent of key %d", i);
         ok &= close_to(tin, item(key, "incoming"), s.dim, scale, tol[0], why, size, what, 0, i, 1);
@@ -332,10 +368,13 @@ static int run_case(const cJSON *c, const double tol[4], const char *forced_rule
         int i = (int)item(sample, "segment")->valuedouble;
         double x = num(item(sample, "t")), delta = times[i + 1] - times[i];
         double scale = num(item(cJSON_GetArrayItem(item(c, "segments"), i), "scale"));
+        cJSON *orders = record ? cJSON_CreateArray() : NULL;
+        if (record) cJSON_AddItemToArray(samples, orders);
         for (int order = 0; order < 3; order++) {
             double got[MAXD];
             char what[128];
             tcb_eval(&s, i, (real)x, order, got);
+            if (record) cJSON_AddItemToArray(orders, vector(got, s.dim));
             snprintf(what, sizeof what, "%s of segment %d at t=%.17g (%s)", quantity[order], i, x, text(sample, "where"));
             ok &= close_to(got, item(sample, quantity[order]), s.dim, scale / pow(delta, order), tol[1 + order],
                            why, size, what, 2 + order, i, 0);
@@ -366,14 +405,16 @@ static char *slurp(const char *path) {
     return buf;
 }
 
+static FILE *out; /* the report, held back so that the diagnosis can come first */
+
 static void print_counts(const char *what, const long *counts, const char **names, int count) {
     int any = 0;
     for (int i = 0; i < count; i++) any |= counts[i] != 0;
     if (!any) return;
-    printf("  by %s:", what);
+    fprintf(out, "  by %s:", what);
     for (int i = 0, first = 1; i < count; i++)
-        if (counts[i]) { printf("%s %s %ld", first ? "" : ",", names[i], counts[i]); first = 0; }
-    printf("\n");
+        if (counts[i]) { fprintf(out, "%s %s %ld", first ? "" : ",", names[i], counts[i]); first = 0; }
+    fprintf(out, "\n");
 }
 
 static void print_places(const char *what, const long *counts) {
@@ -387,11 +428,80 @@ static void print_places(const char *what, const long *counts) {
     print_counts(what, counts, pointers, PLACES + 1);
 }
 
+/* Print tcbviz's one-sentence diagnosis of the recording at path, or why there is none. */
+static void print_diagnosis(const char *path) {
+    const char *tcbviz = getenv("TCBVIZ");
+    char command[2048], line[2048] = "";
+    if (!tcbviz || !*tcbviz) tcbviz = "tcbviz";
+    if (strchr(path, '\'')) {
+        printf("diagnosis: unavailable: the recording's path holds a quote; run `%s vectors --diagnose FILE`\n", tcbviz);
+        return;
+    }
+    snprintf(command, sizeof command, "%s vectors --diagnose '%s' 2>&1", tcbviz, path);
+    fflush(stdout);
+    FILE *p = popen(command, "r");
+    if (p && !fgets(line, sizeof line, p)) line[0] = '\0';
+    int status = p ? pclose(p) : -1;
+    line[strcspn(line, "\n")] = '\0';
+    if (status == 0 && strncmp(line, "diagnosis: ", 11) == 0) {
+        printf("%s\n", line);
+    } else {
+        printf("diagnosis: unavailable: `%s vectors --diagnose` did not run (%s); set TCBVIZ to "
+               "tcbviz's command, e.g. TCBVIZ=\"python3 -m tcbviz\", or keep --record FILE for later\n",
+               tcbviz, line[0] ? line : "no output");
+    }
+}
+
+/* Write the recording of what the tool gave: to record_path (whole, or not at all), or to a
+ * temporary file for the diagnosis, which is then printed first. 0 when it cannot be written. */
+static int finish_recording(const char *record_path, int diagnose, int float32, const cJSON *doc) {
+    cJSON *top = cJSON_CreateObject();
+    const cJSON *version = cJSON_GetObjectItemCaseSensitive(doc, "version");
+    cJSON_AddStringToObject(top, "format", "tcbviz-conformance-recording");
+    cJSON_AddNumberToObject(top, "version", 1);
+    cJSON_AddNumberToObject(top, "vectors_version", cJSON_IsNumber(version) ? version->valuedouble : 0);
+    cJSON_AddStringToObject(top, "precision", float32 ? "float32" : "float64");
+    cJSON_AddItemToObject(top, "cases", recorded);
+    recorded = NULL;
+    char *json = cJSON_PrintUnformatted(top), partial[4096], temporary[] = "/tmp/tcb_conformance-XXXXXX";
+    cJSON_Delete(top);
+    if (!json) return 0;
+    int ok = 1;
+    if (record_path) { /* a partial file beside it, renamed once whole */
+        snprintf(partial, sizeof partial, "%s.partial", record_path);
+        FILE *f = fopen(partial, "w");
+        int written = f && fputs(json, f) != EOF;
+        if (f && fclose(f) != 0) written = 0;
+        if (!written || rename(partial, record_path) != 0) {
+            fprintf(stderr, "tcb_conformance: cannot write the recording %s\n", record_path);
+            remove(partial);
+            ok = 0;
+        }
+    }
+    if (diagnose && ok) {
+        const char *path = record_path;
+        if (!path) {
+            int fd = mkstemp(temporary);
+            FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;
+            int written = f && fputs(json, f) != EOF;
+            if (f && fclose(f) != 0) written = 0;
+            path = written ? temporary : NULL;
+        }
+        if (path) print_diagnosis(path);
+        else printf("diagnosis: unavailable: no temporary file for the recording\n");
+        if (!record_path) remove(temporary);
+    }
+    free(json);
+    return ok;
+}
+
 int main(int argc, char **argv) {
-    const char *forced_rule = NULL, *path = NULL;
-    int float32 = 0;
+    const char *forced_rule = NULL, *path = NULL, *record_path = NULL;
+    int float32 = 0, diagnosis = 1;
     for (int i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--rule") == 0 && i + 1 < argc) forced_rule = argv[++i];
+        else if (strcmp(argv[i], "--record") == 0 && i + 1 < argc) record_path = argv[++i];
+        else if (strcmp(argv[i], "--no-diagnosis") == 0) diagnosis = 0;
         else if (strcmp(argv[i], "--precision") == 0 && i + 1 < argc && strcmp(argv[i + 1], "float64") == 0) i++;
         else if (strcmp(argv[i], "--precision") == 0 && i + 1 < argc && strcmp(argv[i + 1], "float32") == 0)
             float32 = 1, i++;
@@ -404,7 +514,8 @@ int main(int argc, char **argv) {
     }
     if (!path) {
         fprintf(stderr, "usage: %s [--rule RULE] [--rules R1,R2] [--ends E1,E2] [--global-dials] "
-                        "[--no-match-speed] [--precision float64|float32] VECTORS.json\n", argv[0]);
+                        "[--no-match-speed] [--precision float64|float32] [--record FILE] [--no-diagnosis] "
+                        "VECTORS.json\n", argv[0]);
         return 2;
     }
     char *body = slurp(path);
@@ -414,6 +525,9 @@ int main(int argc, char **argv) {
     if (!doc) { fprintf(stderr, "tcb_conformance: %s is not JSON\n", path); return 2; }
     const cJSON *rtol = item(item(doc, "tolerance"), "rtol"), *cases = item(doc, "cases"), *c;
     int passed = 0, failed = 0, not_applicable = 0;
+    out = tmpfile();
+    if (!out) { fprintf(stderr, "tcb_conformance: cannot hold the report (tmpfile)\n"); cJSON_Delete(doc); return 2; }
+    if (record_path || diagnosis) recorded = cJSON_CreateObject();
     if (bad_input || !cJSON_IsArray(cases) || cJSON_GetArraySize(cases) == 0) {
         fprintf(stderr, "tcb_conformance: %s holds no conformance vectors (no tolerance or no cases)\n", path);
         cJSON_Delete(doc);
@@ -432,8 +546,8 @@ int main(int argc, char **argv) {
             failed++;
             int ends = index_of(text(c, "ends"), ENDS, 5);
             if (ends >= 0) by_ends[ends]++;
-            if (case_failures > 1) printf("FAIL %s: %s (and %d more)\n", text(c, "id"), why, case_failures - 1);
-            else printf("FAIL %s: %s\n", text(c, "id"), why);
+            if (case_failures > 1) fprintf(out, "FAIL %s: %s (and %d more)\n", text(c, "id"), why, case_failures - 1);
+            else fprintf(out, "FAIL %s: %s\n", text(c, "id"), why);
         }
         if (bad_input) {
             fprintf(stderr, "tcb_conformance: case %s of %s is malformed\n", text(c, "id"), path);
@@ -448,14 +562,21 @@ int main(int argc, char **argv) {
         return 2;
     }
     if (failed) {
-        printf("failures by what they are (count of failing quantities, or of cases):\n");
+        fprintf(out, "failures by what they are (count of failing quantities, or of cases):\n");
         print_counts("quantity", by_quantity, QUANTITY, 5);
         print_places("key", by_key);
         print_places("segment", by_segment);
         print_counts("ends", by_ends, ENDS, 5);
     }
-    printf("%d passed, %d failed, %d not applicable, of %d cases%s\n", passed, failed, not_applicable,
-           passed + failed + not_applicable, float32 ? " (the float32 profile)" : "");
+    fprintf(out, "%d passed, %d failed, %d not applicable, of %d cases%s\n", passed, failed, not_applicable,
+            passed + failed + not_applicable, float32 ? " (the float32 profile)" : "");
+    int status = failed ? 1 : 0;
+    if (recorded && !finish_recording(record_path, failed && diagnosis, float32, doc)) status = 2;
+    char buffer[4096];
+    size_t got;
+    rewind(out);
+    while ((got = fread(buffer, 1, sizeof buffer, out)) > 0) fwrite(buffer, 1, got, stdout);
+    fclose(out);
     cJSON_Delete(doc);
-    return failed ? 1 : 0;
+    return status;
 }
