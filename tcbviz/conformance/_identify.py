@@ -38,11 +38,15 @@ import numpy as np
 from numpy.typing import NDArray
 
 from tcbviz.conformance._observed import IdentifyError, ObservedKeys
+from tcbviz.conformance._shipped import READINGS, stretched
 from tcbviz.core._ends import Neighbours, natural_end, natural_start
 from tcbviz.core._tangents import RULES, lengths, tcb_weights
 from tcbviz.core._tangents import match_speed as _match_speed
 
 FloatArray = NDArray[np.float64]
+#: The hypotheses: tcbviz's four rules, and the uniform spline stretched over the key times
+#: that three.js's Catmull-Rom and Qt's easing curves give (:mod:`._shipped`).
+HYPOTHESES = {**RULES, "stretched": stretched}
 DIAL_NAMES = ("tension", "continuity", "bias")
 #: What ``assume`` may name: a dial fixed at a value, or the same dials at every key.
 ASSUMPTIONS = ("tension=VALUE", "continuity=VALUE", "bias=VALUE", "global")
@@ -68,7 +72,7 @@ def _predict(
     rule: str, matched: bool, dials: FloatArray, around: tuple[FloatArray, ...]
 ) -> tuple[FloatArray, FloatArray]:
     weights = tcb_weights(dials[:, 0], dials[:, 1], dials[:, 2])
-    incoming, outgoing = RULES[rule](Neighbours(*around[:4]), weights)
+    incoming, outgoing = HYPOTHESES[rule](Neighbours(*around[:4]), weights)
     if matched:
         incoming, outgoing = _match_speed(incoming, outgoing)
     return incoming, outgoing
@@ -82,7 +86,7 @@ def _basis(rule: str, around: tuple[FloatArray, ...]) -> tuple[FloatArray, ...]:
     from tcbviz.core._tangents import TCBWeights
 
     def part(w: TCBWeights) -> tuple[FloatArray, FloatArray]:
-        return RULES[rule](nb, w)
+        return HYPOTHESES[rule](nb, w)
 
     u_in, u_out = part(TCBWeights(one, zero, one, zero))  # a = c = 1: the previous chord's share
     v_in, v_out = part(TCBWeights(zero, one, zero, one))  # b = d = 1: the next chord's share
@@ -341,10 +345,16 @@ def _alike(
 def _one_curve_reason(group: list[Candidate]) -> str:
     """Why the candidates of ``group`` are one curve, as far as the dials show it."""
     rules = {c.rule for c in group}
-    if len(rules) == 1 and len(group) == 2 and np.allclose(group[0].dials[:, 1], 0.0, atol=1e-9):
+    continuity_0 = np.allclose(group[0].dials[:, 1], 0.0, atol=1e-9)
+    if len(rules) == 1 and len(group) == 2 and continuity_0:
         return (
             "with continuity 0 at every key this rule's incoming and outgoing tangents are "
             "already equal, so eqs (12)-(13) change none of them"
+        )
+    if rules == {"span", "stretched"} and continuity_0:
+        return (
+            "with continuity 0 at every key the stretched reading's two tangents point the same "
+            "way, and eqs (12)-(13) give both their harmonic mean, which is the span rule's tangent"
         )
     return "with the dials below, each gives every key the same tangents"
 
@@ -384,21 +394,25 @@ def _phantom_ends(
     keys: ObservedKeys, fit: Candidate, floor: float, end_scale: list[float]
 ) -> list[tuple[str, float, str]]:
     """With the dials known (one set for every key), duplicate and reflect predict the end tangents."""
-    from tcbviz.core._spline import TCBSpline
+    from types import SimpleNamespace
 
-    tension, continuity, bias = (float(v) for v in fit.dials[0])
+    from tcbviz.conformance._shipped import read
+
+    n = len(keys.values)
+    dials = tuple(np.full(n, float(v)) for v in fit.dials[0])
     found = []
-    for ends in ("duplicate", "reflect"):
-        spline = TCBSpline(
-            keys.values, keys.times, tension=tension, continuity=continuity, bias=bias,
-            rule=fit.rule, match_speed=fit.match_speed, ends=ends,
-        )  # fmt: skip
+    for ends, name in (("duplicate", "duplicate"), ("reflect", "reflect"), ("doubled", "doubled duplicate")):
+        curve = read(
+            SimpleNamespace(points=keys.values, times=keys.times), fit.rule, ends, dials, fit.match_speed
+        )
         residual = max(
-            float(np.abs(spline.outgoing[0] - keys.outgoing[0]).max()) / end_scale[0],
-            float(np.abs(spline.incoming[-1] - keys.incoming[-1]).max()) / end_scale[1],
+            float(np.abs(curve.outgoing[0] - keys.outgoing[0]).max()) / end_scale[0],
+            float(np.abs(curve.incoming[-1] - keys.incoming[-1]).max()) / end_scale[1],
         )
         note = "the phantom end keys, with the dials of every other key" if residual <= floor else ""
-        found.append((ends, residual, note))
+        if ends == "doubled" and note:
+            note = "twice the duplicate end's tangents, as LightWave's envelope.c gives the first key"
+        found.append((name, residual, note))
     return found
 
 
@@ -455,7 +469,7 @@ def identify(
         floor = np.maximum(floor, 8.0 * keys.tangent_noise[index])
     floor = np.maximum(floor / scale, 1e-13)
     candidates = []
-    for rule in RULES:
+    for rule in HYPOTHESES:
         for matched in (False, True):
             dials, residual = _fit(keys, rule, matched, assumptions, around, scale)
             candidate = Candidate(rule, matched, dials, residual, floor)
@@ -504,6 +518,14 @@ def _name(c: Candidate) -> str:
     return f"{c.rule}{' + match_speed' if c.match_speed else ''}"
 
 
+def _named_rule(c: Candidate) -> str:
+    """A fitting hypothesis in words: "the span rule", or what a shipped reading is."""
+    named = READINGS[c.rule].split(" (")[0] if c.rule in READINGS else f"the {c.rule} rule"
+    if c.rule == "stretched":
+        named += " (three.js's 'catmullrom' curve, Qt's easing curves)"
+    return named
+
+
 def _verdict(result: Identification) -> str:
     """One sentence: the rule that fits, that several fit and why none is chosen, or none."""
     not_cubic = _not_cubic(result.keys)
@@ -519,18 +541,32 @@ def _verdict(result: Identification) -> str:
     if len(fitting) == 1 or result.one_curve:
         c, rules = fitting[0], {c.rule for c in fitting}
         if len(fitting) == 1:
-            named, same = f"the {c.rule} rule{', match_speed' if c.match_speed else ''}", ""
+            named, same = f"{_named_rule(c)}{', match_speed' if c.match_speed else ''}", ""
         else:
-            named = f"the {c.rule} rule, with or without match_speed"
+            named = f"{_named_rule(c)}, with or without match_speed"
             named = named if len(rules) == 1 else " or ".join(map(_name, fitting))
             same = f"the same curve here ({_one_curve_reason(fitting)}); "
         return (
             f"TCB with {named}{assumed}{noisy}: {same}the dials below reproduce every key's tangents "
-            f"within the noise floor ({float(np.max(c.floor)):.0e} of their size)."
+            f"within the noise floor ({float(np.max(c.floor)):.0e} of their size).{_ends_missed(result)}"
         )
     if fitting:
         return _several_fit(result, assumed, noisy)
     return _none_fits(result, assumed)
+
+
+def _ends_missed(result: Identification) -> str:
+    """When the phantom ends were predicted and none of them, nor natural, gives the end keys'
+    tangents: which end condition is nearest and by how much it misses."""
+    named = [(name, r) for name, r, _ in result.ends if name != "tangents"]
+    if len(named) < 4 or any(note for name, _, note in result.ends if name != "tangents"):
+        return ""
+    name, residual = min(named, key=lambda pair: pair[1])
+    return (
+        f" The end keys are another matter: key 0's outgoing and key {len(result.keys.values) - 1}'s "
+        f"incoming tangents match no end condition ({', '.join(n for n, _ in named)}); the nearest, "
+        f"{name}, misses them by {residual:.3g} of their size."
+    )
 
 
 def _several_fit(result: Identification, assumed: str, noisy: str) -> str:
@@ -575,8 +611,9 @@ def _none_fits(result: Identification, assumed: str) -> str:
         )
     noise = result.keys.sample_noise
     allowing = f", even allowing for the samples' noise ({noise:.1g} of the curve's size)" if noise else ""
+    key = int(result.indices[int(np.argmax(best.residual / best.floor))])
     return (
-        f"Not a TCB curve under any of the four rules{assumed}{allowing}: the closest, {_name(best)}, "
-        f"misses some key's tangents by {float(np.max(best.residual)):.3g} of their size, "
-        f"{best.worst:.3g} times the noise floor."
+        f"Not a TCB curve under any of the four rules or the stretched reading{assumed}{allowing}: "
+        f"the closest, {_name(best)}, misses key {key}'s tangents by "
+        f"{float(np.max(best.residual)):.3g} of their size, {best.worst:.3g} times the noise floor."
     )

@@ -34,14 +34,19 @@ READINGS = {
 EXTRA_ENDS = {"doubled": "duplicate ends with the end tangents doubled (LightWave's first key)"}
 
 
+def stretched(nb: Any, w: Any) -> tuple:
+    """The stretched reading as a tangent rule: eqs (6)-(7) per segment over its duration."""
+    incoming = 0.5 * (w.c * nb.chord_prev + w.d * nb.chord_next) / nb.delta_prev[:, None]
+    outgoing = 0.5 * (w.a * nb.chord_prev + w.b * nb.chord_next) / nb.delta_next[:, None]
+    return incoming, outgoing
+
+
 def reading_tangents(reading: str, points: Any, times: Any, dials: tuple, ends: str) -> tuple:
     """Incoming and outgoing tangents (dX/dt) of ``reading`` under phantom or closed ends."""
     nb = neighbours(points, times, ends)
     w = tcb_weights(*dials)
     if reading == "stretched":
-        incoming = 0.5 * (w.c * nb.chord_prev + w.d * nb.chord_next) / nb.delta_prev[:, None]
-        outgoing = 0.5 * (w.a * nb.chord_prev + w.b * nb.chord_next) / nb.delta_next[:, None]
-        return incoming, outgoing
+        return stretched(nb, w)
     if reading == "blended":
         span = (nb.delta_prev + nb.delta_next)[:, None]
         strength = np.abs(dials[1])[:, None]

@@ -142,3 +142,62 @@ def test_every_case_has_a_float32_profile_derived_from_its_input_rounding():
 def test_an_unknown_precision_is_refused():
     with pytest.raises(ValueError, match="precision must be one of float64, float32; got 'float16'"):
         harness.run(harness.tcbviz_implementation, precision="float16")
+
+
+# ---- identify on the same engines ------------------------------------------------------------
+
+_KEYS = np.array([[0, 0], [1, 2], [3, 1], [4, 4], [6, 0], [7, 2]], dtype=float)
+_TIMES = np.array([0.0, 1.0, 3.5, 4.0, 7.0, 8.0])
+
+
+def _engine_samples(model, dials):
+    """Dense samples of an engine's curve (one global τ, γ, β) as identify reads a tool's output."""
+    from tcbviz.conformance import CaseInputs
+
+    n = len(_KEYS)
+    inputs = CaseInputs(
+        "identify", _KEYS, _TIMES, *(np.full(n, v) for v in dials), "span", "reflect", False, None, {}
+    )
+    built = model(inputs) if model is engines.threejs_catmullrom else model(inputs, np.float64)
+    last = len(_TIMES) - 2
+    t = np.concatenate(
+        [np.linspace(_TIMES[i], _TIMES[i + 1], 60, endpoint=i == last) for i in range(last + 1)]
+    )
+    segment = np.minimum(np.searchsorted(_TIMES, t, side="right") - 1, last)
+    return t, np.array([built.evaluate(int(s), float(x), 0) for s, x in zip(segment, t)])
+
+
+@pytest.mark.parametrize(
+    ("model", "dials", "verdict", "ends"),
+    [
+        (engines.doom3, (0.2, 0.3, -0.4), "TCB with the span rule (assuming global)", {"reflect"}),
+        (
+            engines.lightwave,
+            (0.2, 0.3, -0.4),
+            "TCB with the span rule (assuming global)",
+            {"doubled duplicate"},
+        ),
+        (
+            engines.threejs_catmullrom,
+            (0.0, 0.0, 0.0),
+            "TCB with a uniform spline stretched over the key times (three.js's 'catmullrom' curve",
+            {"reflect", "doubled duplicate"},  # one end tangent when γ = β = 0: ½(a + b) = b
+        ),
+        (engines.westwood, (0.2, 0.3, -0.4), "TCB with the span rule (assuming global)", set()),
+        (engines.lib3ds, (0.2, 0.3, -0.4), "Not a TCB curve under any of the four rules", None),
+    ],
+    ids=["Doom 3", "LightWave", "three.js", "Westwood", "lib3ds"],
+)
+def test_identify_names_each_engine_from_its_samples(model, dials, verdict, ends):
+    """Oracle: the engines' sources, as modelled. identify sees only samples of the curve."""
+    from tcbviz.conformance import identify, keys_from_samples
+
+    result = identify(keys_from_samples(*_engine_samples(model, dials), _TIMES), assume=["global"])
+    assert result.verdict.startswith(verdict), result.verdict
+    if ends is not None:
+        assert {name for name, _, note in result.ends if note and name != "tangents"} == ends, result.report()
+    if model is engines.westwood:  # its continuity reads with the opposite sign, its ends are its own
+        assert result.fitting[0].dials[0, 1] == pytest.approx(-0.3, abs=1e-9)
+        assert "match no end condition" in result.verdict and "nearest, duplicate" in result.verdict
+    if model is engines.lib3ds:  # the blended span factors are no rule: where it misses is named
+        assert "misses key " in result.verdict

@@ -420,12 +420,23 @@ def test_continuity_0_names_one_curve_and_its_ends(rule, ends, seed, tension, bi
     if rule == "kochanek-bartels":  # not C¹ at uneven times: match_speed is another curve
         assert _named(result) == [(rule, False)]
         assert result.verdict.startswith(f"TCB with the {rule} rule (assuming global)")
+    elif rule == "span":
+        # with γ = 0 the stretched reading's tangents are parallel, and eqs (12)-(13) give each
+        # the harmonic mean of ½|a c₋ + b c₊|/Δ₋ and /Δ₊, which is the span tangent: one curve
+        assert sorted(_named(result)) == [(rule, False), (rule, True), ("stretched", True)]
+        assert result.verdict.startswith("TCB with span or span + match_speed or stretched + match_speed")
+        assert "harmonic mean, which is the span rule's tangent" in result.verdict
     else:
         assert sorted(_named(result)) == [(rule, False), (rule, True)]
         assert result.verdict.startswith(f"TCB with the {rule} rule, with or without match_speed")
         assert "continuity 0 at every key" in result.verdict
     chosen = {name for name, _, note in result.ends if note and name != "tangents"}
-    assert chosen == {ends}, result.report()
+    if ends == "reflect" and abs(bias) < 1e-6:
+        # with γ = β = 0, a = b: the reflected phantom's ½(a + b) c₊ is the doubled duplicate's
+        # b c₊, so near β = 0 the two end conditions are one within noise
+        assert chosen in ({ends}, {ends, "doubled duplicate"}), result.report()
+    else:
+        assert chosen == {ends}, result.report()
 
 
 @settings(max_examples=30)
