@@ -38,15 +38,17 @@ import numpy as np
 from numpy.typing import NDArray
 
 from tcbviz.conformance._observed import IdentifyError, ObservedKeys
-from tcbviz.conformance._shipped import READINGS, stretched
+from tcbviz.conformance._shipped import blended, stretched
 from tcbviz.core._ends import Neighbours, natural_end, natural_start
 from tcbviz.core._tangents import RULES, lengths, tcb_weights
 from tcbviz.core._tangents import match_speed as _match_speed
 
 FloatArray = NDArray[np.float64]
-#: The hypotheses: tcbviz's four rules, and the uniform spline stretched over the key times
-#: that three.js's Catmull-Rom and Qt's easing curves give (:mod:`._shipped`).
-HYPOTHESES = {**RULES, "stretched": stretched}
+#: The hypotheses: tcbviz's four rules, then two shipped readings (:mod:`._shipped`): the
+#: uniform spline stretched over the key times (three.js's Catmull-Rom, Qt's easing curves)
+#: and lib3ds's span factors blended toward 1 by |γ|. A reading is named only when no rule
+#: fits (with γ = 0 blended is the span rule, and stretched + match_speed is too).
+HYPOTHESES = {**RULES, "stretched": stretched, "blended": blended}
 DIAL_NAMES = ("tension", "continuity", "bias")
 #: What ``assume`` may name: a dial fixed at a value, or the same dials at every key.
 ASSUMPTIONS = ("tension=VALUE", "continuity=VALUE", "bias=VALUE", "global")
@@ -72,7 +74,11 @@ def _predict(
     rule: str, matched: bool, dials: FloatArray, around: tuple[FloatArray, ...]
 ) -> tuple[FloatArray, FloatArray]:
     weights = tcb_weights(dials[:, 0], dials[:, 1], dials[:, 2])
-    incoming, outgoing = HYPOTHESES[rule](Neighbours(*around[:4]), weights)
+    nb = Neighbours(*around[:4])
+    if rule == "blended":  # the only hypothesis whose chord factors depend on a dial
+        incoming, outgoing = blended(nb, weights, dials[:, 1])
+    else:
+        incoming, outgoing = HYPOTHESES[rule](nb, weights)
     if matched:
         incoming, outgoing = _match_speed(incoming, outgoing)
     return incoming, outgoing
@@ -85,8 +91,8 @@ def _basis(rule: str, around: tuple[FloatArray, ...]) -> tuple[FloatArray, ...]:
     one, zero = np.ones((m, 1)), np.zeros((m, 1))
     from tcbviz.core._tangents import TCBWeights
 
-    def part(w: TCBWeights) -> tuple[FloatArray, FloatArray]:
-        return HYPOTHESES[rule](nb, w)
+    def part(w: TCBWeights) -> tuple[FloatArray, FloatArray]:  # blended starts from span (γ = 0)
+        return HYPOTHESES["span" if rule == "blended" else rule](nb, w)
 
     u_in, u_out = part(TCBWeights(one, zero, one, zero))  # a = c = 1: the previous chord's share
     v_in, v_out = part(TCBWeights(zero, one, zero, one))  # b = d = 1: the next chord's share
@@ -134,7 +140,9 @@ class Identification:
 
     @property
     def fitting(self) -> list[Candidate]:
-        return [c for c in self.candidates if c.fits]
+        """The rules that fit; only when none does, the shipped readings that fit."""
+        rules = [c for c in self.candidates if c.fits and c.rule in RULES]
+        return rules or [c for c in self.candidates if c.fits]
 
     @property
     def one_curve(self) -> bool:
@@ -351,11 +359,6 @@ def _one_curve_reason(group: list[Candidate]) -> str:
             "with continuity 0 at every key this rule's incoming and outgoing tangents are "
             "already equal, so eqs (12)-(13) change none of them"
         )
-    if rules == {"span", "stretched"} and continuity_0:
-        return (
-            "with continuity 0 at every key the stretched reading's two tangents point the same "
-            "way, and eqs (12)-(13) give both their harmonic mean, which is the span rule's tangent"
-        )
     return "with the dials below, each gives every key the same tangents"
 
 
@@ -520,10 +523,14 @@ def _name(c: Candidate) -> str:
 
 def _named_rule(c: Candidate) -> str:
     """A fitting hypothesis in words: "the span rule", or what a shipped reading is."""
-    named = READINGS[c.rule].split(" (")[0] if c.rule in READINGS else f"the {c.rule} rule"
     if c.rule == "stretched":
-        named += " (three.js's 'catmullrom' curve, Qt's easing curves)"
-    return named
+        return (
+            "a uniform spline stretched over the key times (three.js's 'catmullrom' curve, "
+            "Qt's easing curves)"
+        )
+    if c.rule == "blended":
+        return "the span rule with its factors blended toward 1 by |continuity| (lib3ds)"
+    return f"the {c.rule} rule"
 
 
 def _verdict(result: Identification) -> str:
@@ -613,7 +620,7 @@ def _none_fits(result: Identification, assumed: str) -> str:
     allowing = f", even allowing for the samples' noise ({noise:.1g} of the curve's size)" if noise else ""
     key = int(result.indices[int(np.argmax(best.residual / best.floor))])
     return (
-        f"Not a TCB curve under any of the four rules or the stretched reading{assumed}{allowing}: "
+        f"Not a TCB curve under any of the four rules or the shipped readings{assumed}{allowing}: "
         f"the closest, {_name(best)}, misses key {key}'s tangents by "
         f"{float(np.max(best.residual)):.3g} of their size, {best.worst:.3g} times the noise floor."
     )

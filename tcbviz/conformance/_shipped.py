@@ -41,6 +41,17 @@ def stretched(nb: Any, w: Any) -> tuple:
     return incoming, outgoing
 
 
+def blended(nb: Any, w: Any, continuity: Any) -> tuple:
+    """lib3ds's reading: the span factors ``2Δ/(Δ₋ + Δ₊)`` moved toward 1 by ``|γ|``."""
+    span = (nb.delta_prev + nb.delta_next)[:, None]
+    strength = np.abs(continuity)[:, None]
+    into = strength + (1 - strength) * 2 * nb.delta_prev[:, None] / span
+    out_of = strength + (1 - strength) * 2 * nb.delta_next[:, None] / span
+    incoming = 0.5 * into * (w.c * nb.chord_prev + w.d * nb.chord_next) / nb.delta_prev[:, None]
+    outgoing = 0.5 * out_of * (w.a * nb.chord_prev + w.b * nb.chord_next) / nb.delta_next[:, None]
+    return incoming, outgoing
+
+
 def reading_tangents(reading: str, points: Any, times: Any, dials: tuple, ends: str) -> tuple:
     """Incoming and outgoing tangents (dX/dt) of ``reading`` under phantom or closed ends."""
     nb = neighbours(points, times, ends)
@@ -48,13 +59,7 @@ def reading_tangents(reading: str, points: Any, times: Any, dials: tuple, ends: 
     if reading == "stretched":
         return stretched(nb, w)
     if reading == "blended":
-        span = (nb.delta_prev + nb.delta_next)[:, None]
-        strength = np.abs(dials[1])[:, None]
-        into = strength + (1 - strength) * 2 * nb.delta_prev[:, None] / span
-        out_of = strength + (1 - strength) * 2 * nb.delta_next[:, None] / span
-        incoming = 0.5 * into * (w.c * nb.chord_prev + w.d * nb.chord_next) / nb.delta_prev[:, None]
-        outgoing = 0.5 * out_of * (w.a * nb.chord_prev + w.b * nb.chord_next) / nb.delta_next[:, None]
-        return incoming, outgoing
+        return blended(nb, w, np.asarray(dials[1], dtype=np.float64))
     raise ValueError(f"reading must be one of {', '.join(READINGS)}; got {reading!r}")
 
 

@@ -158,7 +158,10 @@ def _engine_samples(model, dials):
     inputs = CaseInputs(
         "identify", _KEYS, _TIMES, *(np.full(n, v) for v in dials), "span", "reflect", False, None, {}
     )
-    built = model(inputs) if model is engines.threejs_catmullrom else model(inputs, np.float64)
+    if model in (engines.threejs_catmullrom, engines.scipy_natural_cubic):
+        built = model(inputs)
+    else:
+        built = model(inputs, np.float64)
     last = len(_TIMES) - 2
     t = np.concatenate(
         [np.linspace(_TIMES[i], _TIMES[i + 1], 60, endpoint=i == last) for i in range(last + 1)]
@@ -184,9 +187,15 @@ def _engine_samples(model, dials):
             {"reflect", "doubled duplicate"},  # one end tangent when γ = β = 0: ½(a + b) = b
         ),
         (engines.westwood, (0.2, 0.3, -0.4), "TCB with the span rule (assuming global)", set()),
-        (engines.lib3ds, (0.2, 0.3, -0.4), "Not a TCB curve under any of the four rules", None),
+        (
+            engines.lib3ds,
+            (0.2, 0.3, -0.4),
+            "TCB with the span rule with its factors blended toward 1 by |continuity| (lib3ds)",
+            {"reflect"},
+        ),
+        (engines.scipy_natural_cubic, (0.2, 0.3, -0.4), "Not a TCB curve under any of the four rules", None),
     ],
-    ids=["Doom 3", "LightWave", "three.js", "Westwood", "lib3ds"],
+    ids=["Doom 3", "LightWave", "three.js", "Westwood", "lib3ds", "scipy"],
 )
 def test_identify_names_each_engine_from_its_samples(model, dials, verdict, ends):
     """Oracle: the engines' sources, as modelled. identify sees only samples of the curve."""
@@ -199,5 +208,5 @@ def test_identify_names_each_engine_from_its_samples(model, dials, verdict, ends
     if model is engines.westwood:  # its continuity reads with the opposite sign, its ends are its own
         assert result.fitting[0].dials[0, 1] == pytest.approx(-0.3, abs=1e-9)
         assert "match no end condition" in result.verdict and "nearest, duplicate" in result.verdict
-    if model is engines.lib3ds:  # the blended span factors are no rule: where it misses is named
+    if model is engines.scipy_natural_cubic:  # no TCB at all: where the nearest misses is named
         assert "misses key " in result.verdict

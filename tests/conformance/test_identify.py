@@ -420,12 +420,6 @@ def test_continuity_0_names_one_curve_and_its_ends(rule, ends, seed, tension, bi
     if rule == "kochanek-bartels":  # not C¹ at uneven times: match_speed is another curve
         assert _named(result) == [(rule, False)]
         assert result.verdict.startswith(f"TCB with the {rule} rule (assuming global)")
-    elif rule == "span":
-        # with γ = 0 the stretched reading's tangents are parallel, and eqs (12)-(13) give each
-        # the harmonic mean of ½|a c₋ + b c₊|/Δ₋ and /Δ₊, which is the span tangent: one curve
-        assert sorted(_named(result)) == [(rule, False), (rule, True), ("stretched", True)]
-        assert result.verdict.startswith("TCB with span or span + match_speed or stretched + match_speed")
-        assert "harmonic mean, which is the span rule's tangent" in result.verdict
     else:
         assert sorted(_named(result)) == [(rule, False), (rule, True)]
         assert result.verdict.startswith(f"TCB with the {rule} rule, with or without match_speed")
