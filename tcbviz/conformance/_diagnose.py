@@ -107,6 +107,7 @@ class Diagnosis:
     missed: list[str] = field(default_factory=list)  # the cases the nearest does not reproduce
     ends_only: bool = False  # the nearest breaks only at the end keys' tangents
     interior: bool = False  # the variant reproduces every check away from the end keys
+    breaks_all: str = ""  # the check at which the candidates, all counted, first break most often
 
     def sentence(self) -> str:
         if self.variant is None:
@@ -132,6 +133,8 @@ class Diagnosis:
             if self.ends_only
             else f"what breaks it most often: {self.first_break}"
         )
+        if self.breaks_all and self.breaks_all != self.first_break:
+            where += f"; the check that first breaks the most candidates: {self.breaks_all}"
         return (
             f"diagnosis: no known variant reproduces this tool; the nearest, {self.variant.describe()}, "
             f"reproduces {self.reproduced} of {self.applicable} applicable cases (not {shown}); {where}"
@@ -273,8 +276,10 @@ def _nearest(failing: list[Any], passing: list[Any], inputs: dict[str, Any]) -> 
     """The variant that misses the fewest failing cases, what it misses and where it breaks."""
     applicable = len(failing) + len(passing)
     nearest, fewest = Variant(), np.inf
+    every: Counter[str] = Counter()  # where each variant first breaks each case it misses
     for variant in variants():
         missed = _missed(failing, inputs, variant, most=fewest)
+        every.update(where for _, where in missed)
         if len(missed) < fewest:
             nearest, fewest = variant, len(missed)
     missed = _missed(failing + passing, inputs, nearest)
@@ -283,7 +288,9 @@ def _nearest(failing: list[Any], passing: list[Any], inputs: dict[str, Any]) -> 
     missed_ids = [cid for cid, _ in missed]
     missed_results = [r for r in failing + passing if r.id in set(missed_ids)]
     ends_only = _at_end_keys_only(missed_results, inputs, nearest)
-    return Diagnosis(nearest, applicable - len(missed), applicable, False, first, missed_ids, ends_only)
+    found = Diagnosis(nearest, applicable - len(missed), applicable, False, first, missed_ids, ends_only)
+    found.breaks_all = every.most_common(1)[0][0] if every else ""
+    return found
 
 
 def _fitting(

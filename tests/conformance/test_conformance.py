@@ -570,6 +570,10 @@ def test_where_no_variant_fits_the_nearest_and_its_misses_are_named():
     assert not found.fits and found.variant.rule == "span" and found.variant.changes == 1
     assert sorted(found.missed) == sorted(f"two/{rule}/natural/free/global" for rule in RULES)
     assert found.reproduced == found.applicable - 4
+    assert found.sentence().endswith(
+        "what breaks it most often: position of segment 0 at t=0.75 (middle); the check that first "
+        "breaks the most candidates: position of segment 0 at t=0.5 (middle)"
+    )
     assert harness.run(harness.tcbviz_implementation).diagnosis().startswith("diagnosis: nothing to diagnose")
 
 
