@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from tcbviz.core._ends import neighbours
+from tcbviz.core._ends import natural_end, natural_start, neighbours
 from tcbviz.core._tangents import match_speed, tcb_weights
 
 #: The readings the diagnosis may name as a rule, with how it says them.
@@ -63,6 +63,18 @@ def reading_tangents(reading: str, points: Any, times: Any, dials: tuple, ends: 
     raise ValueError(f"reading must be one of {', '.join(READINGS)}; got {reading!r}")
 
 
+def _ends_of_a_reading(inputs: Any, ends: str, incoming: Any, outgoing: Any) -> None:
+    """Natural ends (second derivative zero) or given end tangents, in place."""
+    P, t = np.asarray(inputs.points, dtype=np.float64), np.asarray(inputs.times, dtype=np.float64)
+    if ends == "natural" and len(P) == 2:
+        outgoing[0] = incoming[1] = (P[1] - P[0]) / (t[1] - t[0])
+    elif ends == "natural":
+        outgoing[0] = natural_start(P[0], P[1], t[1] - t[0], incoming[1])
+        incoming[-1] = natural_end(P[-2], P[-1], t[-1] - t[-2], outgoing[-2])
+    elif ends == "tangents":
+        outgoing[0], incoming[-1] = inputs.end_tangents
+
+
 def read(inputs: Any, rule: str, ends: str, dials: tuple, matched: bool) -> Any:
     """The curve of a case read with a shipped ``rule`` (a reading or one of tcbviz's rules)
     and ``ends`` (tcbviz's, or ``"doubled"``), as a :class:`~tcbviz.HermiteSpline`."""
@@ -70,12 +82,11 @@ def read(inputs: Any, rule: str, ends: str, dials: tuple, matched: bool) -> Any:
 
     closed = ends == "closed"
     phantom = "duplicate" if ends == "doubled" else ends
-    if rule in READINGS:
-        if phantom not in ("closed", "duplicate", "reflect"):
-            return None  # natural and given ends follow the reference's own rules only
+    if rule in READINGS:  # natural and given ends replace the (reflect) placeholders below
         incoming, outgoing = reading_tangents(rule, inputs.points, inputs.times, dials, phantom)
         if matched:
             incoming, outgoing = match_speed(incoming, outgoing)
+        _ends_of_a_reading(inputs, ends, incoming, outgoing)
     else:
         base = TCBSpline(
             inputs.points, inputs.times, tension=dials[0], continuity=dials[1], bias=dials[2],

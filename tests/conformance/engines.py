@@ -241,6 +241,36 @@ def westwood(inputs: Any, dtype: Any = np.float32) -> _Segments:
     return _Segments(P, t, out_seg, in_seg, f, derivatives=False)
 
 
+# ---- Qt, QEasingCurve::addTCBSegment (src/corelib/tools/qeasingcurve.cpp, tcbToBezier) -------
+
+QT_SUPPORTS = Supports(ends=("natural", "duplicate", "reflect"), match_speed=False)
+
+
+def qt_tcb(inputs: Any) -> _Segments:
+    """``tcbToBezier``: each segment's Bezier handles are eqs (6)-(7) with uniform steps,
+    ``d_0 = ½(1-τ)((1+β)(1+γ) c₋ + (1-β)(1-γ) c₊)`` leaving a key and
+    ``d_1 = ½(1-τ)((1+β)(1-γ) c₋ + (1-β)(1+γ) c₊)`` arriving, in the segment's own 0…1
+    parameter; the first point takes β = -1 and the last β = +1 ("the outer tangent is not
+    defined"), so their missing chord drops out. In qreal (double). Qt draws this path in the
+    (progress, value) plane; the model gives it at each segment's parameter
+    ``s = (t - tᵢ)/Δᵢ``, which is what ``toCubicSpline()`` holds."""
+    _no_given_tangents_or_matching(inputs, "QEasingCurve")
+    if inputs.ends == "closed":
+        raise NotApplicable("a QEasingCurve runs from (0, 0) to (1, 1); it does not close")
+    P, t = inputs.points, inputs.times
+    tau, gam, bet = inputs.tension, inputs.continuity, inputs.bias.copy()
+    bet[0], bet[-1] = -1.0, 1.0
+    chords = np.diff(P, axis=0)
+    zero = np.zeros_like(P[:1])
+    prev = np.vstack([zero, chords])  # the first point's missing chord; its weight is (1+β) = 0
+    nxt = np.vstack([chords, zero])  # the last point's; its weight is (1-β) = 0
+    slack = (1 - tau)[:, None]
+    g, b = gam[:, None], bet[:, None]
+    out_seg = 0.5 * slack * ((1 + b) * (1 + g) * prev + (1 - b) * (1 - g) * nxt)
+    in_seg = 0.5 * slack * ((1 + b) * (1 - g) * prev + (1 - b) * (1 + g) * nxt)
+    return _Segments(P, t, out_seg, in_seg, np.float64)
+
+
 # ---- controls: three.js CatmullRomCurve3, scipy's natural cubic spline ----------------------
 
 THREEJS_SUPPORTS = Supports(

@@ -1,7 +1,8 @@
 """Real engines' TCB splines, modelled from their sources (``engines.py``), through the harness.
 
-Oracle: each engine's own source, as read for its model: the diagnosis must name what that
-source does (its rule, its ends, its dial conventions, its precision), and an engine's
+Oracle: each engine's own source (Doom 3, LightWave, lib3ds, Westwood, Qt), as read for its
+model: the diagnosis must name what that source does (its rule, its ends, its dial
+conventions, its precision), and an engine's
 float32 build must pass exactly the cases its float64 build passes. The controls (three.js's
 Catmull-Rom and scipy's natural cubic) are not TCB with times: one is named as the uniform
 spline it is, the other as nothing known.
@@ -42,6 +43,11 @@ ENGINES = {
         engines.westwood, engines.WESTWOOD_SUPPORTS, True,
         "the span rule for every case, continuity with the opposite sign reproduces every key but "
         "the end keys",
+    ),
+    "Qt QEasingCurve": (
+        engines.qt_tcb, engines.QT_SUPPORTS, False,
+        "a uniform spline stretched over the key times (eqs 6-7 per segment) for every case "
+        "reproduces every key but the end keys",
     ),
     "three.js CatmullRomCurve3": (
         engines.threejs_catmullrom, engines.THREEJS_SUPPORTS, False,
@@ -158,7 +164,7 @@ def _engine_samples(model, dials):
     inputs = CaseInputs(
         "identify", _KEYS, _TIMES, *(np.full(n, v) for v in dials), "span", "reflect", False, None, {}
     )
-    if model in (engines.threejs_catmullrom, engines.scipy_natural_cubic):
+    if model in (engines.threejs_catmullrom, engines.scipy_natural_cubic, engines.qt_tcb):
         built = model(inputs)
     else:
         built = model(inputs, np.float64)
@@ -187,6 +193,7 @@ def _engine_samples(model, dials):
             {"reflect", "doubled duplicate"},  # one end tangent when γ = β = 0: ½(a + b) = b
         ),
         (engines.westwood, (0.2, 0.3, -0.4), "TCB with the span rule (assuming global)", set()),
+        (engines.qt_tcb, (0.2, 0.3, -0.4), "TCB with a uniform spline stretched over the key times", set()),
         (
             engines.lib3ds,
             (0.2, 0.3, -0.4),
@@ -195,7 +202,7 @@ def _engine_samples(model, dials):
         ),
         (engines.scipy_natural_cubic, (0.2, 0.3, -0.4), "Not a TCB curve under any of the four rules", None),
     ],
-    ids=["Doom 3", "LightWave", "three.js", "Westwood", "lib3ds", "scipy"],
+    ids=["Doom 3", "LightWave", "three.js", "Westwood", "Qt", "lib3ds", "scipy"],
 )
 def test_identify_names_each_engine_from_its_samples(model, dials, verdict, ends):
     """Oracle: the engines' sources, as modelled. identify sees only samples of the curve."""
@@ -205,6 +212,8 @@ def test_identify_names_each_engine_from_its_samples(model, dials, verdict, ends
     assert result.verdict.startswith(verdict), result.verdict
     if ends is not None:
         assert {name for name, _, note in result.ends if note and name != "tangents"} == ends, result.report()
+    if model is engines.qt_tcb:  # its end keys take β = -1 and +1 whatever they are given
+        assert "match no end condition" in result.verdict
     if model is engines.westwood:  # its continuity reads with the opposite sign, its ends are its own
         assert result.fitting[0].dials[0, 1] == pytest.approx(-0.3, abs=1e-9)
         assert "match no end condition" in result.verdict and "nearest, duplicate" in result.verdict
