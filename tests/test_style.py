@@ -47,6 +47,7 @@ JAVASCRIPT = [
     "tcbviz/site/explorer",
     "tcbviz/conformance/run_vectors.js",
     "tests/site/js",
+    "tests/conformance/js",
     ".ci/node/eslint.config.js",
 ]
 

@@ -1,5 +1,5 @@
 // ESLint for tcbviz's JavaScript: the explorer and its ports (classic browser scripts that also
-// load under node), the JavaScript conformance harness and the node unit tests. Run from the
+// load under node), the JavaScript conformance harness, its test tools and the node unit tests. Run from the
 // repository's root: .ci/node/node_modules/.bin/eslint --config .ci/node/eslint.config.js
 "use strict";
 const js = require("@eslint/js");
@@ -27,7 +27,7 @@ module.exports = [
     rules: { ...js.configs.recommended.rules, ...strict },
   },
   {
-    files: ["tcbviz/conformance/run_vectors.js", "tests/site/js/*.js", ".ci/node/*.js"],
+    files: ["tcbviz/conformance/run_vectors.js", "tests/site/js/*.js", "tests/conformance/js/*.js", ".ci/node/*.js"],
     ...js.configs.recommended,
     languageOptions: { ecmaVersion: 2022, sourceType: "commonjs", globals: { ...globals.node } },
     rules: { ...js.configs.recommended.rules, ...strict, "no-var": "error", strict: ["error", "global"] },

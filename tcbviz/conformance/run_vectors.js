@@ -41,12 +41,18 @@ const num = (pair) => Number(pair[0]); // the shortest decimal reads back exactl
 const vec = (v) => v.map(num);
 const rtol = Object.fromEntries(Object.entries(doc.tolerance.rtol).map(([k, v]) => [k, num(v)]));
 
+// A module that exports conformanceBuild(inputs) is a tool of its own: it gets the case's
+// numbers and returns { incoming, outgoing, evaluate(i, t) -> [position, velocity,
+// acceleration] }, any of them left out (null) where the tool gives none; it throws an error
+// named "NotApplicable" for a case it cannot express.
 function build(c) { // your implementation goes here: return tangents and a segment evaluator
-  const s = TCB.build({
+  const inputs = {
     points: c.points.map(vec), times: vec(c.times), rule: c.rule, matchSpeed: c.match_speed,
     tension: vec(c.tension), continuity: vec(c.continuity), bias: vec(c.bias),
     ends: c.ends === "tangents" ? c.end_tangents.map(vec) : c.ends,
-  });
+  };
+  if (typeof TCB.conformanceBuild === "function") return TCB.conformanceBuild(inputs);
+  const s = TCB.build(inputs);
   return {
     incoming: s.incoming, outgoing: s.outgoing,
     // eq (1) on one segment, from its A, B, C, D in powers of s = (t - t_i)/Δ: the limit from
@@ -67,7 +73,7 @@ const counts = { quantity: {}, key: {}, segment: {}, ends: {} };
 const count = (group, name) => { counts[group][name] = (counts[group][name] || 0) + 1; };
 
 function check(got, want, scale, tol, what, quantity, place, found) {
-  if (want === null) return;
+  if (want === null || got === null || got === undefined) return; // nothing asked, or nothing given
   const w = vec(want);
   for (let j = 0; j < w.length; j++) {
     if (!(Math.abs(got[j] - w[j]) <= tol * scale)) {
@@ -134,25 +140,27 @@ for (const c of doc.cases) {
   const found = [];
   try {
     const b = build(c);
-    const outputs = recorded[c.id] = { incoming: [], outgoing: [], samples: [] };
+    const side = (values, i) => (values ? values[i] || null : null);
+    const outputs = recorded[c.id] = { incoming: b.incoming ? [] : null, outgoing: b.outgoing ? [] : null, samples: [] };
     for (const k of c.keys) {
-      outputs.incoming.push(b.incoming[k.index] || null);
-      outputs.outgoing.push(b.outgoing[k.index] || null);
+      if (b.incoming) outputs.incoming.push(side(b.incoming, k.index));
+      if (b.outgoing) outputs.outgoing.push(side(b.outgoing, k.index));
     }
     for (const k of c.keys) {
       const i = k.index;
-      check(b.incoming[i], k.incoming, num(k.scale), tol.tangent, `incoming tangent of key ${i}`, "incoming tangent", ["key", i], found);
-      check(b.outgoing[i], k.outgoing, num(k.scale), tol.tangent, `outgoing tangent of key ${i}`, "outgoing tangent", ["key", i], found);
+      check(side(b.incoming, i), k.incoming, num(k.scale), tol.tangent, `incoming tangent of key ${i}`, "incoming tangent", ["key", i], found);
+      check(side(b.outgoing, i), k.outgoing, num(k.scale), tol.tangent, `outgoing tangent of key ${i}`, "outgoing tangent", ["key", i], found);
     }
     for (const smp of c.samples) {
       const t = num(smp.t), i = smp.segment, d = num(c.times[i + 1]) - num(c.times[i]);
       const scale = num(c.segments[i].scale), got = b.evaluate(i, t);
-      outputs.samples.push(got.map((v) => v || null));
+      outputs.samples.push([0, 1, 2].map((order) => got[order] || null));
       ["position", "velocity", "acceleration"].forEach((q, order) => {
         check(got[order], smp[q], scale / d ** order, tol[q], `${q} of segment ${i} at t=${t} (${smp.where})`, q, ["segment", i], found);
       });
     }
   } catch (e) {
+    if (e && e.name === "NotApplicable") { delete recorded[c.id]; notApplicable++; continue; }
     recorded[c.id] = { raised: `${e.name}: ${e.message}` };
     found.push(`raised ${e.name}: ${e.message}`);
     count("quantity", "the build");

@@ -283,15 +283,17 @@ def threejs_catmullrom(inputs: Any) -> _Segments:
     each segment's tangents are half the chord around each key,
     ``tension * (x2 - x0)``, in the curve's own parameter, uniform over the points; open
     curves mirror the end points (``p0 = 2 P0 - P1``), closed ones wrap. It has no key times:
-    sampled at the keys' times, each segment is stretched over its own duration. No dials:
-    only τ = γ = β = 0 applies. Positions only (``getTangent`` is a finite difference)."""
+    sampled at the keys' times, each segment is stretched over its own duration. One tension
+    for the curve, ``(1 - τ)/2``, and no continuity or bias: only γ = β = 0 and one τ apply.
+    Positions only (``getTangent`` is a finite difference)."""
     _no_given_tangents_or_matching(inputs, "CatmullRomCurve3")
-    if any(np.any(x != 0) for x in (inputs.tension, inputs.continuity, inputs.bias)):
-        raise NotApplicable("CatmullRomCurve3 has no tension, continuity or bias per key")
+    tau = inputs.tension
+    if np.any(inputs.continuity != 0) or np.any(inputs.bias != 0) or np.any(tau != tau[0]):
+        raise NotApplicable("CatmullRomCurve3 has one tension and no continuity or bias")
     f = np.float64
     P, t = inputs.points, inputs.times
     Q, _ = _phantoms(P, t, inputs.ends == "closed", f)
-    tangent = f(0.5) * (Q[2:] - Q[:-2])
+    tangent = (1 - tau[0]) / 2 * (Q[2:] - Q[:-2])
     return _Segments(P, t, tangent, tangent, f, derivatives=False, tangents=False)
 
 

@@ -219,3 +219,47 @@ def test_identify_names_each_engine_from_its_samples(model, dials, verdict, ends
         assert "match no end condition" in result.verdict and "nearest, duplicate" in result.verdict
     if model is engines.scipy_natural_cubic:  # no TCB at all: where the nearest misses is named
         assert "misses key " in result.verdict
+
+
+# ---- the real three.js, through the JavaScript harness ---------------------------------------
+
+
+def test_the_real_three_js_through_the_js_harness_is_the_stretched_reading_with_reflect_ends():
+    """Oracle: three.js itself (npm three, pinned in .ci/node), not a model: its
+    CatmullRomCurve3 run as a tool by run_vectors.js, diagnosed by tcbviz from the recording.
+    It must be what its model above is, on every case it can express."""
+    import os
+    import shutil
+    import subprocess
+    import sys
+    from importlib.resources import files
+
+    from helpers import ROOT, require
+
+    three = ROOT / ".ci" / "node" / "node_modules" / "three" / "build" / "three.cjs"
+    require(three.exists() and shutil.which("node") is not None, "three.js and node (npm ci in .ci/node)")
+    harness_js = files("tcbviz.conformance") / "run_vectors.js"
+    vectors_json = files("tcbviz.conformance") / "data" / "vectors.json"
+    tool = ROOT / "tests" / "conformance" / "js" / "threejs_tool.js"
+    env = {**os.environ, "THREE_PATH": str(three), "TCBVIZ": f"{sys.executable} -m tcbviz"}
+    done = subprocess.run(
+        ["node", str(harness_js), str(vectors_json), str(tool)],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=120,
+    )
+    assert done.returncode == 1, done.stderr
+    lines = done.stdout.splitlines()
+    assert lines[0] == (
+        "diagnosis: a uniform spline stretched over the key times (eqs 6-7 per segment) for every "
+        "case, reflect ends for every open curve reproduces all 48 applicable cases (tcbviz's curves "
+        "so read, within the vectors' tolerance)"
+    )
+    model = _run(engines.threejs_catmullrom, engines.THREEJS_SUPPORTS, "float64")
+    fails = {line[5:].split(": ", 1)[0] for line in lines if line.startswith("FAIL ")}
+    assert fails == set(model.failed)  # the real library and its model fail the same cases
+    assert lines[-1] == (
+        f"{len(model.passed)} passed, {len(model.failed)} failed, {len(model.not_applicable)} "
+        f"not applicable, of {len(DOC['cases'])} cases"
+    )
