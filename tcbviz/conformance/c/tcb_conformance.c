@@ -11,6 +11,8 @@
  *   cc -std=c99 -O2 -DTCB_FLOAT32 -o tcb_conformance32 tcb_conformance.c -lcjson -lm
  *   ./tcb_conformance32 --precision float32 vectors.json
  *                    # a tool that computes in float32, judged by each case's float32 tolerance
+ *   cc -std=c99 -O2 -DTCB_FLOAT32 -DTCB_IMPLEMENTATION='"my_engine.c"' -o mine tcb_conformance.c -lcjson -lm
+ *                    # the same harness around your tcb_build, in its own file
  *   ./tcb_conformance --record what-it-gave.json vectors.json
  *                    # keep every output the tool gave, for `tcbviz vectors --diagnose FILE`
  *
@@ -57,6 +59,13 @@ typedef struct {
 } Spline;
 
 /* ---- the implementation under test ---------------------------------------------------- */
+
+/* -DTCB_IMPLEMENTATION='"my_engine.c"' keeps this harness and takes tcb_build from your file:
+ * it fills s->tin and s->tout (n x dim, dX/dt per unit of time) from the keys, with this
+ * file's Spline and real; eq (1) below evaluates them. Without it, the reference below. */
+#ifdef TCB_IMPLEMENTATION
+#include TCB_IMPLEMENTATION
+#else
 
 /* the largest-component-scaled Euclidean length: no overflow at 1e160, no underflow at 1e-160 */
 static real length(const real *v, int dim) {
@@ -157,6 +166,8 @@ static int tcb_build(Spline *s) {
     }
     return 0;
 }
+
+#endif /* TCB_IMPLEMENTATION */
 
 /* Eq (1) on segment i at time x: position, velocity and acceleration (order 0, 1, 2). */
 static void tcb_eval(const Spline *s, int i, real x, int order, double *out) {
