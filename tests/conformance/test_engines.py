@@ -275,15 +275,14 @@ def test_the_real_three_js_through_the_js_harness_is_the_stretched_reading_with_
         ("LightWave envelope.c", "lightwave.c"),
         ("lib3ds", "lib3ds.c"),
         ("Westwood WWMath", "westwood.c"),
+        ("Qt QEasingCurve", "qt.c"),
     ],
 )
-def test_each_float_engine_in_c_gets_the_same_diagnosis_and_failures_through_the_c_harness(
-    name, source, tmp_path
-):
-    """Oracle: the Python model of the same source. The C model (tests/conformance/c/, in float
-    with -DTCB_FLOAT32, and as a double build) runs inside the shipped C harness through
-    -DTCB_IMPLEMENTATION; its first line is tcbviz's diagnosis of its recording, and it fails
-    exactly the cases the Python model fails, in each precision."""
+def test_each_c_engine_gets_the_same_diagnosis_and_failures_through_the_c_harness(name, source, tmp_path):
+    """Oracle: the Python model of the same source. The C model (tests/conformance/c/: in float
+    with -DTCB_FLOAT32 and as a double build for the four float engines, in double for Qt) runs
+    inside the shipped C harness through -DTCB_IMPLEMENTATION; its first line is tcbviz's
+    diagnosis of its recording, and it fails exactly the cases the Python model fails."""
     import os
     import subprocess
     import sys
@@ -292,22 +291,21 @@ def test_each_float_engine_in_c_gets_the_same_diagnosis_and_failures_through_the
     from helpers import ROOT
     from test_conformance import _compile_c_harness
 
-    model, supports, _, _ = ENGINES[name]
+    model, supports, in_float32, _ = ENGINES[name]
     declared = ["--ends", ",".join(supports.ends), "--no-match-speed"]
     implementation = f'-DTCB_IMPLEMENTATION="{ROOT / "tests" / "conformance" / "c" / source}"'
     vectors_json = str(files("tcbviz.conformance") / "data" / "vectors.json")
     env = {**os.environ, "TCBVIZ": f"{sys.executable} -m tcbviz"}
-    for precision, defines in (("float32", ["-DTCB_FLOAT32"]), ("float64", [])):
+    builds = [("float32", ["-DTCB_FLOAT32"], model)] if in_float32 else []
+    builds.append(("float64", [], partial(model, dtype=np.float64) if in_float32 else model))
+    for precision, defines, python_model in builds:
         folder = tmp_path / precision
         folder.mkdir()
         binary = _compile_c_harness(folder, implementation, *defines)
         command = [binary, *declared, "--precision", precision, vectors_json]
         done = subprocess.run(command, capture_output=True, text=True, env=env, timeout=180)
-        python = _run(
-            model if precision == "float32" else partial(model, dtype=np.float64), supports, precision
-        )
+        python = _run(python_model, supports, precision)
         lines = done.stdout.splitlines()
         assert done.returncode == 1 and lines[0] == python.diagnosis(), (precision, lines[0])
-        assert {line[5:].split(": ", 1)[0] for line in lines if line.startswith("FAIL ")} == set(
-            python.failed
-        )
+        failing = {line[5:].split(": ", 1)[0] for line in lines if line.startswith("FAIL ")}
+        assert failing == set(python.failed)
