@@ -160,6 +160,20 @@ def test_the_checker_fails_a_value_just_outside_the_tolerance():
 NODE = shutil.which("node")
 
 
+def _js_port(folder: Path, name: str, exports: str) -> Path:
+    """A port of tcb.js for run_vectors.js: ``exports`` (JavaScript, with ``TCB`` in scope)."""
+    port = folder / name
+    tcb = (HERE.parent / "site" / "explorer" / "tcb.js").as_posix()
+    port.write_text(f"const TCB = require({json.dumps(tcb)});\n{exports}")
+    return port
+
+
+FLIPPED_PORT = (
+    "module.exports = Object.assign({}, TCB, { build: (o) => TCB.build(Object.assign({}, o, "
+    "{ continuity: o.continuity.map((x) => -x) })) });\n"
+)
+
+
 def _all_passed(passed: int, not_applicable: int) -> str:
     """The last line of the C and JS harnesses when no applicable case fails."""
     return f"{passed} passed, 0 failed, {not_applicable} not applicable, of {len(CASES)} cases"
@@ -228,16 +242,15 @@ def test_the_c_harness_built_in_float32_passes_the_float32_profile_and_only_it(c
 
 def test_the_js_harness_judges_a_float32_port_by_the_float32_profile(tmp_path):
     """A port that reads and writes float32 (Math.fround) passes the float32 profile, not float64's."""
-    port = tmp_path / "float32.js"
-    tcb = (HERE.parent / "site" / "explorer" / "tcb.js").as_posix()
-    port.write_text(
-        f"const TCB = require({json.dumps(tcb)});\n"
+    port = _js_port(
+        tmp_path,
+        "float32.js",
         "const f = (v) => Array.isArray(v) ? v.map(f) : (typeof v === 'number' ? Math.fround(v) : v);\n"
         "module.exports = Object.assign({}, TCB, { build(o) {\n"
         "  const r = {}; for (const k of Object.keys(o)) r[k] = f(o[k]);\n"
         "  const s = TCB.build(r);\n"
         "  return Object.assign({}, s, { incoming: f(s.incoming), outgoing: f(s.outgoing) });\n"
-        "} });\n"
+        "} });\n",
     )
     run = [NODE, str(HERE / "run_vectors.js"), str(VECTORS), str(port), "--no-diagnosis"]
     strict = subprocess.run(run, capture_output=True, text=True, timeout=120)
@@ -311,13 +324,7 @@ def test_the_js_harness_counts_every_failure_of_a_port_and_declared_support(tmp_
     """A port with the opposite continuity sign fails the cases the Python harness fails for
     the same port, and its report groups the failures."""
     assert NODE is not None
-    port = tmp_path / "flipped.js"
-    tcb = (HERE.parent / "site" / "explorer" / "tcb.js").as_posix()
-    port.write_text(
-        f"const TCB = require({json.dumps(tcb)});\n"
-        "module.exports = Object.assign({}, TCB, { build: (o) => TCB.build(Object.assign({}, o, "
-        "{ continuity: o.continuity.map((x) => -x) })) });\n"
-    )
+    port = _js_port(tmp_path, "flipped.js", FLIPPED_PORT)
     done = subprocess.run(
         [NODE, str(HERE / "run_vectors.js"), str(VECTORS), str(port), "--no-diagnosis"],
         capture_output=True,
@@ -630,13 +637,7 @@ def test_the_c_harness_puts_the_diagnosis_first_from_a_recording_of_the_tool(c_h
 
 def test_the_js_harness_puts_the_diagnosis_first(tmp_path):
     """Oracle: a port with the opposite continuity sign, planted."""
-    port = tmp_path / "flipped.js"
-    tcb = (HERE.parent / "site" / "explorer" / "tcb.js").as_posix()
-    port.write_text(
-        f"const TCB = require({json.dumps(tcb)});\n"
-        "module.exports = Object.assign({}, TCB, { build: (o) => TCB.build(Object.assign({}, o, "
-        "{ continuity: o.continuity.map((x) => -x) })) });\n"
-    )
+    port = _js_port(tmp_path, "flipped.js", FLIPPED_PORT)
     command = [NODE, str(HERE / "run_vectors.js"), str(VECTORS), str(port)]
     done = subprocess.run(command, capture_output=True, text=True, env=_tcbviz_command(), timeout=120)
     assert done.returncode == 1
@@ -664,12 +665,11 @@ def test_a_non_finite_output_is_recorded_and_fails_on_replay(tmp_path):
     """JSON has no NaN: a port returning one must not replay as "not given" and pass."""
     from tcbviz.conformance import _recorded as recorded
 
-    port = tmp_path / "nan.js"
-    tcb = (HERE.parent / "site" / "explorer" / "tcb.js").as_posix()
-    port.write_text(
-        f"const TCB = require({json.dumps(tcb)});\n"
+    port = _js_port(
+        tmp_path,
+        "nan.js",
         "module.exports = Object.assign({}, TCB, { build(o) { const s = TCB.build(o);\n"
-        "  s.outgoing = s.outgoing.map((v, i) => (i === 1 && v ? v.map(() => NaN) : v)); return s; } });\n"
+        "  s.outgoing = s.outgoing.map((v, i) => (i === 1 && v ? v.map(() => NaN) : v)); return s; } });\n",
     )
     record = tmp_path / "nan.json"
     command = [
