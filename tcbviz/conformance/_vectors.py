@@ -28,7 +28,7 @@ VERSION = 2
 #: Relative tolerance per quantity: a result passes when, in every coordinate,
 #: ``|got - expected| <= rtol * scale`` with the case's scale for that sample or key.
 #: 1e-12 is about 4,500 float64 roundings (2**-53 each) of the scale: an evaluation of eq (1)
-#: in float64, in any of the usual orders of operations, stays within about 20 (measured over
+#: in float64, in any of the usual orders of operations, stays within about 40 (measured over
 #: the file for tcbviz and tcb.js, reported by ``tests/conformance/test_conformance.py``), while a
 #: different rule, end condition or speed rule moves the values by 1e-6 of the scale or more.
 TOLERANCE = {"position": 1e-12, "velocity": 1e-12, "acceleration": 1e-12, "tangent": 1e-12}
@@ -37,11 +37,10 @@ TOLERANCE = {"position": 1e-12, "velocity": 1e-12, "acceleration": 1e-12, "tange
 #: relative error of up to 2**-24 each) and then rounds at every operation, with float32's
 #: epsilon 2**-23 in place of float64's 2**-52. Its tolerance per case is the float64 one
 #: scaled by that ratio (the same count of roundings of the scale, about 4,500), plus twice
-#: the case's own input rounding: how far the exact outputs move when every input, and the
-#: sample times, are rounded to float32 (computed in 200-bit arithmetic like the expected
-#: values). Every variant a diagnosis tells apart differs from the case by at least 10 times
-#: this tolerance (checked below for the rules), so a float32 build passes exactly the cases
-#: its float64 build passes.
+#: the case's own input rounding: how far the exact outputs move when every input is rounded
+#: to float32 (computed in 200-bit arithmetic like the expected values; the key and sample
+#: times are float32 numbers already). A rule that differs from the case differs by at least
+#: 10 times this tolerance (checked below); the docs give the margin of every variant.
 FLOAT32_RTOL = TOLERANCE["position"] * 2.0**29  # 1e-12 * eps32 / eps64, about 5.4e-4
 _FLOAT32_MAX = (2.0 - 2.0**-23) * 2.0**127  # about 3.4e38
 _FLOAT32_SMALLEST_NORMAL = 2.0**-126  # about 1.2e-38
@@ -77,10 +76,12 @@ def _sample_times(case: Case, segment: int) -> list[tuple[str, float]]:
     t0, t1 = case.times[segment], case.times[segment + 1]
     draw = random.Random(f"{case.id}#{segment}")  # str seeds hash the same on every Python
     inside = sorted(draw.uniform(0.05, 0.95) for _ in range(2))
+    # every sample time is a float32 number too (the key times all are), so a tool in float32
+    # reads the very times the expected values are for: only its keys and dials are rounded
     return [
         ("start", t0),  # key `segment` from the right
-        ("middle", t0 + 0.5 * (t1 - t0)),
-        *(("inside", t0 + u * (t1 - t0)) for u in inside),
+        ("middle", _to_float32(t0 + 0.5 * (t1 - t0))),
+        *(("inside", _to_float32(t0 + u * (t1 - t0))) for u in inside),
         ("end", t1),  # key `segment + 1` from the left
     ]
 

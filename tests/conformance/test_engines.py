@@ -130,7 +130,7 @@ def test_the_reference_read_and_written_in_float32_passes_every_float32_case_and
     the input-rounding part of the profile; it must pass all of it and fail float64's."""
     report = _run(_float32_reference, None, "float32")
     assert not report.failed and set(report.not_applicable) == OUTSIDE_FLOAT32
-    assert max(r.worst for r in report.results if r.status == "pass") < 0.6
+    assert max(r.worst for r in report.results if r.status == "pass") < 0.01  # measured 0.0008
     assert len(_run(_float32_reference, None, "float64").passed) < len(DOC["cases"]) // 10
 
 
