@@ -393,7 +393,7 @@ def test_play_moves_in_real_time_pause_holds_and_scrub_jumps(browser, site):
     """One time unit a second, on Playwright's clock (no wall-clock timing: a loaded machine
     cannot break it): after 1 s of play the dot is within one frame of t = 1."""
     ctx, page, problems = open_page(browser, (site / "index.html").as_uri(), clock=True)
-    page.click("text=play")
+    page.click('text="play"')
     page.clock.run_for(1000)
     page.click("text=pause")
     paused = page.evaluate("tcbviz.explorer.instances[0].playTime")
@@ -415,7 +415,7 @@ def test_play_survives_a_first_frame_stamped_before_the_click(browser, site):
       window.requestAnimationFrame = (cb) => raf((now) => cb(now - 40));  // every frame stamped early
     """
     ctx, page, problems = open_page(browser, (site / "index.html").as_uri(), clock=True, init=early)
-    page.click("text=play")
+    page.click('text="play"')
     page.clock.run_for(17)  # one frame, stamped before the click
     first = page.evaluate(
         "[tcbviz.explorer.instances[0].playTime, Number(tcbviz.explorer.instances[0].scrub.value)]"

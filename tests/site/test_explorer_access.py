@@ -50,6 +50,9 @@ MODES = {
     " ex.root.querySelector('select[aria-label=preset]').dispatchEvent(new Event('change'));",
     "zoomed": "ex.zoomBy(0.4); ex.root.querySelector('.tx-show').open = true;"
     " ex.root.querySelector('.tx-files').open = true;",
+    # axe runs while the motion plays (times stretched so that it plays for an hour, however
+    # slow the machine): the button then reads "pause", and so must its name
+    "playing": "ex.change(st => { st.times = st.times.map(t => t * 720); }, {}); ex.playButton.click();",
 }
 
 
@@ -67,8 +70,11 @@ def test_axe_finds_no_violation_in_any_mode(browser, site, width, scheme):
         )
         page.evaluate(f"() => {{ const ex = tcbviz.explorer.instances[0]; {setup} }}")
         page.wait_for_timeout(50)
+        playing = "tcbviz.explorer.instances[0].playing"
+        assert page.evaluate(playing) is (mode == "playing")
         page.screenshot(path=str(shots / f"explorer-{mode}-{width}-{scheme}.png"), full_page=True)
         assert _axe(page) == [], (mode, width, scheme)
+        assert page.evaluate(playing) is (mode == "playing")  # axe saw the mode it was meant to
         overflow = page.evaluate(
             "() => { const e = document.querySelector('.tcbviz-explorer');"
             " return e.scrollWidth - e.clientWidth; }"

@@ -521,7 +521,7 @@ def test_play_moves_only_the_dot_and_undo_is_bounded(browser, site):
                    window.drawn = 0; const draw = ex.draw;
                    ex.draw = function () { drawn++; return draw.apply(this, arguments); }; }"""
     )
-    page.click("text=play")
+    page.click('text="play"')
     page.clock.run_for(700)
     page.click("text=pause")
     assert page.evaluate("tcbviz.explorer.instances[0].playTime") > 0.5
@@ -600,3 +600,25 @@ def test_two_fingers_pinch_to_zoom_about_the_view_and_add_no_key(page):
     # about the view's centre
     assert after[0] + after[2] / 2 == pytest.approx(before[0] + before[2] / 2)
     assert len(page_state(page)["points"]) == 6
+
+
+def test_a_key_is_inserted_at_the_playhead_where_the_curve_already_is(page):
+    """Animation tools' "insert key at the playhead": scrub to a time, press the button; a key
+    appears at that time, on the curve as it was (oracle: TCBSpline of the state before), and
+    is chosen. At a key's own time it is refused with a message, and nothing changes."""
+    before = page_state(page)
+    page.locator("input[aria-label='scrub the time']").fill("0.37")  # an input event, as a drag
+    t = page.evaluate("tcbviz.explorer.instances[0].playTime")
+    expected = spline_of(before)(t)
+    page.click("button:has-text('insert key at playhead')")
+    after = page_state(page)
+    k = int(np.searchsorted(before["times"], t))
+    assert len(after["points"]) == len(before["points"]) + 1
+    assert after["times"][k] == pytest.approx(t, abs=0) and after["times"][:k] == before["times"][:k]
+    np.testing.assert_allclose(after["points"][k], expected, rtol=0, atol=1e-9)
+    assert page.evaluate("tcbviz.explorer.instances[0].selected") == k
+    assert f"added key {k} at the playhead" in page.text_content(".tx-sr[aria-live]")
+    page.locator("input[aria-label='scrub the time']").fill("0")  # the first key's time
+    page.click("button:has-text('insert key at playhead')")
+    assert len(page_state(page)["points"]) == len(after["points"])
+    assert "A key is already at the playhead" in page.text_content(".tx-error")

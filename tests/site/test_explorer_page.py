@@ -128,7 +128,7 @@ def test_a_cleared_or_bad_dial_is_refused_and_keeps_its_value(page, field, typed
 def test_play_is_named_for_what_it_does_and_axe_passes_while_playing(page):
     from test_explorer_access import _axe
 
-    button = page.locator("button:has-text('play')")
+    button = page.locator("button:text-is('play')")
     assert button.get_attribute("aria-label") == "play the motion in real time"
     button.click()
     pause = page.locator("button:has-text('pause')")
@@ -136,7 +136,7 @@ def test_play_is_named_for_what_it_does_and_axe_passes_while_playing(page):
     assert _axe(page) == []
     pause.click()
     assert (
-        page.locator("button:has-text('play')").get_attribute("aria-label") == "play the motion in real time"
+        page.locator("button:text-is('play')").get_attribute("aria-label") == "play the motion in real time"
     )
 
 

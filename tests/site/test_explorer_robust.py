@@ -355,7 +355,7 @@ def test_constant_speed_play_follows_the_arc_length(browser, site):
     ctx, page, problems = open_page(browser, (site / "index.html").as_uri(), clock=True)
     page.check("input[aria-label='play at constant speed']")
     assert "played at constant speed" in page.inner_text(".tx-length")
-    page.click("text=play")
+    page.click('text="play"')
     page.clock.run_for(1500)
     page.click("text=pause")
     fraction, played = page.evaluate(

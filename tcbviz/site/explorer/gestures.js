@@ -184,6 +184,26 @@
     this.focusKey(added);
   };
 
+  /* A key on the curve where the playhead is (the scrubbed or playing time), as animation
+   * tools insert one: the curve keeps its position there; a key already at that time is said. */
+  P.addKeyAtPlayhead = function () {
+    var st = this.state, times = S.fullTimes(st);
+    var t = this.playTime === null ? this.timeAt(Number(this.scrub.value)) : this.playTime;
+    var a = 0;
+    while (a < times.length - 2 && t >= times[a + 1]) a++;
+    if (times.some(function (k) { return Math.abs(k - t) <= 1e-9 * (1 + Math.abs(k)); })) {
+      this.message.textContent = "A key is already at the playhead (t = " + t.toFixed(3) + "): scrub or play to another time first.";
+      return;
+    }
+    var added = a + 1, at = this.spline.derivative(t, 0).slice();
+    this.stopPlay();
+    var ok = this.change(function (next) { S.insertKey(next, added, at, t); },
+      { say: "added key " + added + " at the playhead, t = " + t.toFixed(3) });
+    if (!ok) return;
+    this.select([added]);
+    this.refreshSelection();
+  };
+
   /* The wheel zooms with Ctrl (a trackpad's pinch sends that too) or once the reader is in the
    * explorer (clicked or tabbed into it); else it scrolls the page, as on a map in a page,
    * and a hint says how to zoom. */

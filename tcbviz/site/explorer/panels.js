@@ -181,6 +181,8 @@
     this.playButton.addEventListener("click", function () { self.togglePlay(); });
     this.scrub = el("input", { type: "range", min: "0", max: "1", step: "0.001", value: "0", "aria-label": "scrub the time" }, playRow);
     this.scrub.addEventListener("input", function () { self.stopPlay(); self.showTime(Number(self.scrub.value)); });
+    el("button", { type: "button", text: "insert key at playhead" }, playRow)
+      .addEventListener("click", function () { self.addKeyAtPlayhead(); });
     this.constantBox = this.check(playRow, "constant speed", function (s) { return !!s.constantSpeed; }, function (s, v) { s.constantSpeed = v; });
     this.constantBox.setAttribute("aria-label", "play at constant speed");
     el("button", { type: "button", text: "undo" }, playRow).addEventListener("click", function () { self.undo(); });
