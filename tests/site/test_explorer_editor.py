@@ -622,3 +622,40 @@ def test_a_key_is_inserted_at_the_playhead_where_the_curve_already_is(page):
     page.click("button:has-text('insert key at playhead')")
     assert len(page_state(page)["points"]) == len(after["points"])
     assert "A key is already at the playhead" in page.text_content(".tx-error")
+
+
+def test_key_times_snap_to_frames_at_a_chosen_fps(page):
+    """Frame snapping, as animation tools have it. Oracle: the frame grid k / fps. A tick's
+    arrow key moves one frame, a typed time and an inserted key land on a frame, "snap times
+    to frames" moves every key there; a bad rate is refused and the old one kept; empty is off."""
+    fps = page.locator("input[aria-label^='snap key times to frames']")
+    fps.fill("24")
+    fps.dispatch_event("change")
+
+    def on_frames(times):
+        return all(abs(t * 24 - round(t * 24)) < 1e-9 for t in times)
+
+    tick = page.locator(".tx-tick[role=slider]").nth(2)
+    tick.focus()
+    page.keyboard.press("ArrowRight")  # from t = 2: one frame
+    assert page_state(page)["times"][2] == pytest.approx(2 + 1 / 24, abs=1e-12)
+    page.keyboard.press("Shift+ArrowLeft")  # ten frames back
+    assert page_state(page)["times"][2] == pytest.approx(2 - 9 / 24, abs=1e-12)
+    page.locator("input[aria-label='scrub the time']").fill("0.37")
+    page.click("button:has-text('insert key at playhead')")
+    state = page_state(page)
+    assert len(state["points"]) == 7 and on_frames(state["times"])
+    page.evaluate("tcbviz.explorer.instances[0].change(st => { st.times[4] = 3.333; }, {})")
+    assert not on_frames(page_state(page)["times"])
+    page.click("button:has-text('snap times to frames')")
+    assert on_frames(page_state(page)["times"])
+    fps.fill("-3")
+    fps.dispatch_event("change")
+    assert "snap to fps must be a positive number" in page.text_content(".tx-error")
+    assert fps.input_value() == "24" and page.evaluate("tcbviz.explorer.instances[0].fps") == 24
+    fps.fill("")
+    fps.dispatch_event("change")
+    before = page_state(page)["times"][1]
+    page.locator(".tx-tick[role=slider]").nth(1).focus()
+    page.keyboard.press("ArrowRight")  # snapping off: 0.01 again
+    assert page_state(page)["times"][1] == pytest.approx(before + 0.01, abs=1e-9)

@@ -23,6 +23,7 @@
     this.compareSpline = null;
     this.comparedState = null; // the state compareSpline was built from
     this.playTime = null;
+    this.fps = 0; // frames per second key times snap to; 0: no snapping
     this.playFraction = 0;
     this.playing = false;
     this.dragging = undefined;

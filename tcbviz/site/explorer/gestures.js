@@ -165,7 +165,7 @@
       var n = st.points.length, i = st.ends === "closed" ? best : Math.min(best, n - 2), times = S.fullTimes(st);
       var dim = st.points[0].length, p = at.slice(0, 2);
       while (p.length < dim) p.push(dim === 3 ? self.spline.derivative((times[i] + times[i + 1]) / 2, 0)[2] : 0);
-      S.insertKey(st, i + 1, p, (times[i] + times[i + 1]) / 2);
+      S.insertKey(st, i + 1, p, self.snapTime((times[i] + times[i + 1]) / 2));
       added = i + 1;
     }, { say: "added a key" });
     if (added >= 0) { this.select([added]); this.refreshSelection(); }
@@ -175,7 +175,7 @@
    * one before, from the last key of an open curve), chosen and focused. */
   P.addKeyAfter = function (i) {
     var st = this.state, n = st.points.length, times = S.fullTimes(st), self = this;
-    var a = st.ends === "closed" || i < n - 1 ? i : i - 1, t = (times[a] + times[a + 1]) / 2, added = a + 1;
+    var a = st.ends === "closed" || i < n - 1 ? i : i - 1, t = this.snapTime((times[a] + times[a + 1]) / 2), added = a + 1;
     var ok = this.change(function (next) { S.insertKey(next, added, self.spline.derivative(t, 0).slice(), t); },
       { say: "added key " + added + " halfway to key " + (a === i ? (i + 1) % n : i - 1) });
     if (!ok) return;
@@ -184,11 +184,31 @@
     this.focusKey(added);
   };
 
+  /* Frame snapping: a time to the nearest frame at this.fps (unchanged when off). */
+  P.snapTime = function (t) {
+    return this.fps > 0 ? Math.round(t * this.fps) / this.fps : t;
+  };
+
+  /* The frame rate from its field: empty or 0 is off; anything else not a positive number is
+   * refused with a message, and the previous rate stays. */
+  P.setFps = function (raw) {
+    var text = String(raw).trim(), value = Number(text);
+    if (text === "" || value === 0) { this.fps = 0; this.say("frame snapping off"); return; }
+    if (!(value > 0) || !isFinite(value)) {
+      this.message.textContent = "snap to fps must be a positive number of frames per second, or empty for off; got " + JSON.stringify(text);
+      this.fpsInput.value = this.fps || "";
+      return;
+    }
+    this.fps = value;
+    this.message.textContent = "";
+    this.say("key times snap to frames at " + value + " fps");
+  };
+
   /* A key on the curve where the playhead is (the scrubbed or playing time), as animation
    * tools insert one: the curve keeps its position there; a key already at that time is said. */
   P.addKeyAtPlayhead = function () {
     var st = this.state, times = S.fullTimes(st);
-    var t = this.playTime === null ? this.timeAt(Number(this.scrub.value)) : this.playTime;
+    var t = this.snapTime(this.playTime === null ? this.timeAt(Number(this.scrub.value)) : this.playTime);
     var a = 0;
     while (a < times.length - 2 && t >= times[a + 1]) a++;
     if (times.some(function (k) { return Math.abs(k - t) <= 1e-9 * (1 + Math.abs(k)); })) {

@@ -170,8 +170,18 @@
     el("label", { "for": this.uid("time"), text: "time" }, timeRow);
     this.timeInput = el("input", { id: this.uid("time"), type: "number", step: "0.1", "aria-label": "time of the selected key" }, timeRow);
     this.timeInput.addEventListener("change", function () {
-      var v = Number(self.timeInput.value), i = self.selected;
+      var v = self.snapTime(Number(self.timeInput.value)), i = self.selected;
       self.change(function (st) { if (i >= 0) st.times[i] = v; }, { say: "key " + i + " time " + v });
+    });
+    var fpsRow = el("div", { "class": "tx-row" }, panel);
+    el("label", { "for": this.uid("fps"), text: "snap to fps" }, fpsRow);
+    this.fpsInput = el("input", { id: this.uid("fps"), type: "number", min: "0", step: "1", placeholder: "off",
+      "aria-label": "snap key times to frames at this many per second (empty: off)" }, fpsRow);
+    this.fpsInput.addEventListener("change", function () { self.setFps(self.fpsInput.value); });
+    el("button", { type: "button", text: "snap times to frames" }, fpsRow).addEventListener("click", function () {
+      if (!self.fps) { self.message.textContent = "Give a frame rate (snap to fps) first."; return; }
+      self.change(function (st) { st.times = S.fullTimes(st).map(function (t) { return self.snapTime(t); }); },
+        { say: "key times snapped to frames at " + self.fps + " fps" });
     });
     el("button", { type: "button", text: "uniform times" }, timeRow).addEventListener("click", function () {
       self.change(function (st) { st.times = st.times.map(function (_, i) { return i; }); }, { say: "uniform times" });

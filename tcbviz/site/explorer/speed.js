@@ -240,7 +240,8 @@
     this.dragging = -2;
     track(svg, e, function (ev) {
       var at = self.speedT((ev.clientX - box.left) * (W / box.width));
-      self.change(function (next) { next.times[i] = Math.round(at * 100) / 100; }, { merge: !first });
+      var snapped = self.fps > 0 ? self.snapTime(at) : Math.round(at * 100) / 100;
+      self.change(function (next) { next.times[i] = snapped; }, { merge: !first });
       first = false;
     }, function () { self.endDrag(); });
   };
@@ -268,7 +269,8 @@
     return tick;
   };
 
-  /* Arrow keys on a focused tick: ±0.01 (Shift ±0.1); Ctrl+arrows go to the next tick. */
+  /* Arrow keys on a focused tick: ±0.01 (Shift ±0.1), or a frame (Shift ten) when snapping to
+   * frames; Ctrl+arrows go to the next tick. */
   P.onTickKey = function (e, i) {
     var count = this.tickNodes.length;
     var step = { ArrowLeft: -1, ArrowDown: -1, ArrowRight: 1, ArrowUp: 1, PageDown: -10, PageUp: 10 }[e.key];
@@ -281,9 +283,10 @@
       this.focusTick(to);
       return;
     }
-    var by = step * (e.shiftKey ? 0.1 : 0.01);
-    this.change(function (st) { st.times[i] = Math.round((st.times[i] + by) * 1e6) / 1e6; },
-      { say: (i < this.state.points.length ? "key " + i : "closing") + " time " + fmt(this.state.times[i] + by) });
+    var self = this, fps = this.fps, by = step * (e.shiftKey ? 10 : 1) * (fps > 0 ? 1 / fps : 0.01);
+    var moved = fps > 0 ? this.snapTime(this.state.times[i] + by) : Math.round((this.state.times[i] + by) * 1e6) / 1e6;
+    this.change(function (st) { st.times[i] = moved; },
+      { say: (i < self.state.points.length ? "key " + i : "closing") + " time " + fmt(moved) });
     this.focusTick(i);
   };
 
