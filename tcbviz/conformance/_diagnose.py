@@ -257,16 +257,16 @@ def diagnose(report: Report, document: dict[str, Any] | None = None) -> Diagnosi
     found = _fitting(failing, passing, inputs)
     if found is not None:
         return Diagnosis(found, applicable, applicable, True)
-    if report.precision == "float64":  # a tool in float32, judged at float64's tolerance?
-        wide = [_judged_in_float32(r, records[r.id]) for r in failing + passing]
-        wide = [r for r in wide if r is not None]
+    # a tool in float32 judged at float64's tolerance: the same results at float32's
+    wide = _judged_in_float32(failing + passing, records) if report.precision == "float64" else []
+    if wide:
         found = _fitting(wide, [], inputs, [Variant(), *variants()])
         if found is not None:
             return Diagnosis(replace(found, precision="float32"), len(wide), len(wide), True)
     nearest = _nearest(failing, passing, inputs)
     if len(nearest.missed) <= len(failing) / 2:  # it explains most of what failed: say so
         return nearest
-    found, count = _interior_fit(failing + passing, inputs, records, report.precision)
+    found, count = _interior_fit([failing + passing, wide], inputs)
     if found is not None:  # every variant misses most cases, one only at the end keys
         return Diagnosis(found, count, count, False, interior=True)
     return nearest
@@ -288,9 +288,8 @@ def _nearest(failing: list[Any], passing: list[Any], inputs: dict[str, Any]) -> 
     missed_ids = [cid for cid, _ in missed]
     missed_results = [r for r in failing + passing if r.id in set(missed_ids)]
     ends_only = _at_end_keys_only(missed_results, inputs, nearest)
-    found = Diagnosis(nearest, applicable - len(missed), applicable, False, first, missed_ids, ends_only)
-    found.breaks_all = every.most_common(1)[0][0] if every else ""
-    return found
+    reproduced, breaks_all = applicable - len(missed), every.most_common(1)[0][0] if every else ""
+    return Diagnosis(nearest, reproduced, applicable, False, first, missed_ids, ends_only, False, breaks_all)
 
 
 def _fitting(
@@ -314,14 +313,11 @@ def _interior(result: Any, case: Any) -> Any:
     return replace(result, observed=kept) if kept else None
 
 
-def _interior_fit(results: list[Any], inputs: dict[str, Any], records: dict, precision: str) -> tuple:
+def _interior_fit(judged: list[list[Any]], inputs: dict[str, Any]) -> tuple:
     """The simplest variant (no change of ends) that reproduces every check away from the end
-    keys, at the report's tolerance or, for a float64 report, at float32's; with the number of
-    cases it was judged on. (None, 0) when there is none."""
+    keys, in the results as judged (the report's) or, second, at float32's tolerance; with the
+    number of cases it was judged on. (None, 0) when there is none."""
     candidates = [Variant(), *(v for v in variants() if v.ends is None)]
-    judged = [results]
-    if precision == "float64":
-        judged.append([r for r in (_judged_in_float32(r, records[r.id]) for r in results) if r is not None])
     for tolerance, group in zip(("", "float32"), judged):
         inner = [r for r in (_interior(r, inputs[r.id]) for r in group) if r is not None]
         found = _fitting(inner, [], inputs, candidates) if inner else None
@@ -330,12 +326,14 @@ def _interior_fit(results: list[Any], inputs: dict[str, Any], records: dict, pre
     return None, 0
 
 
-def _judged_in_float32(result: Any, record: dict[str, Any]) -> Any:
-    """``result`` with every check's tolerance the case's float32 one (None: not in float32)."""
-    from tcbviz.conformance._harness import _float
+def _judged_in_float32(results: list[Any], records: dict[str, Any]) -> list[Any]:
+    """``results`` with every check's tolerance its case's float32 one (cases float32 cannot
+    hold left out)."""
+    from tcbviz.conformance._harness import float32_rtol
 
-    profile = record.get("float32") or {}
-    if "rtol" not in profile:
-        return None
-    rtol = _float(profile["rtol"])
-    return replace(result, observed=[(*check[:6], rtol, check[7]) for check in result.observed])
+    judged = []
+    for result in results:
+        rtol, _ = float32_rtol(records[result.id])
+        if rtol is not None:
+            judged.append(replace(result, observed=[(*c[:6], rtol, c[7]) for c in result.observed]))
+    return judged

@@ -317,6 +317,18 @@ def _compare_values(got: Any, want: FloatArray, scale: float, rtol: float, what:
     return ratio, ""
 
 
+def float32_rtol(record: dict[str, Any]) -> tuple[float | None, str]:
+    """A case's float32 tolerance, or None and why float32 cannot hold the case."""
+    profile = record.get("float32")
+    if profile is None:
+        raise ValueError(
+            f"case {record['id']} has no float32 profile: the vectors file is older than version 2"
+        )
+    if "rtol" not in profile:
+        return None, f"not in float32: {profile['not_applicable']}"
+    return _float(profile["rtol"]), ""
+
+
 def case_tolerance(
     record: dict[str, Any], rtol: dict[str, float], precision: str
 ) -> tuple[dict[str, float], str]:
@@ -324,15 +336,8 @@ def case_tolerance(
     cannot be judged in it (float32: coordinates outside its range)."""
     if precision == "float64":
         return rtol, ""
-    profile = record.get("float32")
-    if profile is None:
-        raise ValueError(
-            f"case {record['id']} has no float32 profile: the vectors file is older than version 2"
-        )
-    if "rtol" not in profile:
-        return rtol, f"not in float32: {profile['not_applicable']}"
-    value = _float(profile["rtol"])
-    return dict.fromkeys(rtol, value), ""
+    value, outside = float32_rtol(record)
+    return (rtol, outside) if value is None else (dict.fromkeys(rtol, value), "")
 
 
 def run_case(

@@ -191,15 +191,16 @@ def _round_up(x: float, digits: int = 2) -> float:
     return math.ceil(x / 10.0**exponent) * 10.0**exponent
 
 
-def _float32_profile(case: Case, reference: Any) -> dict[str, Any]:
-    """The case's float32 tolerance and the input rounding behind it, or why it has none."""
+def _float32_profile(case: Case, reference: Any) -> tuple[dict[str, Any], float]:
+    """The case's float32 profile (its tolerance and the input rounding behind it, or why it has
+    none), and that tolerance (0 when none)."""
     outside = _outside_float32(case)
     if outside:
-        return {"not_applicable": outside}
+        return {"not_applicable": outside}, 0.0
     moved = _input_rounding(case, reference)
     moved = float(f"{_round_up(moved):.2g}") if moved else 0.0  # as recorded: rtol follows from it
     rtol = float(f"{_round_up(FLOAT32_RTOL + 2 * moved):.2g}")
-    return {"rtol": encode(rtol), "input_rounding": encode(moved)}
+    return {"rtol": encode(rtol), "input_rounding": encode(moved)}, rtol
 
 
 def _agreeing_rules(case: Case, reference: Any, float32_rtol: float = 0.0) -> list[str]:
@@ -271,16 +272,12 @@ def _mismatch(case: Case, rules: list[str]) -> str:
     return "; ".join(parts) + "."
 
 
-def _float(pair: list[str]) -> float:
-    return float(pair[0])
-
-
 def _case_record(case: Case) -> dict[str, Any]:
     from tcbviz.conformance._exact import nearest_float
 
     spline = _exact(case)
-    float32 = _float32_profile(case, spline)
-    rules = _agreeing_rules(case, spline, _float(float32["rtol"]) if "rtol" in float32 else 0.0)
+    float32, float32_rtol = _float32_profile(case, spline)
+    rules = _agreeing_rules(case, spline, float32_rtol)
     keys, samples = _outputs(spline, case)
     return {
         "id": case.id,

@@ -305,8 +305,6 @@ def scipy_natural_cubic(inputs: Any) -> Any:
     through the keys, no TCB at all (its tangents are one per key, the dials are ignored)."""
     from scipy.interpolate import CubicSpline
 
-    from tcbviz.conformance._harness import _TCBvizBuilt  # noqa: F401 (documents the protocol)
-
     if inputs.match_speed:
         raise NotApplicable("CubicSpline has no speed matching")
     spline = CubicSpline(inputs.times, inputs.points, bc_type="natural")

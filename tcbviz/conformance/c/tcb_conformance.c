@@ -463,6 +463,13 @@ static void print_diagnosis(const char *path) {
     }
 }
 
+/* Whether text went whole into f, which is then closed (f may be NULL: nothing opened). */
+static int write_whole(FILE *f, const char *text) {
+    int written = f && fputs(text, f) != EOF;
+    if (f && fclose(f) != 0) written = 0;
+    return written;
+}
+
 /* Write the recording of what the tool gave: to record_path (whole, or not at all), or to a
  * temporary file for the diagnosis, which is then printed first. 0 when it cannot be written. */
 static int finish_recording(const char *record_path, int diagnose, int float32, const cJSON *doc) {
@@ -480,10 +487,7 @@ static int finish_recording(const char *record_path, int diagnose, int float32, 
     int ok = 1;
     if (record_path) { /* a partial file beside it, renamed once whole */
         snprintf(partial, sizeof partial, "%s.partial", record_path);
-        FILE *f = fopen(partial, "w");
-        int written = f && fputs(json, f) != EOF;
-        if (f && fclose(f) != 0) written = 0;
-        if (!written || rename(partial, record_path) != 0) {
+        if (!write_whole(fopen(partial, "w"), json) || rename(partial, record_path) != 0) {
             fprintf(stderr, "tcb_conformance: cannot write the recording %s\n", record_path);
             remove(partial);
             ok = 0;
@@ -493,10 +497,7 @@ static int finish_recording(const char *record_path, int diagnose, int float32, 
         const char *path = record_path;
         if (!path) {
             int fd = mkstemp(temporary);
-            FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;
-            int written = f && fputs(json, f) != EOF;
-            if (f && fclose(f) != 0) written = 0;
-            path = written ? temporary : NULL;
+            path = write_whole(fd >= 0 ? fdopen(fd, "w") : NULL, json) ? temporary : NULL;
         }
         if (path) print_diagnosis(path);
         else printf("diagnosis: unavailable: no temporary file for the recording\n");
