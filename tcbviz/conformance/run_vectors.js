@@ -110,11 +110,31 @@ const recorded = {}, report = [];
 const say = (line) => report.push(line);
 const finite = (key, v) => (typeof v === "number" && !Number.isFinite(v) ? (Number.isNaN(v) ? "NaN" : v > 0 ? "Infinity" : "-Infinity") : v);
 
+// Where the recording goes: what a link names, or the path when nothing is there yet; a
+// folder, a FIFO or a device there is refused (exit 2) before any case runs.
+function recordTarget(file) {
+  let info;
+  try { info = fs.statSync(file); } catch (e) { return file; }
+  if (!info.isFile()) {
+    console.error(`run_vectors: cannot write the recording ${file}: it is not a regular file (a folder, a FIFO ` +
+      "or a device), and the harness replaces only regular files");
+    process.exit(2);
+  }
+  return fs.realpathSync(file);
+}
+if (declared.record) declared.record = recordTarget(declared.record);
+
 function writeRecording(file) { // whole or not at all: a partial file beside it, renamed once written
   const json = JSON.stringify({ format: "tcbviz-conformance-recording", version: 1, vectors_version: doc.version,
     precision: declared.precision || "float64", cases: recorded }, finite);
-  fs.writeFileSync(file + ".partial", json);
-  fs.renameSync(file + ".partial", file);
+  try {
+    fs.writeFileSync(file + ".partial", json);
+    fs.renameSync(file + ".partial", file);
+  } catch (e) {
+    fs.rmSync(file + ".partial", { force: true });
+    console.error(`run_vectors: cannot write the recording ${file}: ${e.code || e.message}`);
+    process.exit(2);
+  }
 }
 
 function diagnosis() { // tcbviz's one sentence, or why there is none

@@ -710,3 +710,85 @@ def test_a_bad_recording_is_one_clear_error(tmp_path, capsys, content, message):
     assert main(["vectors", "--diagnose", str(path)]) == 2
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1, err
+
+
+def _hostile_places(folder: Path) -> dict[str, Path]:
+    """A FIFO, a device (a null device of our own), a folder, a missing folder's file, and a
+    symbolic link out of the folder to a regular file: every kind of place a path can name."""
+    import os
+    import stat
+
+    folder.mkdir()
+    outside = folder.parent / f"{folder.name}-outside"
+    outside.mkdir()
+    (outside / "real.json").write_text("{}")
+    places = {"fifo": folder / "fifo", "device": folder / "device", "folder": folder / "sub"}
+    os.mkfifo(places["fifo"])
+    os.mknod(places["device"], stat.S_IFCHR | 0o600, os.makedev(1, 3))
+    places["folder"].mkdir()
+    places["missing folder"] = folder / "no" / "such.json"
+    places["link"] = folder / "link.json"
+    places["link"].symlink_to(outside / "real.json")
+    return places
+
+
+def test_a_recording_is_never_written_over_a_fifo_a_device_or_a_folder(c_harness, tmp_path):
+    """C and JS: --record refuses what is not a regular file before a case runs (exit 2, one
+    line), never hangs on a FIFO, never replaces a device; through a link it writes the file
+    the link names and the link stays; an unwritable place is one error line."""
+    places = _hostile_places(tmp_path / "places")
+    commands = {
+        "C": lambda target: [
+            c_harness,
+            "--no-diagnosis",
+            "--rule",
+            "span",
+            "--record",
+            str(target),
+            str(VECTORS),
+        ],
+        "JS": lambda target: [
+            NODE,
+            str(HERE / "run_vectors.js"),
+            str(VECTORS),
+            "--no-diagnosis",
+            "--record",
+            str(target),
+        ],
+    }
+    for name, command in commands.items():
+        for kind in ("fifo", "device", "folder"):
+            done = subprocess.run(command(places[kind]), capture_output=True, text=True, timeout=60)
+            assert done.returncode == 2 and "not a regular file" in done.stderr, (name, kind, done.stderr)
+            assert done.stderr.count("\n") == 1 and not done.stdout, (name, kind)
+        assert places["device"].is_char_device() and places["fifo"].is_fifo()
+        done = subprocess.run(command(places["missing folder"]), capture_output=True, text=True, timeout=60)
+        assert done.returncode == 2 and "cannot write the recording" in done.stderr, (name, done.stderr)
+        assert done.stderr.count("\n") == 1, (name, done.stderr)
+        done = subprocess.run(command(places["link"]), capture_output=True, text=True, timeout=60)
+        expected = {"C": 1, "JS": 0}[name]  # the C reference forced to span fails; tcb.js passes
+        assert done.returncode == expected and places["link"].is_symlink(), (name, done.stderr)
+        assert json.loads(places["link"].read_text())["format"] == "tcbviz-conformance-recording"
+        places["link"].resolve().write_text("{}")
+
+
+def test_diagnose_reads_only_a_regular_recording_end_to_end(c_harness, tmp_path, capsys):
+    """The CLI: a FIFO (no hang), a device, a folder and a missing file are one error line each;
+    a link out of the folder to a real recording is read through."""
+    places = _hostile_places(tmp_path / "places")
+    for kind, words in (
+        ("fifo", "is a FIFO"),
+        ("device", "is a device"),
+        ("folder", "is a folder"),
+        ("missing folder", "no such file"),
+    ):
+        assert main(["vectors", "--diagnose", str(places[kind])]) == 2
+        err = capsys.readouterr().err
+        assert words in err and err.count("\n") == 1, (kind, err)
+    subprocess.run(
+        [c_harness, "--no-diagnosis", "--rule", "span", "--record", str(places["link"]), str(VECTORS)],
+        capture_output=True,
+        check=False,
+    )
+    assert main(["vectors", "--diagnose", str(places["link"])]) == 0
+    assert capsys.readouterr().out.startswith("diagnosis: the span rule for every case reproduces all 384")

@@ -32,11 +32,13 @@
  * (2003): the chord weights of eqs (6)-(7), the rules for uneven key times (eqs 8-11 and
  * the two rules shipped by VTK and the splines package), eqs (12)-(13) and eq (1).
  */
-#define _POSIX_C_SOURCE 200809L /* popen, mkstemp: the diagnosis runs tcbviz */
+#define _XOPEN_SOURCE 700 /* popen, mkstemp, realpath: the recording and the diagnosis */
 #include <cjson/cJSON.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <tgmath.h> /* fabs, fmax, sqrt in the precision of their argument */
 #include <unistd.h>
 
@@ -442,13 +444,16 @@ static void print_places(const char *what, const long *counts) {
 /* Print tcbviz's one-sentence diagnosis of the recording at path, or why there is none. */
 static void print_diagnosis(const char *path) {
     const char *tcbviz = getenv("TCBVIZ");
-    char command[2048], line[2048] = "";
+    char command[PATH_MAX + 2048], line[2048] = "";
     if (!tcbviz || !*tcbviz) tcbviz = "tcbviz";
     if (strchr(path, '\'')) {
         printf("diagnosis: unavailable: the recording's path holds a quote; run `%s vectors --diagnose FILE`\n", tcbviz);
         return;
     }
-    snprintf(command, sizeof command, "%s vectors --diagnose '%s' 2>&1", tcbviz, path);
+    if (snprintf(command, sizeof command, "%s vectors --diagnose '%s' 2>&1", tcbviz, path) >= (int)sizeof command) {
+        printf("diagnosis: unavailable: the command to run tcbviz is too long; run `%s vectors --diagnose FILE`\n", tcbviz);
+        return;
+    }
     fflush(stdout);
     FILE *p = popen(command, "r");
     if (p && !fgets(line, sizeof line, p)) line[0] = '\0';
@@ -461,6 +466,20 @@ static void print_diagnosis(const char *path) {
                "tcbviz's command, e.g. TCBVIZ=\"python3 -m tcbviz\", or keep --record FILE for later\n",
                tcbviz, line[0] ? line : "no output");
     }
+}
+
+/* Where the recording goes: what a link at path names, or path itself when nothing is there
+ * yet; NULL (said on stderr) when something other than a regular file is there, a folder, a
+ * FIFO or a device, which the harness never replaces. */
+static const char *record_target(const char *path, char *resolved) {
+    struct stat info;
+    if (stat(path, &info) != 0) return path;
+    if (!S_ISREG(info.st_mode)) {
+        fprintf(stderr, "tcb_conformance: cannot write the recording %s: it is not a regular file (a folder, a "
+                        "FIFO or a device), and the harness replaces only regular files\n", path);
+        return NULL;
+    }
+    return realpath(path, resolved) ? resolved : path;
 }
 
 /* Whether text went whole into f, which is then closed (f may be NULL: nothing opened). */
@@ -481,15 +500,15 @@ static int finish_recording(const char *record_path, int diagnose, int float32, 
     cJSON_AddStringToObject(top, "precision", float32 ? "float32" : "float64");
     cJSON_AddItemToObject(top, "cases", recorded);
     recorded = NULL;
-    char *json = cJSON_PrintUnformatted(top), partial[4096], temporary[] = "/tmp/tcb_conformance-XXXXXX";
+    char *json = cJSON_PrintUnformatted(top), partial[PATH_MAX + 16], temporary[] = "/tmp/tcb_conformance-XXXXXX";
     cJSON_Delete(top);
     if (!json) return 0;
     int ok = 1;
     if (record_path) { /* a partial file beside it, renamed once whole */
-        snprintf(partial, sizeof partial, "%s.partial", record_path);
-        if (!write_whole(fopen(partial, "w"), json) || rename(partial, record_path) != 0) {
+        int fits = snprintf(partial, sizeof partial, "%s.partial", record_path) < (int)sizeof partial;
+        if (!fits || !write_whole(fopen(partial, "w"), json) || rename(partial, record_path) != 0) {
             fprintf(stderr, "tcb_conformance: cannot write the recording %s\n", record_path);
-            remove(partial);
+            if (fits) remove(partial);
             ok = 0;
         }
     }
@@ -530,6 +549,8 @@ int main(int argc, char **argv) {
                         "VECTORS.json\n", argv[0]);
         return 2;
     }
+    char resolved[PATH_MAX];
+    if (record_path && !(record_path = record_target(record_path, resolved))) return 2;
     char *body = slurp(path);
     if (!body) { fprintf(stderr, "tcb_conformance: cannot read %s\n", path); return 2; }
     cJSON *doc = cJSON_Parse(body);
