@@ -403,7 +403,8 @@ class TCBExplorer(SphinxDirective):
 #: handle, and last explorer.js, which joins them and starts every explorer on the page.
 EXPLORER_SCRIPTS = (
     "tcb-repr.js", "tcb-length.js", "tcb.js", "export.js", "state.js", "keyio.js",
-    "ui.js", "panels.js", "canvas.js", "side.js", "speed.js", "table.js", "gestures.js", "explorer.js",
+    "ui.js", "panels.js", "canvas.js", "overlay.js", "side.js", "graph.js", "speed.js", "table.js",
+    "gestures.js", "explorer.js",
 )  # fmt: skip
 
 #: A camera path for the presets: eight 3-D keys rising around a subject, uneven times.

@@ -398,7 +398,8 @@ def test_play_moves_in_real_time_pause_holds_and_scrub_jumps(browser, site):
     page.click("text=pause")
     paused = page.evaluate("tcbviz.explorer.instances[0].playTime")
     assert 1.0 - 0.04 <= paused <= 1.0, paused
-    assert page.locator(".tx-dot").count() == 1 and page.locator(".tx-now").count() == 1
+    assert page.locator(".tx-dot").count() == 1
+    assert page.locator(".tx-speed .tx-now").count() == 1 and page.locator(".tx-graph .tx-now").count() == 1
     page.clock.run_for(500)
     assert page.evaluate("tcbviz.explorer.instances[0].playTime") == paused
     page.fill("input[aria-label='scrub the time']", "0.5")

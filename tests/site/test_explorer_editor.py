@@ -227,8 +227,8 @@ def test_the_handles_follow_a_dragged_key_as_tcbviz_plot_draws_them(page):
 
 
 DRAWING = """() => { const ex = tcbviz.explorer.instances[0];
-  return [ex.svg.getAttribute('viewBox'), ex.svg.innerHTML, ex.speedSvg ? ex.speedSvg.innerHTML : '',
-          ex.root.getAttribute('data-state')]; }"""
+  return [ex.svg.getAttribute('viewBox'), ex.svg.innerHTML, ex.speed.innerHTML, ex.graph.innerHTML,
+          ex.overlay.innerHTML, ex.timeline.innerHTML, ex.root.getAttribute('data-state')]; }"""
 FULL_DRAWING = "() => { tcbviz.explorer.instances[0].draw(); }"
 
 

@@ -128,6 +128,7 @@ def test_a_typed_time_is_kept_when_another_key_is_clicked(browser, site):
     ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
     page.focus(".tx-keydot >> nth=2")
     page.fill("input[aria-label='time of the selected key']", "2.5")  # no Enter
+    page.evaluate("document.querySelector('.tx-canvas').scrollIntoView()")  # a scroll, not a blur
     page.mouse.click(*screen_of(page, NOTE_KEYS[4]))
     state = page_state(page)
     assert state["times"][2] == 2.5

@@ -96,6 +96,7 @@
     this.drawEndTips();
     if (st.show.beads) this.drawBeads();
     this.placeDot();
+    this.drawOverlay(f);
     return true;
   };
 
@@ -114,6 +115,7 @@
     var focused = this.keyNodes ? this.keyNodes.indexOf(document.activeElement) : -1;
     svg.innerHTML = "";
     addPaints(svg, this.uid("paint").replace(/-paint$/, ""));
+    U.addArrowheads(svg.firstChild, this.uid("paint").replace(/-paint$/, ""));
     // y up (as the figures and the note draw it) unless the state asks for y down
     var scene = el("svg:g", st.yDown ? {} : { transform: "matrix(1 0 0 -1 0 " + (2 * f.y + f.h) + ")" }, svg);
     this.scene = scene;
@@ -155,7 +157,9 @@
     this.placeDot();
     this.drawSide();
     this.drawSpeed();
+    this.drawGraph();
     this.drawTimeline();
+    this.drawOverlay();
     this.refresh();
   };
 
@@ -222,15 +226,17 @@
       });
     }
     if (this.state.show.handles && this.state.points.length > HANDLES_UP_TO) { this.draw(); return; } // the chosen keys' handles
+    if (this.state.show.graph && this.graphLines) this.drawGraphKeys(null);
     this.drawTimeline();
     this.refresh();
   };
 
+  /* The grid over the whole canvas, the strips beside the fitted view included. */
   P.drawGrid = function (f) {
     var g = el("svg:g", { "class": "tx-grid", "stroke-width": this.unit }, this.scene), step = this.gridStep();
-    var d = [];
-    for (var x = Math.ceil(f.x / step) * step; x <= f.x + f.w; x += step) d.push("M" + x + " " + f.y + "V" + (f.y + f.h));
-    for (var y = Math.ceil(f.y / step) * step; y <= f.y + f.h; y += step) d.push("M" + f.x + " " + y + "H" + (f.x + f.w));
+    var b = this.screenMap(f).box, d = [];
+    for (var x = Math.ceil(b.x0 / step) * step; x <= b.x1; x += step) d.push("M" + x + " " + b.y0 + "V" + b.y1);
+    for (var y = Math.ceil(b.y0 / step) * step; y <= b.y1; y += step) d.push("M" + b.x0 + " " + y + "H" + b.x1);
     el("svg:path", { d: d.join("") }, g);
   };
 
@@ -353,14 +359,18 @@
     if (!this.dotGroup) return;
     this.dotGroup.innerHTML = "";
     if (this.nowLine) this.nowLine.style.display = this.playTime === null ? "none" : "";
+    this.placeGraphNow();
     if (this.playTime === null) return;
     var s = this.spline, t0 = s.times[0], t1 = s.times[s.times.length - 1], t = Math.min(t1, Math.max(t0, this.playTime));
     var q = s.derivative(t, 0);
     if (this.state.show.vectors) {
       var h = (t1 - t0) / (s.times.length - 1) / 3, v = s.derivative(t, 1), a = s.derivative(t, 2);
-      el("svg:line", { x1: q[0], y1: q[1] || 0, x2: q[0] + h * v[0], y2: (q[1] || 0) + h * (v[1] || 0), "class": "tx-velocity", "stroke-width": 2 * this.unit }, this.dotGroup);
-      el("svg:line", { x1: q[0], y1: q[1] || 0, x2: q[0] + h * h * a[0], y2: (q[1] || 0) + h * h * (a[1] || 0), "class": "tx-acceleration", "stroke-width": 2 * this.unit }, this.dotGroup);
+      el("svg:line", { x1: q[0], y1: q[1] || 0, x2: q[0] + h * v[0], y2: (q[1] || 0) + h * (v[1] || 0), "class": "tx-velocity", "stroke-width": 2 * this.unit,
+        "marker-end": "url(#" + this.uid("velocity-head") + ")" }, this.dotGroup);
+      el("svg:line", { x1: q[0], y1: q[1] || 0, x2: q[0] + h * h * a[0], y2: (q[1] || 0) + h * h * (a[1] || 0), "class": "tx-acceleration", "stroke-width": 2 * this.unit,
+        "marker-end": "url(#" + this.uid("acceleration-head") + ")" }, this.dotGroup);
     }
+    this.drawVectorKey();
     el("svg:circle", { cx: q[0], cy: q[1] || 0, r: 6 * this.unit, "class": "tx-dot" }, this.dotGroup);
     if (this.nowLine) { var x = this.speedX(t); this.nowLine.setAttribute("x1", x); this.nowLine.setAttribute("x2", x); }
   };
@@ -393,6 +403,7 @@
       chunksOf(segs, entry.size).forEach(function (c) { entry.nodes[c].setAttribute("points", chunkPoints(entry.segments, c, entry.size)); });
     });
     if (!this.updateSpeed(segs)) this.rescaleSpeed();
+    this.updateGraph(segs, keys);
     if (this.state.show.beads) this.drawBeads();
     if (this.state.show.comb) this.drawComb();
     if (keys.indexOf(0) >= 0 || keys.indexOf(1) >= 0 || keys.indexOf(n - 2) >= 0 || keys.indexOf(n - 1) >= 0) {
@@ -400,6 +411,8 @@
       this.drawEndTips();
     }
     this.placeDot();
+    this.placeKeyNumbers(keys);
+    if (this.dragging >= 0) this.readKey(this.dragging);
     if (st.points[0].length === 3) this.drawSide();
     this.refreshLength();
     this.refreshRows(keys);

@@ -12,6 +12,7 @@
   "use strict";
   var ns = root.tcbviz, U = ns.view.ui, V = ns.view, S = ns.state, K = ns.keyio, TCB = ns.TCB;
   var DIALS = S.DIALS;
+  var SHOWN_UP_TO = 20000; // characters of an export text shown in its box
   var RULE_COLOURS = U.RULE_COLOURS, KEY_LIMIT = U.KEY_LIMIT, PROGRESS_FROM = U.PROGRESS_FROM, EXPORTS_LIVE_UP_TO = U.EXPORTS_LIVE_UP_TO, LINK_KEYS = U.LINK_KEYS, ACTIVE = U.ACTIVE, el = U.el;
 
   function Explorer(root) {
@@ -47,6 +48,15 @@
     this.exportsStale = true;
     this.lastCopied = "";
     this.unit = 1; // data units per CSS px of the canvas (pixel)
+    this.overlayMap = null; // data to the overlay's CSS px (overlay.js screenMap)
+    this.keyLabels = []; // the key numbers over the canvas
+    this.graphF = null; // the graph view's frame and value range (graph.js)
+    this.graphR = null;
+    this.graphNodes = null; // per channel, the key dots (null entries: drawn in the path)
+    this.graphLines = null; // per channel, its polylines
+    this.compareMaxOf = null; // the comparison curve whose speeds compareCache holds
+    this.compareCache = [];
+    this.compareMax = 0;
     var problems = [], start = S.defaultState();
     try {
       start = S.normalise(JSON.parse(root.getAttribute("data-config") || "{}"), start);
@@ -70,7 +80,7 @@
 
 
   var P = Explorer.prototype;
-  [V.panels, V.canvas, V.side, V.speed, V.table, V.gestures].forEach(function (part) { Object.assign(P, part); });
+  [V.panels, V.canvas, V.overlay, V.side, V.graph, V.speed, V.table, V.gestures].forEach(function (part) { Object.assign(P, part); });
 
   /* The state the URL hash asks for, over ``fallback``; a bad one keeps ``fallback`` and says why. */
   P.fromHash = function (fallback) {
@@ -274,10 +284,23 @@
     else this.root.setAttribute("data-state", JSON.stringify({ keys: st.points.length, note: "too many keys to show; read tcbviz.explorer.instances[i].state" }));
   };
 
+  /* The texts of the export panel. A long one shows its first SHOWN_UP_TO characters (whole
+   * lines) and a note says so: a browser lays out every line of a text box, and the key file of
+   * 10^4 keys is half a megabyte. The downloads and the copy buttons give the whole text. */
   P.refreshExports = function () {
-    this.keyText.value = K.keyFile(this.state);
-    this.pyText.value = K.pythonSnippet(this.state);
-    this.jsText.value = K.javascriptSnippet(this.state);
+    var cut = [];
+    [[this.keyText, K.keyFile(this.state), "the key file"], [this.pyText, K.pythonSnippet(this.state), "the Python"],
+      [this.jsText, K.javascriptSnippet(this.state), "the JavaScript"]].forEach(function (item) {
+      var text = item[1];
+      if (text.length > SHOWN_UP_TO) {
+        cut.push(item[2] + " (" + text.length.toLocaleString("en") + " characters)");
+        var line = text.lastIndexOf("\n", SHOWN_UP_TO);
+        text = text.slice(0, line > 0 ? line + 1 : SHOWN_UP_TO);
+      }
+      item[0].value = text;
+    });
+    this.exportNote.textContent = cut.length ? "The boxes show the beginning of " + cut.join(", ") +
+      ": download the key file or copy the code for all of it." : "";
     this.exportsStale = false;
   };
 

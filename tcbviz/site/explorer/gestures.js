@@ -77,6 +77,9 @@
       return;
     }
     this.frame = fit;
+    // the speed plot and the graph kept their scale through the drag: a full drawing's scale now
+    if (this.speedScale(1.15) !== this.vmax) this.drawSpeed();
+    if (this.graphScaleStale()) this.drawGraph();
     this.drawTimeline();
     this.refresh();
   };

@@ -59,7 +59,7 @@
     var box = el("div", { "class": "tx-show-list" }, show);
     [["handles", "handles"], ["ghost", "Catmull–Rom"], ["allRules", "all four rules"], ["beads", "beads"],
       ["phantoms", "phantom keys"], ["vectors", "velocity and acceleration"], ["comb", "curvature comb"],
-      ["grid", "grid"], ["snap", "snap to grid"]].forEach(function (item) {
+      ["grid", "grid"], ["snap", "snap to grid"], ["graph", "graph view"]].forEach(function (item) {
       self.check(box, item[1], function (s) { return s.show[item[0]]; }, function (s, v) { s.show[item[0]] = v; });
     });
     show.open = false;
@@ -130,6 +130,9 @@
       "aria-label": "curve canvas: drag a key, click to add one, drag on empty space to choose keys, Alt+drag to pan, Ctrl+wheel to zoom" }, wrap);
     this.svg.addEventListener("pointerdown", function (e) { if (!e.target.classList.contains("tx-keydot") && !e.target.classList.contains("tx-tip")) self.onCanvasDown(e); });
     this.svg.addEventListener("wheel", function (e) { self.onWheel(e); }, { passive: false });
+    this.svg.addEventListener("pointermove", function (e) { self.readPointer(e); });
+    this.svg.addEventListener("pointerleave", function () { if (self.dragging === undefined) self.clearPointer(); });
+    this.layoutOverlay(wrap);
     ["pointerup", "pointercancel"].forEach(function (type) {
       document.addEventListener(type, function (e) { self.liftPointer(e); });
     });
@@ -142,6 +145,7 @@
     // for the pointer; from the keyboard, z is a column of the table of keys
     this.side = el("svg:svg", { "class": "tx-side", role: "img",
       "aria-label": "side view: x across, z up; drag a key up or down to change its z, or type z in the table of keys" }, main);
+    this.layoutGraph(main);
     this.speedCaption = el("p", { "class": "tx-sr", id: this.uid("speeds") }, main);
     this.speed = el("svg:svg", { "class": "tx-speed", role: "img", "aria-label": "speed |dX/dt| against time",
       "aria-describedby": this.speedCaption.id }, main);
@@ -260,6 +264,7 @@
       ["copy Python", "copy the Python that rebuilds this curve", function () { self.copyText(K.pythonSnippet(self.state), "Python"); }],
       ["copy JavaScript", "copy the JavaScript (tcb.js) that rebuilds this curve", function () { self.copyText(K.javascriptSnippet(self.state), "JavaScript"); }],
     ].forEach(function (b) { el("button", { type: "button", text: b[0], title: b[1] }, buttons).addEventListener("click", b[2]); });
+    this.exportNote = el("p", { "class": "tx-note" }, files);
     this.keyText = el("textarea", { readonly: "", rows: "6", "aria-label": "key file for tcbviz plot" }, files);
     this.pyText = el("textarea", { readonly: "", rows: "6", "aria-label": "Python that rebuilds this curve" }, files);
     this.jsText = el("textarea", { readonly: "", rows: "6", "aria-label": "JavaScript that rebuilds this curve with tcb.js" }, files);

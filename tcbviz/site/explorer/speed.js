@@ -28,10 +28,8 @@
     var svg = this.speed, self = this, F = this.speedFrame();
     svg.setAttribute("viewBox", "0 0 " + F.W + " " + F.H);
     svg.innerHTML = "";
-    var vmax = this.largestSpeed();
     var compare = this.compareSamples();
-    compare.forEach(function (q) { vmax = Math.max(vmax, q[1]); });
-    this.vmax = vmax * (this.dragging !== undefined ? 1.5 : 1.15); // a drag gets headroom: fewer rescales
+    this.vmax = this.speedScale(this.dragging !== undefined ? 1.5 : 1.15); // a drag gets headroom: fewer rescales
     this.speedF = F;
     this.speedX = function (t) { return F.left + (F.W - F.left - F.right) * (t - F.t0) / (F.t1 - F.t0); };
     this.speedY = function (v) { return F.H - F.bottom - (F.H - F.top - F.bottom) * v / self.vmax; };
@@ -78,10 +76,19 @@
     });
   };
 
-  /* The comparison curve's speed as [t, |v|] pairs (empty without one). */
+  /* The top of the speed plot: the largest speed of both curves, times ``headroom``. */
+  P.speedScale = function (headroom) {
+    var vmax = this.largestSpeed();
+    if (this.compareSpline) vmax = Math.max(vmax, this.compareMax);
+    return vmax * headroom;
+  };
+
+  /* The comparison curve's speed as [t, |v|] pairs (empty without one); its largest speed is
+   * kept in compareMax, for the same curve, since it changes only with the curve. */
   P.compareSamples = function () {
     var c = this.compareSpline, out = [];
     if (!c) return out;
+    if (this.compareMaxOf === c) return this.compareCache;
     var m = c.segments.length, per = samplesFor(m);
     for (var i = 0; i < m; i++) {
       for (var k = 0; k <= per; k++) {
@@ -89,6 +96,9 @@
         out.push([t, speedOf(c.derivative(t, 1))]);
       }
     }
+    this.compareMaxOf = c;
+    this.compareCache = out;
+    this.compareMax = out.reduce(function (most, q) { return Math.max(most, q[1]); }, 0);
     return out;
   };
 

@@ -13,7 +13,7 @@
   var TCB = ns.TCB || require("./tcb.js");
   var DIALS = ["tension", "continuity", "bias"];
   var NOTE_KEYS = [[14, 256], [14, 86], [142, 86], [142, 256], [270, 256], [270, 86]];
-  var SHOW = ["handles", "ghost", "allRules", "beads", "phantoms", "vectors", "comb", "grid", "snap"];
+  var SHOW = ["handles", "ghost", "allRules", "beads", "phantoms", "vectors", "comb", "grid", "snap", "graph"];
   var FIELDS = ["points", "times", "tension", "continuity", "bias", "dials", "own", "rule", "ends", "matchSpeed",
     "match_speed", "yDown", "constantSpeed", "show", "compare"];
   var HISTORY = 200; // undo steps kept: the oldest go first
@@ -46,7 +46,7 @@
       own: { tension: repeat(false, n), continuity: repeat(false, n), bias: repeat(false, n) },
       rule: "eberly", ends: "duplicate", matchSpeed: false, yDown: false, constantSpeed: false,
       show: { handles: true, ghost: false, allRules: false, beads: false, phantoms: false, vectors: false, comb: false,
-        grid: false, snap: false },
+        grid: false, snap: false, graph: true },
       compare: null,
     };
   }

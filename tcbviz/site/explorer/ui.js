@@ -83,6 +83,15 @@
     });
   }
 
+  /* Arrowheads for the velocity and the acceleration, sized by the stroke that ends in them. */
+  function addArrowheads(defs, id) {
+    ["velocity", "acceleration"].forEach(function (name) {
+      var m = el("svg:marker", { id: id + "-" + name + "-head", viewBox: "0 0 10 10", refX: "7", refY: "5", markerWidth: "4", markerHeight: "4",
+        orient: "auto", markerUnits: "strokeWidth" }, defs);
+      el("svg:path", { d: "M0 0L10 5L0 10z", "class": "tx-" + name + "-head" }, m);
+    });
+  }
+
   function pointsAttr(samples) {
     var out = new Array(samples.length);
     for (var k = 0; k < samples.length; k++) out[k] = samples[k].p[0] + "," + (samples[k].p[1] || 0);
@@ -123,5 +132,5 @@
   }
 
   ns.view = ns.view || {};
-  ns.view.ui = { SVG: SVG, RULE_COLOURS: RULE_COLOURS, SYMBOL: SYMBOL, BEADS: BEADS, ROWS: ROWS, KEY_LIMIT: KEY_LIMIT, PROGRESS_FROM: PROGRESS_FROM, EXPORTS_LIVE_UP_TO: EXPORTS_LIVE_UP_TO, LINK_KEYS: LINK_KEYS, HANDLES_UP_TO: HANDLES_UP_TO, TICKS_UP_TO: TICKS_UP_TO, NODES_UP_TO: NODES_UP_TO, HIT: HIT, ACTIVE: ACTIVE, el: el, fmt: fmt, tickText: tickText, speedOf: speedOf, niceStep: niceStep, ticks: ticks, samplesFor: samplesFor, track: track, addPaints: addPaints, pointsAttr: pointsAttr, chunkSize: chunkSize, chunksOf: chunksOf, chunkPoints: chunkPoints, hullBox: hullBox };
+  ns.view.ui = { SVG: SVG, RULE_COLOURS: RULE_COLOURS, SYMBOL: SYMBOL, BEADS: BEADS, ROWS: ROWS, KEY_LIMIT: KEY_LIMIT, PROGRESS_FROM: PROGRESS_FROM, EXPORTS_LIVE_UP_TO: EXPORTS_LIVE_UP_TO, LINK_KEYS: LINK_KEYS, HANDLES_UP_TO: HANDLES_UP_TO, TICKS_UP_TO: TICKS_UP_TO, NODES_UP_TO: NODES_UP_TO, HIT: HIT, ACTIVE: ACTIVE, el: el, fmt: fmt, tickText: tickText, speedOf: speedOf, niceStep: niceStep, ticks: ticks, samplesFor: samplesFor, track: track, addPaints: addPaints, addArrowheads: addArrowheads, pointsAttr: pointsAttr, chunkSize: chunkSize, chunksOf: chunksOf, chunkPoints: chunkPoints, hullBox: hullBox };
 })(globalThis);
