@@ -392,16 +392,24 @@ def test_the_curvature_comb_teeth_are_the_curvature(page):
     ]
     spline = spline_of(page_state(page))
     per = 4000 // 5
-    times = np.concatenate([i + np.arange(per) / per for i in range(5)])
-    v, a = spline.derivative(times, 1), spline.derivative(times, 2)
+    samples = np.concatenate([i + np.arange(per) / per for i in range(5)])
+    v, a = spline.derivative(samples, 1), spline.derivative(samples, 2)
+    signed = (v[:, 0] * a[:, 1] - v[:, 1] * a[:, 0]) / np.linalg.norm(
+        v, axis=1
+    ) ** 3  # curvature of a plane curve
+    typical = np.percentile(np.abs(signed), 90, method="lower")  # over every sample
+    times, kappa = samples[:: round(4000 / 240)], signed[:: round(4000 / 240)]  # a tooth drawn in 17
+    v = v[:: round(4000 / 240)]
     speed = np.linalg.norm(v, axis=1)
-    kappa = (v[:, 0] * a[:, 1] - v[:, 1] * a[:, 0]) / speed**3  # signed curvature of a plane curve
     teeth = np.array(teeth[: len(times)])
+    assert len(teeth) == len(times)
     np.testing.assert_allclose(teeth[:, :2], spline(times), rtol=1e-9, atol=1e-9)
     lengths = np.hypot(teeth[:, 2] - teeth[:, 0], teeth[:, 3] - teeth[:, 1])
     view = page.evaluate(VIEWBOX)
+    # the 90th percentile of |κ| at 15 % of the view, a tooth cut at twice that
+    reach = 0.15 * max(view[2:])
     np.testing.assert_allclose(
-        lengths, np.abs(kappa) / np.abs(kappa).max() * 0.15 * max(view[2:]), rtol=1e-6, atol=1e-9
+        lengths, np.minimum(np.abs(kappa) / typical * reach, 2 * reach), rtol=1e-6, atol=1e-9
     )
     normal = np.stack([-v[:, 1], v[:, 0]], axis=1) / speed[:, None]
     tooth = np.stack([teeth[:, 2] - teeth[:, 0], teeth[:, 3] - teeth[:, 1]], axis=1)
@@ -409,6 +417,41 @@ def test_the_curvature_comb_teeth_are_the_curvature(page):
         np.abs(np.sum(tooth * v, axis=1)) <= 1e-6 * np.maximum(lengths, 1) * speed
     )  # along the normal
     assert np.all(np.sum(tooth * normal, axis=1) * kappa <= 1e-9)  # on the outside of the bend
+
+
+def test_one_sharp_key_leaves_the_other_teeth_readable_and_the_length_is_the_readers(page):
+    """Was: the longest tooth set the scale, so tension 0.8 at one key shrank every other
+    tooth to a pixel. Teeth are cut at twice the 90th percentile's length, and "comb length"
+    scales them all (oracle: the teeth's own lengths, before and after)."""
+    page.evaluate("() => document.querySelector('input[aria-label=\"curvature comb\"]').click()")
+    page.evaluate(
+        "() => tcbviz.explorer.instances[0].change(s => { s.tension[2] = 0.8; s.own.tension[2] = true; })"
+    )
+
+    def lengths():
+        d = page.get_attribute(".tx-comb", "d")
+        teeth = np.array(
+            [
+                [float(v) for v in re.split(r"[ L]", m)]
+                for m in re.findall(r"M([^ML]+ [^ML]+L[^ML]+ [^ML]+)", d)
+            ]
+        )
+        return np.hypot(teeth[:, 2] - teeth[:, 0], teeth[:, 3] - teeth[:, 1])[:-1]  # the last: the tips' line
+
+    view = page.evaluate(VIEWBOX)
+    first = lengths()
+    per_px = page.evaluate("tcbviz.explorer.instances[0].unit")
+    assert np.median(first) > 3 * per_px  # most teeth are more than 3 px long
+    assert first.max() == pytest.approx(0.3 * max(view[2:]), rel=1e-6)  # the sharp key's, cut (view: float32)
+    page.evaluate("() => document.querySelector('.tx-show').open = true")
+    page.fill("input[aria-label='curvature comb length']", "1")  # 2^1: twice as long
+    np.testing.assert_allclose(lengths(), 2 * first, rtol=1e-9)
+    # the comb is drawn under the curve
+    order = page.evaluate(
+        "() => { const c = document.querySelector('.tx-comb'), k = document.querySelector('.tx-curve');"
+        " return c.compareDocumentPosition(k) & Node.DOCUMENT_POSITION_FOLLOWING; }"
+    )
+    assert order
 
 
 # ---- 9. numbers on the speed plot ------------------------------------------------------------------

@@ -11,6 +11,7 @@
   var S = ns.state, TCB = ns.TCB, DIALS = ns.state.DIALS;
   var RULE_COLOURS = U.RULE_COLOURS, BEADS = U.BEADS, HANDLES_UP_TO = U.HANDLES_UP_TO, NODES_UP_TO = U.NODES_UP_TO, HIT = U.HIT, el = U.el, niceStep = U.niceStep, samplesFor = U.samplesFor, track = U.track, addPaints = U.addPaints, chunkSize = U.chunkSize, chunksOf = U.chunksOf, chunkPoints = U.chunkPoints, hullBox = U.hullBox;
   var P = ns.view.canvas = {};
+  var COMB_TEETH = 240; // teeth drawn along the whole curve (its envelope takes every sample)
 
   P.segmentSamples = function (spline, i) {
     var times = spline.times, out = [], last = i === times.length - 2, count = samplesFor(times.length - 1);
@@ -121,6 +122,7 @@
     this.scene = scene;
     this.unit = this.pixel(f);
     if (st.show.grid) this.drawGrid(f);
+    this.combNode = el("svg:path", { "class": "tx-comb", fill: "none", "stroke-width": this.unit }, scene); // under the curves
     this.curveLayers = [];
     this.layers().forEach(function (layer) {
       var spline;
@@ -132,7 +134,6 @@
       self.curveLayers.push({ layer: layer, segments: segments, nodes: nodes, size: size });
       if (layer.main) self.mainSegments = segments;
     });
-    this.combNode = el("svg:path", { "class": "tx-comb", fill: "none", "stroke-width": this.unit }, scene);
     this.drawComb();
     this.phantomGroup = el("svg:g", { "class": "tx-phantoms" }, scene);
     this.drawPhantoms();
@@ -207,7 +208,7 @@
 
   P.describeKey = function (i) {
     var st = this.state, p = st.points[i], own = DIALS.filter(function (d) { return st.own[d][i]; });
-    return "key " + i + " at " + p.map(function (x) { return x.toFixed(1); }).join(", ") + ", time " + st.times[i] +
+    return "key " + i + " at " + p.map(U.fmt).join(", ") + ", time " + U.fmt(st.times[i]) +
       (own.length ? ", own " + own.map(function (d) { return d + " " + st[d][i]; }).join(", ") : "");
   };
 
@@ -272,15 +273,17 @@
     for (var k = 0; k < BEADS; k++) {
       var t = s.timeAtLength(total * k / (BEADS - 1)), q = s.derivative(t, 0);
       this.beadTimes.push(t);
-      el("svg:circle", { cx: q[0], cy: q[1] || 0, r: 2.5 * this.unit, "class": "tx-bead" }, this.beadGroup);
+      el("svg:circle", { cx: q[0], cy: q[1] || 0, r: 2.5 * this.unit, "stroke-width": this.unit, "class": "tx-bead" }, this.beadGroup);
     }
   };
 
   /* The curvature comb: at each sample a tooth along the normal, as long as the curvature
-   * κ = |x′y″ − y′x″| / |X′|³ (of the x–y projection), scaled so the longest is 15% of the view. */
+   * κ = |x′y″ − y′x″| / |X′|³ (of the x–y projection). The scale puts the 90th percentile of
+   * |κ| at 15% of the view (times the reader's "comb length"), and a tooth longer than twice
+   * that is cut there: one sharp key no longer shrinks every other tooth to nothing. */
   P.drawComb = function () {
     if (!this.state.show.comb) { this.combNode.setAttribute("d", ""); return; }
-    var s = this.spline, teeth = [], most = 0, m = s.segments.length, per = Math.max(2, Math.floor(4000 / m));
+    var s = this.spline, teeth = [], sizes = [], m = s.segments.length, per = Math.max(2, Math.floor(4000 / m));
     for (var i = 0; i < m; i++) {
       for (var k = 0; k < per; k++) {
         var t = s.times[i] + (s.times[i + 1] - s.times[i]) * k / per;
@@ -288,14 +291,20 @@
         if (!(sp > 0)) continue;
         var kappa = (v[0] * (a[1] || 0) - (v[1] || 0) * a[0]) / (sp * sp * sp);
         teeth.push([p, [-(v[1] || 0) / sp, v[0] / sp], kappa]);
-        most = Math.max(most, Math.abs(kappa));
+        sizes.push(Math.abs(kappa));
       }
     }
-    var f = this.camera || this.frame, scale = most > 0 ? 0.15 * Math.max(f.w, f.h) / most : 0, d = [], tips = [];
-    teeth.forEach(function (tooth) {
-      var p = tooth[0], nrm = tooth[1], len = -tooth[2] * scale; // outside the bend
+    sizes.sort(function (x, y) { return x - y; });
+    var typical = sizes.length ? sizes[Math.floor(0.9 * (sizes.length - 1))] : 0;
+    if (!(typical > 0)) typical = sizes.length ? sizes[sizes.length - 1] : 0;
+    var f = this.camera || this.frame, reach = 0.15 * Math.max(f.w, f.h) * this.combScale;
+    // the envelope through every tooth's tip; a tooth drawn for one sample in COMB_EVERY (a
+    // tooth per sample would paint the area between the curve and the envelope solid)
+    var scale = typical > 0 ? reach / typical : 0, d = [], tips = [], every = Math.max(1, Math.round(teeth.length / COMB_TEETH));
+    teeth.forEach(function (tooth, k) {
+      var p = tooth[0], nrm = tooth[1], len = Math.max(-2 * reach, Math.min(2 * reach, -tooth[2] * scale)); // outside the bend
       var tip = [p[0] + nrm[0] * len, (p[1] || 0) + nrm[1] * len];
-      d.push("M" + p[0] + " " + (p[1] || 0) + "L" + tip[0] + " " + tip[1]);
+      if (k % every === 0) d.push("M" + p[0] + " " + (p[1] || 0) + "L" + tip[0] + " " + tip[1]);
       tips.push(tip[0] + " " + tip[1]);
     });
     if (tips.length) d.push("M" + tips.join("L"));

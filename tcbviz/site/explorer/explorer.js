@@ -57,6 +57,8 @@
     this.compareMaxOf = null; // the comparison curve whose speeds compareCache holds
     this.compareCache = [];
     this.compareMax = 0;
+    this.dragRefused = false; // a move of the drag under way was refused (its message is up)
+    this.combScale = 1; // the comb's length, a factor the reader sets
     var problems = [], start = S.defaultState();
     try {
       start = S.normalise(JSON.parse(root.getAttribute("data-config") || "{}"), start);
@@ -183,11 +185,13 @@
     try { mutate(next); } catch (e) { this.message.textContent = e.message; this.refresh(); return false; }
     this.state = next;
     if (this.update(!opts.moved, opts.moved)) {
+      this.dragRefused = false;
       if (!opts.merge) this.history.push(before);
       if (opts.say) this.say(opts.say);
       return true;
     }
     this.state = before; // keep the last good curve; the message stays up
+    if (this.dragging !== undefined) this.dragRefused = true;
     if (opts.moved) this.drawMoved(opts.moved); else this.draw();
     return false;
   };

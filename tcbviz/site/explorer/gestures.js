@@ -62,6 +62,8 @@
    * (rescaled, not drawn again) and the panels follow. */
   P.endDrag = function () {
     this.dragging = undefined;
+    // a move the drag tried and TCBSpline refused left its message; the curve kept is good
+    if (this.dragRefused) { this.message.textContent = ""; this.markCell(null); this.dragRefused = false; }
     this.writeHash();
     this.settle();
   };
@@ -296,9 +298,10 @@
   P.deleteSelected = function () {
     var keys = this.selection.slice(), self = this;
     if (!keys.length || this.state.points.length <= 2) return; // the last two keys stay
-    this.change(function (st) { S.removeKeys(st, keys); }, { say: keys.length === 1 ? "deleted key " + keys[0] : "deleted " + keys.length + " keys" });
-    self.select([]);
-    this.refreshSelection();
+    this.select([]); // first: the redraw must not read the deleted keys' values
+    var done = this.change(function (st) { S.removeKeys(st, keys); }, { say: keys.length === 1 ? "deleted key " + keys[0] : "deleted " + keys.length + " keys" });
+    if (!done) this.select(keys);
+    self.refreshSelection();
   };
 
   P.onKey = function (e) {
@@ -351,14 +354,22 @@
       this.say(this.describeKey(to) + (this.selection.length > 1 ? "; " + this.selection.length + " chosen" : ""));
       return;
     }
-    var step = e.shiftKey ? 10 : 1, dx = 0, dy = 0;
+    // with "snap to grid" an arrow moves by a grid step (ten with Shift) and lands on the grid
+    var snapping = this.state.show.snap, step = (e.shiftKey ? 10 : 1) * (snapping ? this.gridStep() : 1), dx = 0, dy = 0;
     if (e.key === "ArrowLeft") dx = -step; else if (e.key === "ArrowRight") dx = step;
     else if (e.key === "ArrowUp") dy = -step; else if (e.key === "ArrowDown") dy = step;
     if (!this.state.yDown) dy = -dy; // on screen, up is up
     if ((dx || dy) && this.selection.length) {
       e.preventDefault();
       var keys = this.selection.slice();
-      this.change(function (st) { keys.forEach(function (k) { st.points[k][0] += dx; if (st.points[k].length > 1) st.points[k][1] += dy; }); },
+      var self = this;
+      this.change(function (st) {
+        keys.forEach(function (k) {
+          var p = st.points[k], moved = [p[0] + dx].concat(p.length > 1 ? [p[1] + dy] : []);
+          if (snapping) moved = self.snap(moved.concat([0]).slice(0, 2)).slice(0, moved.length);
+          st.points[k] = moved.concat(p.slice(moved.length));
+        });
+      },
         { say: (keys.length === 1 ? "key " + keys[0] : keys.length + " keys") + " moved" });
       this.focusKey(i);
     }

@@ -175,10 +175,12 @@
     var trimmed = text.replace(/^\ufeff/, "").trim();
     if (!trimmed) throw new Error("pasted text: empty");
     if (trimmed[0] === "{") return readJson("pasted text", trimmed);
+    if (trimmed[0] === "[") return readJson("pasted text", '{"points": ' + trimmed + "}"); // a bare list of points
     var lines = trimmed.split(/\r\n|\r|\n/);
+    var spaced = lines[0].indexOf("\t") < 0 && lines[0].indexOf(",") < 0 && /\S\s+\S/.test(lines[0].trim());
     var csv = lines[0].indexOf("\t") >= 0 ? lines.map(function (line) {
       return line.split("\t").map(quoteCell).join(",");
-    }) : lines;
+    }) : spaced ? lines.map(function (line) { return line.trim().split(/\s+/).join(","); }) : lines;
     var first = csvRecords(csv[0])[0].cells.map(function (c) { return c.trim(); });
     if (first.some(function (c) { return NUMBER.test(c); })) { // a header has no number
       var cols = tableColumns(state);
@@ -223,7 +225,18 @@
     try { return { given: JSON.parse(text) }; } catch (e) { return { error: "the link's state is not JSON (" + e.message + ")" }; }
   }
 
-  var api = { NUMBER: NUMBER, readKeyFile: readKeyFile, readCsv: readCsv, readJson: readJson, closeLoop: closeLoop,
+  /* A block of numbers pasted into a cell: rows of cells (tabs, commas or spaces between
+   * them), every cell a number; null when it is not one (a header, a key file), which then
+   * replaces the keys. */
+  function readBlock(text) {
+    var lines = text.replace(/^\ufeff/, "").trim().split(/\r\n|\r|\n/);
+    var rows = lines.map(function (line) { return line.trim().split(/\t|,|\s+/).map(function (c) { return c.trim(); }); });
+    var numbers = rows.every(function (r) { return r.every(function (c) { return NUMBER.test(c); }); });
+    if (!numbers || !rows.length || !rows[0][0]) return null;
+    return rows.map(function (r) { return r.map(Number); });
+  }
+
+  var api = { NUMBER: NUMBER, readBlock: readBlock, readKeyFile: readKeyFile, readCsv: readCsv, readJson: readJson, closeLoop: closeLoop,
     keyFile: keyFile, tableColumns: tableColumns, tableText: tableText, readPaste: readPaste, pythonSnippet: pythonSnippet,
     javascriptSnippet: javascriptSnippet, hashState: hashState };
   if (typeof module !== "undefined" && module.exports) module.exports = api;

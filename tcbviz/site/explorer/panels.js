@@ -34,7 +34,9 @@
       });
     this.check(bar, "match speed", function (s) { return s.matchSpeed; }, function (s, v) { s.matchSpeed = v; });
     this.check(bar, "3-D keys (z)", function (s) { return s.points[0].length === 3; }, function (s, v) {
-      if (v) { s.points = s.points.map(function (p) { return p.length === 3 ? p : p.concat([0]); }); return; }
+      // on: every key (and given end tangents) gets z = 0, whatever its dimension (a 1-D curve too)
+      var toThree = function (p) { return p.concat([0, 0, 0]).slice(0, 3); };
+      if (v) { s.points = s.points.map(toThree); if (Array.isArray(s.ends)) s.ends = s.ends.map(toThree); return; }
       if (s.points.some(function (p) { return p.length === 3 && p[2] !== 0; })) {
         throw new Error("the keys have z values other than 0; set them to 0 first to drop z");
       }
@@ -46,13 +48,13 @@
     el("option", { value: "", text: "choose a curve…" }, preset);
     Object.keys(this.presets).forEach(function (name) { el("option", { value: name, text: name }, preset); });
     preset.addEventListener("change", function () {
-      var given = self.presets[preset.value];
+      var name = preset.value, given = self.presets[name];
       preset.value = "";
       if (!given) return;
       var next;
       try { next = S.normalise(given, S.defaultState()); } catch (e) { self.message.textContent = "preset: " + e.message; return; }
       next.compare = self.state.compare;
-      self.replace(next, "preset " + preset.value);
+      self.replace(next, "preset " + name);
     });
     var show = el("details", { "class": "tx-show" }, bar);
     el("summary", { text: "show" }, show);
@@ -61,6 +63,15 @@
       ["phantoms", "phantom keys"], ["vectors", "velocity and acceleration"], ["comb", "curvature comb"],
       ["grid", "grid"], ["snap", "snap to grid"], ["graph", "graph view"]].forEach(function (item) {
       self.check(box, item[1], function (s) { return s.show[item[0]]; }, function (s, v) { s.show[item[0]] = v; });
+    });
+    // the comb's length: a factor on its scale (the view's own setting, not the curve's)
+    var combWrap = el("label", { "class": "tx-check", text: "comb length " }, box);
+    this.combInput = el("input", { type: "range", min: "-2", max: "2", step: "0.1", value: "0", "aria-label": "curvature comb length",
+      "aria-valuetext": "× 1" }, combWrap);
+    this.combInput.addEventListener("input", function () {
+      self.combScale = Math.pow(2, Number(self.combInput.value));
+      self.combInput.setAttribute("aria-valuetext", "× " + U.fmt(Number(self.combScale.toPrecision(3))));
+      if (self.state.show.comb) self.drawComb();
     });
     show.open = false;
   };
@@ -175,7 +186,12 @@
     this.timeInput = el("input", { id: this.uid("time"), type: "number", step: "0.1", "aria-label": "time of the selected key" }, timeRow);
     this.timeInput.addEventListener("change", function () {
       var v = self.snapTime(Number(self.timeInput.value)), i = self.selected;
-      self.change(function (st) { if (i >= 0) st.times[i] = v; }, { say: "key " + i + " time " + v });
+      if (i < 0) { // no key to give it to: nothing changes, nothing is added to the undo history
+        self.timeInput.value = "";
+        self.message.textContent = "Choose a key first: the time field sets the chosen key's time.";
+        return;
+      }
+      self.change(function (st) { st.times[i] = v; }, { say: "key " + i + " time " + v });
     });
     var fpsRow = el("div", { "class": "tx-row" }, panel);
     el("label", { "for": this.uid("fps"), text: "snap to fps" }, fpsRow);
@@ -215,7 +231,8 @@
   };
 
   /* The table of keys: x, y (z), t, Δt, τ, γ, β per row, each cell an input (Tab goes to
-   * the next); a paste of several cells replaces the keys, "copy table" gives them back. */
+   * the next); a block of numbers pasted into a cell goes in from there, a header or a key
+   * file pasted anywhere replaces the keys, and "copy table" gives them back. */
   P.layoutTable = function () {
     var self = this;
     var box = el("details", { "class": "tx-tablebox" }, this.root);
@@ -240,7 +257,7 @@
     this.table.addEventListener("change", function (e) { if (e.target.dataset.col) self.editCell(e.target); });
     this.table.addEventListener("paste", function (e) {
       var text = e.clipboardData && e.clipboardData.getData("text");
-      if (text && /[\t\n,]/.test(text.trim())) { e.preventDefault(); self.pasteKeys(text); }
+      if (text && /[\t\n, ]/.test(text.trim()) && e.target.dataset.col) { e.preventDefault(); self.pasteAtCell(e.target, text); }
     });
     this.table.addEventListener("focusin", function (e) {
       var row = e.target.dataset && e.target.dataset.row;

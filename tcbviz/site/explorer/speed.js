@@ -267,7 +267,9 @@
 
   P.tickSlider = function (svg, times, i, tabbable) {
     var self = this, X = this.speedX, n = this.state.points.length, t = times[i], closing = i >= n;
-    var lo = i > 0 ? times[i - 1] : times[0] - 1e6, hi = i + 1 < times.length ? times[i + 1] : times[times.length - 1] + 1e6;
+    // the first and the last key may go anywhere before or after: their range is one curve's span more
+    var span = times[times.length - 1] - times[0];
+    var lo = i > 0 ? times[i - 1] : times[0] - span, hi = i + 1 < times.length ? times[i + 1] : times[times.length - 1] + span;
     var chosen = this.selection.indexOf(i) >= 0;
     var tick = el("svg:rect", { x: X(t) - 12, y: 8, width: 24, height: 24, tabindex: tabbable ? "0" : "-1", role: "slider",
       fill: "url(#" + this.uid(chosen ? "ticksel" : "tick") + ")",

@@ -105,6 +105,11 @@
         st.show[k] = checkFlag(show[k], "show." + k);
       });
     }
+    // an older closed link gives n times (no closing one): the closing step is the mean step
+    if (st.ends === "closed" && Array.isArray(st.times) && Array.isArray(st.points) && st.times.length === st.points.length &&
+        st.times.length > 1 && st.times.every(function (t) { return typeof t === "number" && isFinite(t); })) {
+      st.times = fullTimes(st);
+    }
     // TCBSpline's own checks, with its messages; then the dials as lists, one per key
     var spline = TCB.build({ points: st.points, times: st.times === null ? undefined : st.times, tension: st.tension,
       continuity: st.continuity, bias: st.bias, rule: st.rule, ends: st.ends, matchSpeed: st.matchSpeed });
@@ -180,6 +185,29 @@
     });
   }
 
+  /* A block of numbers written into the table from row ``row`` on, its columns ``columns``
+   * (x, y, z, t, Δt or a dial, the table's order from the cell pasted into), as a
+   * spreadsheet pastes: rows past the last key add keys, a step after the last time unless
+   * the block gives their times. */
+  function pasteCells(st, row, columns, block) {
+    block.forEach(function (cells, j) {
+      var r = row + j, n = st.points.length;
+      if (r >= n) {
+        var times = fullTimes(st), step = n > 1 ? (times[n - 1] - times[0]) / (n - 1) : 1;
+        insertKey(st, n, st.points[n - 1].slice(), times[n - 1] + step);
+        r = n;
+      }
+      cells.forEach(function (v, k) {
+        var col = columns[k], c = ["x", "y", "z"].indexOf(col);
+        if (col === undefined) throw new Error("the pasted block has " + cells.length + " columns; from this cell the table has " + columns.length);
+        if (c >= 0) st.points[r][c] = v;
+        else if (col === "t") { st.times = fullTimes(st); st.times[r] = v; }
+        else if (col === "Δt") setDuration(st, r, v);
+        else setDial(st, col, v, [r]);
+      });
+    });
+  }
+
   /* Set the duration of segment ``i`` (t[i+1] - t[i]): the later keys keep their own steps. */
   function setDuration(st, i, duration) {
     var times = fullTimes(st), shift = times[i] + duration - times[i + 1];
@@ -238,7 +266,7 @@
   var api = { DIALS: DIALS, SHOW: SHOW, FIELDS: FIELDS, HISTORY: HISTORY, NOTE_KEYS: NOTE_KEYS, clone: clone,
     copy: copy, defaultState: defaultState, fullTimes: fullTimes, normalise: normalise, options: options,
     insertKey: insertKey, removeKeys: removeKeys, setDial: setDial, clearOverrides: clearOverrides,
-    setDuration: setDuration, movedKeys: movedKeys, History: History };
+    setDuration: setDuration, pasteCells: pasteCells, movedKeys: movedKeys, History: History };
   if (typeof module !== "undefined" && module.exports) module.exports = api;
   else ns.state = api;
 })(globalThis);

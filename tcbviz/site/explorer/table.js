@@ -121,11 +121,27 @@
     if (cell) cell.setAttribute("aria-invalid", "true");
   };
 
+  /* Keys pasted as a whole (the paste box, or a header or key file pasted anywhere): they
+   * replace the curve; a refusal shows under the paste box too, where the reader looks. */
   P.pasteKeys = function (text) {
     var keys;
     try { keys = K.readPaste(text, this.state); } catch (e) { this.message.textContent = "tcbviz: error: " + e.message; this.tableError.textContent = e.message; return false; }
     this.pasteBox.value = "";
-    return this.importKeys(keys, "pasted text");
+    var ok = this.importKeys(keys, "pasted text");
+    if (!ok || /error/i.test(this.message.textContent)) this.tableError.textContent = this.message.textContent;
+    return ok;
+  };
+
+  /* A block of numbers pasted into a cell goes in from that cell, as a spreadsheet pastes. */
+  P.pasteAtCell = function (input, text) {
+    var block = K.readBlock(text);
+    if (!block) return this.pasteKeys(text); // a header or a key file: the keys as a whole
+    var row = Number(input.dataset.row), cols = this.columns(), from = cols.indexOf(input.dataset.col);
+    var ok = this.change(function (st) { S.pasteCells(st, row, cols.slice(from), block); },
+      { say: "pasted " + block.length + " rows from key " + row + " " + input.dataset.col });
+    this.drawTable();
+    this.tableError.textContent = ok ? "" : "Error: " + this.message.textContent.replace(/^Error: /, "");
+    return ok;
   };
 
   /* ---------------------------------------------------------------- panel ---- */

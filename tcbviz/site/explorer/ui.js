@@ -68,10 +68,17 @@
     target.addEventListener("pointercancel", onEnd);
   }
 
+  /* The marks inside the 24 px targets: a dot of radius p[1] in colour p[2], or a ring from
+   * radius p[3] out (a key with values of its own: a ring, so that no colour means two things). */
   function addPaints(svg, id) {
     var defs = el("svg:defs", {}, svg);
-    [["key", 5, "--tx-key"], ["sel", 7, "--tx-sel"], ["own", 5, "--tx-compare"], ["ownsel", 7, "--tx-sel"], ["tip", 4, "--tx-out"]].forEach(function (p) {
-      var g = el("svg:radialGradient", { id: id + "-" + p[0] }, defs), edge = p[1] / HIT;
+    [["key", 5, "--tx-key", 0], ["sel", 7, "--tx-sel", 0], ["own", 5.5, "--tx-key", 2.5], ["ownsel", 7, "--tx-sel", 3],
+      ["tip", 4, "--tx-out", 0]].forEach(function (p) {
+      var g = el("svg:radialGradient", { id: id + "-" + p[0] }, defs), edge = p[1] / HIT, hole = p[3] / HIT;
+      if (hole > 0) {
+        el("svg:stop", { offset: hole, style: "stop-color: var(" + p[2] + "); stop-opacity: 0" }, g);
+        el("svg:stop", { offset: hole + 0.001, style: "stop-color: var(" + p[2] + ")" }, g);
+      }
       el("svg:stop", { offset: edge, style: "stop-color: var(" + p[2] + ")" }, g);
       el("svg:stop", { offset: edge + 0.001, style: "stop-color: var(" + p[2] + "); stop-opacity: 0" }, g);
     });

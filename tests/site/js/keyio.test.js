@@ -97,3 +97,16 @@ test("the snippets carry the state's numbers and Python's spelling of booleans",
   assert.match(py, /times=\[0,1,2,3,4,5\]/);
   assert.match(K.javascriptSnippet(st), /matchSpeed: false/);
 });
+
+test("a paste may be a bare JSON list of points or cells separated by spaces", () => {
+  const st = S.defaultState();
+  assert.deepEqual(K.readPaste("[[0, 0], [1, 2], [3, 1]]", st).points, [[0, 0], [1, 2], [3, 1]]);
+  assert.deepEqual(K.readPaste(" 0  0\n1 2 \n3   1\n", st).points, [[0, 0], [1, 2], [3, 1]]);
+});
+
+test("a block of numbers is read cell by cell; a header or a key file is not a block", () => {
+  assert.deepEqual(K.readBlock("1\t2\n3\t4\n"), [[1, 2], [3, 4]]);
+  assert.deepEqual(K.readBlock("1,2\n3 4"), [[1, 2], [3, 4]]);
+  assert.equal(K.readBlock("x\ty\n1\t2"), null);
+  assert.equal(K.readBlock('{"points": [[0, 0]]}'), null);
+});

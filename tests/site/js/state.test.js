@@ -125,3 +125,23 @@ test("movedKeys names the keys whose points alone changed, and null for any othe
   shown.show.grid = !shown.show.grid;
   assert.equal(S.movedKeys(dragged, shown), null);
 });
+
+test("a block pasted from a cell writes from there and adds keys past the end", () => {
+  // hand-derived: from key 4's y, rows (y, t) = (200, 4.5) and (150, 6); then from key 5's x,
+  // rows 1 and 2: the second is a new key a mean step (6 / 5) after the last time
+  const st = S.copy(S.defaultState());
+  S.pasteCells(st, 4, ["y", "t", "Δt", "tension"], [[200, 4.5], [150, 6]]);
+  assert.deepEqual(st.points.slice(4), [[270, 200], [270, 150]]);
+  assert.deepEqual(st.times, [0, 1, 2, 3, 4.5, 6]);
+  S.pasteCells(st, 5, ["x", "y"], [[1], [2]]);
+  assert.equal(st.points.length, 7);
+  assert.deepEqual(st.points[6], [2, 150]);
+  assert.equal(st.times[6], 6 + 6 / 5);
+  assert.equal(st.tension[6], st.dials.tension);
+  assert.throws(() => S.pasteCells(st, 0, ["bias"], [[0.1, 0.2]]), /the pasted block has 2 columns; from this cell the table has 1/);
+});
+
+test("an older closed link with one time per key gets a closing step equal to the mean step", () => {
+  const st = S.normalise({ points: [[0, 0], [10, 0], [10, 10], [0, 10]], times: [0, 1, 3, 4], ends: "closed" }, S.defaultState());
+  assert.deepEqual(st.times, [0, 1, 3, 4, 4 + 4 / 3]);
+});
