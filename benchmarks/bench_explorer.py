@@ -142,6 +142,7 @@ def main(argv: list[str] | None = None) -> int:
             page.wait_for_function(
                 "window.tcbviz && window.tcbviz.explorer && tcbviz.explorer.instances.length"
             )
+            measured: dict[int, tuple[float, ...]] = {}
             head = ("drag median", "p95", "play median", "p95", "release", "max", "undo", "max")
             print(f"{'keys':>6}" + "".join(f"{h:>13}" for h in head) + "   ms")
             for n in args.keys:
@@ -150,7 +151,14 @@ def main(argv: list[str] | None = None) -> int:
                 play = page.evaluate(PLAY, args.moves)
                 edits = page.evaluate(RELEASE_UNDO, [n, 9])
                 print(f"{n:>6}" + "".join(f"{v:13.2f}" for v in (*drag, *play, *edits)))
+                measured[n] = (*drag, *edits)
             print("targets at 2,000 keys: drag 8 ms median, 16 ms p95; release and undo on screen < 50 ms")
+            if 2000 in measured:
+                drag_median, drag_p95, release, _, undo, _ = measured[2000]
+                ratios = [("drag median", drag_median / 8), ("drag p95", drag_p95 / 16),
+                          ("release", release / 50), ("undo", undo / 50)]  # fmt: skip
+                print("as ratios to the targets (below 1 meets them): "
+                      + ", ".join(f"{name} {r:.2f}" for name, r in ratios))  # fmt: skip
             limit = page.evaluate("tcbviz.explorer.KEY_LIMIT")
             imports = [(10_000, "panels closed"), (10_000, "table and export open"), (limit + 1, "")]
             for n, panels in imports:
@@ -166,8 +174,9 @@ def main(argv: list[str] | None = None) -> int:
                 message = page.inner_text(".tx-error")
                 print(
                     f"import {n} keys{', ' + panels if panels else ''}: {spent:.0f} ms in the page "
-                    f"({wall:.2f} s with the transfer); "
-                    f"first note {note!r}; keys drawn {drawn}"
+                    f"({wall:.2f} s with the transfer"
+                    + (f", {wall / 1.0:.2f} of the 1 s target" if drawn == n else "")
+                    + f"); first note {note!r}; keys drawn {drawn}"
                     + (f"; refused: {message!r}" if drawn != n else "")
                 )
             browser.close()

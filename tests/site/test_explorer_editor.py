@@ -167,10 +167,10 @@ TO_DATA = "(p) => tcbviz.explorer.instances[0].toData({clientX: p[0], clientY: p
 
 def test_wheel_zooms_about_the_pointer_alt_drag_pans_and_fit_returns(page):
     fitted = page.evaluate(VIEWBOX)
+    page.mouse.click(*screen_of(page, [200, 170]))  # in the explorer: the wheel is its (not the page's)
+    page.keyboard.press("Control+z")  # that click added a key: take it back (the view may stay)
     screen = [round(c) for c in screen_of(page, [100, 150])]  # events carry whole pixels
     under = page.evaluate(TO_DATA, screen)
-    page.mouse.click(*screen_of(page, [200, 170]))  # in the explorer: the wheel is its (not the page's)
-    page.keyboard.press("Control+z")  # that click added a key: take it back
     page.mouse.move(*screen)
     page.mouse.wheel(0, -300)  # closer
     zoomed = page.evaluate(VIEWBOX)

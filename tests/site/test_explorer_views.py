@@ -355,3 +355,33 @@ def test_two_thousand_keys_draw_in_the_graph_as_paths_with_the_chosen_keys_as_do
     _run(page, "ex.select([700]); ex.refreshSelection();")
     assert page.locator(".tx-graphkey").count() == 2
     assert page.locator(".tx-graph polyline").count() <= 2 * 256 + 2
+
+
+# ---- the view holds still ------------------------------------------------------------------------
+
+
+def test_an_edit_inside_the_view_keeps_it_and_one_that_leaves_it_refits(page):
+    """A view that moved under the pointer after every edit was hard to work in: the view now
+    stays while the curve fits in it (and fills 60 % of it across); a curve that leaves it,
+    "fit to curve" and a new curve fit it afresh (oracle: the canvas's viewBox)."""
+    view = "() => document.querySelector('.tx-canvas').getAttribute('viewBox')"
+    fitted = page.evaluate(view)
+    start = screen_of(page, NOTE_KEYS[2])
+    page.mouse.move(*start)
+    page.mouse.down()
+    page.mouse.move(start[0] + 15, start[1] - 15, steps=3)  # inside: the view stays
+    page.mouse.up()
+    assert page.evaluate(view) == fitted
+    _run(page, "ex.change(s => { s.tension = s.tension.map(() => 0.5); });")  # a dial: the same
+    assert page.evaluate(view) == fitted
+    start = screen_of(page, page_state(page)["points"][2])
+    page.mouse.move(*start)
+    page.mouse.down()
+    page.mouse.move(start[0], start[1] + 400, steps=4)  # far below: the curve leaves the view
+    page.mouse.up()
+    refitted = page.evaluate(view)
+    assert refitted != fitted
+    page.keyboard.press("Control+z")  # back inside the (larger) view: it stays
+    assert page.evaluate(view) == refitted
+    page.click("button:has-text('fit to curve')")
+    assert page.evaluate(view) != refitted

@@ -71,7 +71,18 @@
     var size = Math.max(box.x1 - box.x0, box.y1 - box.y0);
     var pad = size > 0 ? 0.1 * size : 0.1 * Math.max(10, Math.abs(box.x0), Math.abs(box.y0));
     if (!(pad < Infinity)) pad = 20;
-    return { x: box.x0 - pad, y: box.y0 - pad, w: box.x1 - box.x0 + 2 * pad, h: box.y1 - box.y0 + 2 * pad };
+    return { x: box.x0 - pad, y: box.y0 - pad, w: box.x1 - box.x0 + 2 * pad, h: box.y1 - box.y0 + 2 * pad, hull: box };
+  };
+
+  /* The view a redraw fits: the curve's (fit), unless the view shown still holds all of the
+   * curve and its handles (the margin may shrink) and the curve fills at least 60% of it
+   * across: then it stays, so that an edit does not move the picture under the pointer.
+   * "fit to curve" and a new curve fit it afresh. */
+  P.viewFrame = function () {
+    var fit = this.fit(), f = this.frame, b = fit.hull;
+    if (!f) return fit;
+    var inside = b.x0 >= f.x && b.y0 >= f.y && b.x1 <= f.x + f.w && b.y1 <= f.y + f.h;
+    return inside && Math.max(fit.w / f.w, fit.h / f.h) >= 0.6 ? f : fit;
   };
 
   /* The same drawing in frame ``f``: the viewBox, the y flip and every size given in screen
@@ -110,7 +121,7 @@
   P.draw = function () {
     var self = this, st = this.state, svg = this.svg;
     this.measure();
-    if (!this.frame || this.dragging === undefined) this.frame = this.fit();
+    if (!this.frame || this.dragging === undefined) this.frame = this.viewFrame();
     var f = this.camera || this.frame;
     svg.setAttribute("viewBox", [f.x, f.y, f.w, f.h].join(" "));
     var focused = this.keyNodes ? this.keyNodes.indexOf(document.activeElement) : -1;

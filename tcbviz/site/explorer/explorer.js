@@ -59,6 +59,9 @@
     this.compareMax = 0;
     this.dragRefused = false; // a move of the drag under way was refused (its message is up)
     this.combScale = 1; // the comb's length, a factor the reader sets
+    this.hashPending = null; // a link write waiting for the frame (writeHash)
+    this.hashTimer = null;
+    this.speedAtKeys = []; // both one-sided speeds at each key, as the speed plot draws them
     var problems = [], start = S.defaultState();
     try {
       start = S.normalise(JSON.parse(root.getAttribute("data-config") || "{}"), start);
@@ -167,6 +170,9 @@
       window.addEventListener("hashchange", function () {
         ns.explorer.instances.forEach(function (x) { if (x.ownsHash) x.followHash(); });
       });
+      window.addEventListener("pagehide", function () { // a link not yet written is written now
+        ns.explorer.instances.forEach(function (x) { if (x.hashPending) x.writeHashNow(); });
+      });
       window.addEventListener("resize", function () {
         ns.explorer.instances.forEach(function (x) { x.draw(); });
       });
@@ -241,9 +247,26 @@
     return true;
   };
 
+  /* The link follows the state. A curve of hundreds of keys is a link of a hundred kilobytes
+   * (10 ms to write at 2,000 keys): that waits until the frame is on screen, and a page left
+   * before then writes it as it goes. */
   P.writeHash = function () {
-    // a link holds up to LINK_KEYS keys (beyond that the URL would be megabytes: use a key file)
     if (!this.ownsHash) return;
+    var self = this, n = this.state.points.length;
+    clearTimeout(this.hashTimer);
+    this.hashTimer = null;
+    if (n <= EXPORTS_LIVE_UP_TO || n > LINK_KEYS) { this.writeHashNow(); return; }
+    var frame = window.requestAnimationFrame || function (f) { return setTimeout(f, 16); };
+    var pending = this.hashPending = {};
+    frame(function () {
+      if (self.hashPending !== pending) return;
+      self.hashTimer = setTimeout(function () { if (self.hashPending === pending) self.writeHashNow(); }, 0);
+    });
+  };
+
+  P.writeHashNow = function () {
+    // a link holds up to LINK_KEYS keys (beyond that the URL would be megabytes: use a key file)
+    this.hashPending = null;
     var hash = "#" + encodeURIComponent(JSON.stringify(this.state));
     if (this.state.points.length > LINK_KEYS) { // no stale link: the old curve must not come back on reload
       hash = window.location.pathname + window.location.search;

@@ -62,6 +62,7 @@
    * (rescaled, not drawn again) and the panels follow. */
   P.endDrag = function () {
     this.dragging = undefined;
+    this.clearPointer(); // the dragged key's read-out; the pointer's comes with its next move
     // a move the drag tried and TCBSpline refused left its message; the curve kept is good
     if (this.dragRefused) { this.message.textContent = ""; this.markCell(null); this.dragRefused = false; }
     this.writeHash();
@@ -71,7 +72,7 @@
   /* After a redraw of a few keys (a drag, an undone drag): the frame a full redraw would fit,
    * applied by rescaling what is drawn, and the panels; a full redraw where that cannot be. */
   P.settle = function () {
-    var fit = this.fit(), f = this.frame;
+    var fit = this.viewFrame(), f = this.frame;
     var same = f && f.x === fit.x && f.y === fit.y && f.w === fit.w && f.h === fit.h; // nothing to rescale
     if (!this.keyNodes || !(this.camera || same || this.rescale(fit))) {
       this.frame = null;
@@ -80,9 +81,10 @@
     }
     this.frame = fit;
     // the speed plot and the graph kept their scale through the drag: a full drawing's scale now
-    if (this.speedScale(1.15) !== this.vmax) this.drawSpeed();
+    var top = this.speedScale(1.15);
+    if (top !== this.vmax) this.rescaleSpeed(top);
     if (this.graphScaleStale()) this.drawGraph();
-    this.drawTimeline();
+    // the timeline stands: a drag of keys moves no time, and a drag of a time drew it as it went
     this.refresh();
   };
 

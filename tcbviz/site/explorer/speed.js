@@ -24,28 +24,33 @@
     return { W: W, H: H, t0: t0, t1: t1, left: 52, right: 12, top: 22, bottom: 24 };
   };
 
-  P.drawSpeed = function () {
+  /* ``scale``: the top of the plot (default: what speedScale gives). */
+  P.drawSpeed = function (scale) {
     var svg = this.speed, self = this, F = this.speedFrame();
     svg.setAttribute("viewBox", "0 0 " + F.W + " " + F.H);
     svg.innerHTML = "";
     var compare = this.compareSamples();
-    this.vmax = this.speedScale(this.dragging !== undefined ? 1.5 : 1.15); // a drag gets headroom: fewer rescales
+    this.vmax = scale || this.speedScale(this.dragging !== undefined ? 1.5 : 1.15); // a drag gets headroom: fewer rescales
     this.speedF = F;
     this.speedX = function (t) { return F.left + (F.W - F.left - F.right) * (t - F.t0) / (F.t1 - F.t0); };
     this.speedY = function (v) { return F.H - F.bottom - (F.H - F.top - F.bottom) * v / self.vmax; };
     this.speedT = function (x) { return F.t0 + (F.t1 - F.t0) * (x - F.left) / (F.W - F.left - F.right); }; // speedX's inverse
     this.axisGroup = el("svg:g", { "class": "tx-axes" }, svg);
     this.drawSpeedAxes();
+    // the curves in (time across, speed up): the group's matrix is the speed scale, so a new
+    // scale is one attribute, not thousands of points written again
+    this.speedGroup = el("svg:g", { "class": "tx-speedcurves", transform: this.speedMatrix() }, svg);
     if (compare.length) {
-      this.diffNode = el("svg:polygon", { "class": "tx-diff" }, svg);
-      el("svg:polyline", { fill: "none", "class": "tx-speedcompare", points: compare.map(function (q) { return self.speedX(q[0]) + "," + self.speedY(q[1]); }).join(" ") }, svg);
+      this.diffNode = el("svg:polygon", { "class": "tx-diff" }, this.speedGroup);
+      el("svg:polyline", { fill: "none", "class": "tx-speedcompare", points: compare.map(function (q) { return self.speedX(q[0]) + "," + q[1]; }).join(" ") }, this.speedGroup);
     } else this.diffNode = null;
     var m = this.mainSegments.length, size = chunkSize(m);
     this.speedSize = size;
     this.speedStride = Math.max(1, Math.floor(samplesFor(m) * m / (4 * F.W)));
     this.speedLines = [];
     this.speedPoints = [];
-    for (var c = 0; c * size < m; c++) this.speedLines.push(el("svg:polyline", { fill: "none", "class": "tx-speedline" }, svg));
+    this.speedAtKeys = [];
+    for (var c = 0; c * size < m; c++) this.speedLines.push(el("svg:polyline", { fill: "none", "class": "tx-speedline" }, this.speedGroup));
     // both one-sided speeds at each key, where there is room to tell them apart
     this.speedDots = m <= 200 ? this.mainSegments.map(function () {
       return { left: el("svg:circle", { r: 3, "class": "tx-onesided" }, svg), right: el("svg:circle", { r: 3, "class": "tx-onesided" }, svg) };
@@ -57,6 +62,28 @@
     this.nowLine = el("svg:line", { y1: 5, y2: F.H - F.bottom, "class": "tx-now" }, svg);
     this.placeDot();
     this.describeSpeed();
+  };
+
+  /* The group matrix from (x, speed) to the plot: speed 0 on the axis, vmax at the top. */
+  P.speedMatrix = function () {
+    var F = this.speedF, k = (F.H - F.top - F.bottom) / this.vmax;
+    return "matrix(1 0 0 " + -k + " 0 " + (F.H - F.bottom) + ")";
+  };
+
+  /* A new top for the plot: the matrix, the axes and the dots at the keys; nothing else. */
+  P.rescaleSpeed = function (scale) {
+    var self = this;
+    this.vmax = scale || this.speedScale(this.dragging !== undefined ? 1.5 : 1.15);
+    this.speedGroup.setAttribute("transform", this.speedMatrix());
+    this.drawSpeedAxes();
+    if (this.speedDots) {
+      this.speedDots.forEach(function (nodes, i) {
+        var at = self.speedAtKeys[i];
+        if (!at) return;
+        nodes.left.setAttribute("cy", self.speedY(at[0]));
+        nodes.right.setAttribute("cy", self.speedY(at[1]));
+      });
+    }
   };
 
   P.drawSpeedAxes = function () {
@@ -104,23 +131,24 @@
 
   /* Rewrite segments ``segs`` of the speed plot; false when the scale no longer fits. */
   P.updateSpeed = function (segs) {
-    var s = this.spline, X = this.speedX, Y = this.speedY, m = s.segments.length;
+    var s = this.spline, X = this.speedX, Y = this.speedY, m = s.segments.length, top = this.vmax, fits = true;
     for (var a = 0; a < segs.length; a++) {
       var i = segs[a], samples = this.mainSegments[i].samples, stride = this.speedStride;
       var end = s.times[i + 1], left = speedOf(s.evaluate(end - (end - s.times[i]) * 1e-9, 1));
-      if (left > this.vmax) return false;
+      if (!(left <= top)) fits = false;
       var pts = [];
       for (var k = 0; k < samples.length; k += stride) { // the plot is a few hundred px wide
         if (!samples[k].v) continue;
         var v = speedOf(samples[k].v);
-        if (v > this.vmax) return false;
-        pts.push(X(samples[k].t) + "," + Y(v));
+        if (!(v <= top)) fits = false;
+        pts.push(X(samples[k].t) + "," + v);
       }
-      pts.push(X(end) + "," + Y(left));
+      pts.push(X(end) + "," + left);
       this.speedPoints[i] = pts.join(" ");
       if (!this.speedDots) continue;
       var nodes = this.speedDots[i], interior = i < m - 1 || this.state.ends === "closed";
       var right = i + 1 < m ? speedOf(s.derivative(end, 1)) : left;
+      this.speedAtKeys[i] = [left, right];
       nodes.left.setAttribute("cx", X(end)); nodes.left.setAttribute("cy", Y(left));
       nodes.right.setAttribute("cx", X(end)); nodes.right.setAttribute("cy", Y(right));
       nodes.left.setAttribute("visibility", interior ? "visible" : "hidden");
@@ -131,20 +159,20 @@
       self.speedLines[c].setAttribute("points", self.speedPoints.slice(c * size, Math.min(m, (c + 1) * size)).join(" "));
     });
     if (this.diffNode) this.drawDifference();
-    return true;
+    return fits;
   };
 
   /* The difference between B's speed and A's, shaded between the two speed curves over the
    * times both cover, and its largest value in words. */
   P.drawDifference = function () {
-    var a = this.compareSpline, b = this.spline, X = this.speedX, Y = this.speedY;
+    var a = this.compareSpline, b = this.spline, X = this.speedX;
     var lo = Math.max(a.times[0], b.times[0]), hi = Math.min(a.times[a.times.length - 1], b.times[b.times.length - 1]);
     if (!(hi > lo)) { this.diffNode.setAttribute("points", ""); this.diffText = ""; return; }
     var count = 400, top = [], bottom = [], most = 0, at = lo;
     for (var k = 0; k <= count; k++) {
       var t = k === count ? hi : lo + (hi - lo) * k / count, va = speedOf(a.derivative(t, 1)), vb = speedOf(b.derivative(t, 1));
-      top.push(X(t) + "," + Y(vb));
-      bottom.unshift(X(t) + "," + Y(va));
+      top.push(X(t) + "," + vb);
+      bottom.unshift(X(t) + "," + va);
       if (Math.abs(vb - va) > most) { most = Math.abs(vb - va); at = t; }
     }
     this.diffNode.setAttribute("points", top.concat(bottom).join(" "));
@@ -167,9 +195,6 @@
     }
     return vmax;
   };
-
-  /* A drag made a speed outgrow the plot: a new scale with headroom. */
-  P.rescaleSpeed = function () { this.drawSpeed(); };
 
   /* The value under the pointer: the time there and both curves' speed at it. */
   P.readSpeed = function (e) {
