@@ -76,6 +76,14 @@ def pytest_accept_command(
     return f"{_shown(Path(sys.executable))} -m pytest {option}{out}{(' ' + named) if named else ''}"
 
 
+def pytest_prune_command(baselines: Path | str | None = None) -> str:
+    """The pytest command that removes a project's stale baselines (after a full, green run)."""
+    out = ""
+    if baselines is not None and Path(baselines).absolute() != DEFAULT_BASELINES.absolute():
+        out = f" --tcbviz-baselines {_shown(Path(baselines).absolute())}"
+    return f"{_shown(Path(sys.executable))} -m pytest --tcbviz-prune{out}"
+
+
 def accept_stack_command(baselines: Path | str | None = None) -> str:
     """The command that re-renders every baseline on this stack and records it."""
     out = ""

@@ -200,6 +200,22 @@ class Baselines:
         mapped to ``"new"``, ``"changed"`` or ``"unchanged"``."""
         return _write_formats(self.root, rendered)
 
+    def remove(self, name: str) -> list[Path]:
+        """Remove one figure's baselines: its manifest entry first (a removal cut short
+        leaves files that the next run reports as owned by no figure), then its files.
+        Returns the files removed."""
+        root = self.root
+        _update_manifest(root, name, None)
+        where = self.paths(name)
+        candidates = [*where.all(), *(root / f"{name}.{fmt}" for fmt in ("svg", "pdf", "eps", "ps"))]
+        removed = []
+        for path in candidates:
+            check_inside(root, path)
+            if path.is_file() and not path.is_symlink():
+                path.unlink()
+                removed.append(path)
+        return removed
+
     def orphans(self, checked: Iterable[str] = ()) -> list[Path]:
         """Baseline files that no figure owns: neither a figure of the manifest nor one of
         ``checked`` (the figures a run checked, or a client's list of its figures, whose

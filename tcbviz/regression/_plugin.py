@@ -3,12 +3,13 @@
 Provides the ``figure_regression`` fixture (anyone's
 matplotlib Figure or pyvista Plotter or mesh), the ``tcbviz_figure`` marker for tests that
 return a figure, the options ``--tcbviz-strict``,
-``--tcbviz-baselines``, ``--tcbviz-results``, ``--tcbviz-accept`` and
-``--tcbviz-accept-stack``, and three ini options (``tcbviz_baselines``, ``tcbviz_results``,
-``tcbviz_strict``).
+``--tcbviz-baselines``, ``--tcbviz-results``, ``--tcbviz-accept``, ``--tcbviz-accept-stack``,
+``--tcbviz-no-compare`` and ``--tcbviz-prune``, and four ini options (``tcbviz_baselines``,
+``tcbviz_results``, ``tcbviz_strict``, ``tcbviz_compare``).
 At the end of a session it prints a summary that compares the running software stack with
 the baselines', writes an offline review page for every figure that failed or whose image
-drifted, retires the results of figures that now pass, and reports baselines no figure owns.
+drifted, retires the results of figures that now pass, reports baselines no figure owns, and
+after a full run lists (or with ``--tcbviz-prune`` removes) baselines no test checked.
 
 Under pytest-xdist every worker records each verdict in its test report
 (``user_properties``); the controller merges them, so the summary and the review page
@@ -27,6 +28,7 @@ import pytest
 from tcbviz._advice import DEFAULT_BASELINES
 
 _RECORD = "tcbviz_figure"
+_UNCOMPARED = "tcbviz_not_compared"
 
 
 @dataclass
@@ -39,6 +41,9 @@ class _Session:
     owners: dict[str, str] = field(default_factory=dict)  # a project's figure name -> its test
     accept: bool = False  # write the baselines of failing and new figures (a project's own)
     accept_stack: bool = False  # ... even where the stack that writes the files differs
+    compare: bool = True  # --tcbviz-no-compare: the tests run, no figure is compared
+    prune: bool = False  # --tcbviz-prune: remove stale baselines after a full, green run
+    not_compared: int = 0
     review_error: str = ""
 
 
@@ -57,6 +62,12 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         "folder for failed figures' results and the review page",
         type="string",
         default=".tcbviz-results",
+    )
+    parser.addini(
+        "tcbviz_compare",
+        "compare figures with their baselines (false: the tests run, nothing is compared)",
+        type="bool",
+        default=True,
     )
     parser.addini(
         "tcbviz_strict",
@@ -92,6 +103,20 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         "re-rendered and recorded on this stack",
     )
     group.addoption(
+        "--tcbviz-no-compare",
+        action="store_true",
+        default=False,
+        help="run the tests but compare no figure with its baseline (pytest-mpl's default "
+        "without --mpl); the ini option tcbviz_compare = false does the same",
+    )
+    group.addoption(
+        "--tcbviz-prune",
+        action="store_true",
+        default=False,
+        help="after a full run in which every test passed, remove the baselines no test "
+        "checked (stale: their test was renamed or removed)",
+    )
+    group.addoption(
         "--tcbviz-strict",
         action="store_true",
         default=False,
@@ -104,7 +129,8 @@ def pytest_configure(config: pytest.Config) -> None:
     config.addinivalue_line(
         "markers",
         "tcbviz_figure(name=None, tolerance=None, style=None): the test returns a matplotlib "
-        "Figure or a pyvista Plotter or mesh, checked against its baseline (name: the test's)",
+        "Figure or a pyvista Plotter or mesh, checked against its baseline "
+        "(name: the test's node id, made a file name)",
     )
     root = Path(config.rootpath)
     baselines = config.getoption("tcbviz_baselines") or config.getini("tcbviz_baselines")
@@ -116,7 +142,11 @@ def pytest_configure(config: pytest.Config) -> None:
         root=root,
         accept=bool(config.getoption("tcbviz_accept") or config.getoption("tcbviz_accept_stack")),
         accept_stack=bool(config.getoption("tcbviz_accept_stack")),
+        compare=not config.getoption("tcbviz_no_compare") and bool(config.getini("tcbviz_compare")),
+        prune=bool(config.getoption("tcbviz_prune")),
     )
+    if state.prune and not state.compare:
+        raise pytest.UsageError("--tcbviz-prune needs the figures compared: drop --tcbviz-no-compare")
     config.stash[_SESSION] = state
     if not hasattr(config, "workerinput"):  # the controller, or a run without xdist
         config.pluginmanager.register(_Report(state), "tcbviz-figure-report")
@@ -254,6 +284,9 @@ class FigureRegression:
             tolerance = None  # in the subject now
             own = True
         subject = rendered.subject
+        if not self._session.compare:  # --tcbviz-no-compare: drawn, named, not compared
+            self._node.user_properties.append((_UNCOMPARED, subject.name))
+            return None
         if subject.name in self._names:
             raise ValueError(
                 f"figure {subject.name!r} is checked twice in this test: give each check its own name"
@@ -391,8 +424,7 @@ def pytest_pyfunc_call(pyfuncitem: pytest.Function) -> bool | None:
     figure = pyfuncitem.obj(**arguments)
     if figure is None:
         raise TypeError(f"{pyfuncitem.name} is marked tcbviz_figure but returned None: return the figure")
-    default = pyfuncitem.name.removeprefix("test_").replace("[", "-").replace("]", "")
-    name = marker.kwargs.get("name") or default
+    name = marker.kwargs.get("name") or default_name(pyfuncitem.nodeid)
     checker = FigureRegression(pyfuncitem.config.stash[_SESSION], pyfuncitem, _cache_of(pyfuncitem.config))
     try:
         checker.check(
@@ -403,6 +435,47 @@ def pytest_pyfunc_call(pyfuncitem: pytest.Function) -> bool | None:
 
         close(figure)
     return True
+
+
+def _partial_run(config: pytest.Config, deselected: int) -> str:
+    """Why this run is not a full one (empty when it is): tests deselected, chosen by
+    keyword, marker, path or earlier failures. Conservative: an ini option that narrows
+    every run (addopts = -m ...) makes every run partial."""
+    option = config.option
+    if deselected:
+        return f"{deselected} test(s) were deselected"
+    for flag, what in (("keyword", "-k"), ("markexpr", "-m"), ("deselect", "--deselect"),
+                       ("ignore", "--ignore"), ("ignore_glob", "--ignore-glob"),
+                       ("lf", "--lf"), ("stepwise", "--sw"), ("exitfirst", "-x")):  # fmt: skip
+        if getattr(option, flag, None):
+            return f"the run was narrowed ({what})"
+    if config.args_source == pytest.Config.ArgsSource.ARGS:
+        root = Path(config.rootpath).resolve()
+        paths = {root / p for p in config.getini("testpaths")} or {root}
+        given = {(Path(config.invocation_params.dir) / a).resolve() for a in config.args}
+        if not given <= ({root} | {p.resolve() for p in paths}) or "::" in " ".join(config.args):
+            return "the run was given tests or paths narrower than the project's"
+    return ""
+
+
+def default_name(nodeid: str) -> str:
+    """The baseline name of a figure whose test gives none: its pytest node id, which no two
+    tests of a run share, made a file name. ``tests/test_plots.py::TestA::test_damped[a/b c]``
+    is ``tests.test_plots.TestA.test_damped-a_b_c``: the path's folders and the node's parts
+    joined by ``.``, a parameter set after ``-``, and any other character ``_``. A name longer
+    than a file name allows keeps its start and a hash of the whole id."""
+    import hashlib
+    import re
+
+    from tcbviz.regression._user import MAX_NAME
+
+    path, _, rest = nodeid.partition("::")
+    parts = [*path.removesuffix(".py").split("/"), *rest.split("::")]
+    name = ".".join(p for p in parts if p).replace("[", "-").replace("]", "")
+    name = re.sub(r"[^A-Za-z0-9._-]", "_", name).lstrip("._-") or "figure"
+    if len(name) > MAX_NAME:
+        name = name[: MAX_NAME - 13] + "-" + hashlib.sha256(nodeid.encode()).hexdigest()[:12]
+    return name
 
 
 def _shared_name(name: str, first: str, second: str) -> str:
@@ -461,12 +534,25 @@ class _Report:
 
     def __init__(self, state: _Session) -> None:
         self.state = state
+        self.deselected = 0
+        self.not_green = {"failed": 0, "skipped": 0}  # tests that did not pass (any phase)
+        self.stale: list[str] = []
+        self.stale_note = ""  # why stale baselines were not looked for, or not removed
+
+    def pytest_deselected(self, items: list[Any]) -> None:
+        self.deselected += len(items)
 
     @pytest.hookimpl(tryfirst=True)
     def pytest_runtest_logreport(self, report: pytest.TestReport) -> None:
+        if report.failed:
+            self.not_green["failed"] += 1
+        elif report.skipped:
+            self.not_green["skipped"] += 1
         if report.when != "call":
             return
         for key, value in report.user_properties:
+            if key == _UNCOMPARED:
+                self.state.not_compared += 1
             if key != _RECORD:
                 continue
             self.state.records.append(value)
@@ -480,6 +566,7 @@ class _Report:
 
     def pytest_sessionfinish(self, session: pytest.Session, exitstatus: int) -> None:
         state = self.state
+        self._stale(session.config)
         if not state.records:
             return
         from tcbviz.regression._review import remove_results, write_review
@@ -505,12 +592,51 @@ class _Report:
         except OSError as exc:
             state.review_error = f"review page not written: {exc.filename}: {exc.strerror or exc}"
 
+    def _stale(self, config: pytest.Config) -> None:
+        """The baselines of figures drawn by tests that no test checked in this run, when the
+        run was a full one (every test collected and none deselected); removed with
+        --tcbviz-prune when, besides, every test passed."""
+        state = self.state
+        if not state.compare or not state.records:
+            return
+        from tcbviz.regression._baseline import Baselines
+
+        checked = {r["name"] for r in state.records}
+        store = Baselines(state.baselines)
+        entries = store.read_manifest()["figures"]
+        stale = sorted(n for n, e in entries.items() if e.get("source") == "user figure" and n not in checked)
+        partial = _partial_run(config, self.deselected)
+        if partial:
+            if state.prune:
+                self.stale_note = (
+                    f"--tcbviz-prune removed nothing: {partial}, so no baseline can be called stale"
+                )
+            return
+        self.stale = stale
+        if not (state.prune and stale):
+            return
+        failed, skipped = self.not_green["failed"], self.not_green["skipped"]
+        if failed or skipped:
+            self.stale_note = (
+                f"--tcbviz-prune removed nothing: {failed} test report(s) failed and {skipped} skipped, "
+                "and a test that did not run to its check may own one of them"
+            )
+            return
+        for name in stale:
+            store.remove(name)
+        self.stale_note = f"removed (--tcbviz-prune): {len(stale)} stale baseline(s): {', '.join(stale)}"
+        self.stale = []
+
     def pytest_terminal_summary(self, terminalreporter: Any, exitstatus: int, config: pytest.Config) -> None:
         state = self.state
+        write = terminalreporter.write_line
+        if state.not_compared:
+            terminalreporter.section("tcbviz figure regression")
+            plural = "s" * (state.not_compared != 1)
+            write(f"{state.not_compared} figure{plural} drawn and not compared (--tcbviz-no-compare)")
         if not state.records:
             return
         failed, drifted, differences, kinds = _summary(state)
-        write = terminalreporter.write_line
         terminalreporter.section("tcbviz figure regression")
         write(_stack_line(state, kinds, differences))
         checked = len(state.records)
@@ -544,3 +670,12 @@ class _Report:
 
         for orphan in Baselines(state.baselines).orphans({r["name"] for r in state.records}):
             write(f"baseline without a figure: {orphan}")
+        if self.stale:
+            from tcbviz._advice import pytest_prune_command
+
+            write(
+                f"stale baselines (no test checked them in this full run): {', '.join(self.stale)}; "
+                f"remove them with: {pytest_prune_command(state.baselines)}"
+            )
+        if self.stale_note:
+            write(self.stale_note)
