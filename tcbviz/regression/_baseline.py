@@ -94,11 +94,16 @@ class StoredBaseline:
     manifest_error: str | None = None
 
     @property
+    def hash_only(self) -> bool:
+        """Whether the manifest keeps only the SHA-256 of the two images (no PNG files)."""
+        return isinstance(self.entry, dict) and self.entry.get("hash_only") is True
+
+    @property
     def missing(self) -> tuple[Path, ...]:
-        """The baseline files that do not exist."""
+        """The baseline files that do not exist (the PNGs are not files in hash-only mode)."""
         present = (
-            self.png is not None,
-            self.graphics is not None,
+            self.png is not None or self.hash_only,
+            self.graphics is not None or self.hash_only,
             self.data is not None or self.data_error is not None,
         )
         return tuple(p for p, here in zip(self.paths.all(), present, strict=True) if not here)
@@ -180,20 +185,22 @@ class Baselines:
             manifest_error,
         )
 
-    def write(self, rendered: Rendered, *, restamp: bool = False) -> dict[Path, str]:
+    def write(self, rendered: Rendered, *, restamp: bool = False, hash_only: bool = False) -> dict[Path, str]:
         """Write a rendered figure's files under the folder and its manifest entry.
 
         A data file that already holds the same numbers within the data layer's tolerance is
         left as it is, so that a re-render whose last bits differ (another CPU) changes no
         file. The entry's stack stays the one that rendered the files, unless a file changed
-        or ``restamp`` says this run's stack reproduced them all.
+        or ``restamp`` says this run's stack reproduced them all. With ``hash_only`` the two
+        images are kept as their SHA-256 in the manifest, not as files (a PNG left from
+        before is removed): the data layer stays a file, as numbers.
 
         Returns
         -------
         dict
-            Each path, mapped to ``"new"``, ``"changed"`` or ``"unchanged"``.
+            Each path, mapped to ``"new"``, ``"changed"``, ``"unchanged"`` or ``"removed"``.
         """
-        return _write(self.root, rendered, restamp=restamp)
+        return _write(self.root, rendered, restamp=restamp, hash_only=hash_only)
 
     def write_formats(self, rendered: Rendered) -> dict[Path, str]:
         """Write a rendered figure's other formats (SVG, PDF: not baselines); each path
@@ -395,7 +402,9 @@ def _write_formats(root: Path | str, rendered: Rendered) -> dict[Path, str]:
     return status
 
 
-def _write(root: Path | str, rendered: Rendered, *, restamp: bool = False) -> dict[Path, str]:
+def _write(
+    root: Path | str, rendered: Rendered, *, restamp: bool = False, hash_only: bool = False
+) -> dict[Path, str]:
     """Write a rendered figure's files under ``root`` and its manifest entry.
 
     A data file that already holds the same numbers within the data layer's tolerance is
@@ -412,6 +421,11 @@ def _write(root: Path | str, rendered: Rendered, *, restamp: bool = False) -> di
     name = rendered.subject.name
     where = Baselines(root).paths(name)
     contents = _contents(root, where, rendered)
+    images = {}
+    if hash_only:  # the images as hashes: taken out of what is written, and out of the folder
+        images = {
+            layer: contents.pop(path) for layer, path in (("png", where.png), ("graphics", where.graphics))
+        }
     status = dict.fromkeys((where.data, *contents), "unchanged")
     now = {p: _existing(root, p) for p in (*contents, where.data)}  # refuses links, FIFOs, ...
     pending = {p: b for p, b in contents.items() if now[p] != b}
@@ -422,18 +436,27 @@ def _write(root: Path | str, rendered: Rendered, *, restamp: bool = False) -> di
     for path, blob in pending.items():
         status[path] = "changed" if now[path] is not None else "new"
         write_inside(root, path, blob)
+    for path in (where.png, where.graphics) if hash_only else ():
+        if _existing(root, path) is not None:
+            path.unlink()
+            status[path] = "removed"
     # hashes of what the files now hold: the bytes in hand, or (a kept data file) the file
     digests = {
-        layer: hashlib.sha256(contents[path]).hexdigest() if path in contents else _digest(root, path)
+        layer: hashlib.sha256(images[layer] if layer in images else contents[path]).hexdigest()
+        if path in contents or layer in images
+        else _digest(root, path)
         for layer, path in (("png", where.png), ("graphics", where.graphics), ("data", where.data))
     }
     known = entry.get("stack") if isinstance(entry, dict) else None
-    if pending or restamp or recorded != digests or not isinstance(known, dict):
+    was_hash_only = isinstance(entry, dict) and entry.get("hash_only") is True
+    if pending or restamp or recorded != digests or not isinstance(known, dict) or was_hash_only != hash_only:
         # the stack that rendered these files: the running one, unless no file changed
         keep = isinstance(known, dict) and not pending and not restamp
         rendered_by = known if keep else for_kind(rendered.subject.kind)
         subject = rendered.subject
         entry = {"source": subject.source, "kind": subject.kind, "stack": rendered_by, "sha256": digests}
+        if hash_only:
+            entry["hash_only"] = True
         _update_manifest(root, name, entry)
     return status
 

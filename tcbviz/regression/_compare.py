@@ -284,6 +284,9 @@ def judge(
     if drift_data:
         reasons = []
     reasons = unrecorded + reasons
+    if stored.hash_only:
+        found, drift = _judge_hashes(stored, rendered, results, ctx)
+        return verdict(reasons + found, data=data, drift=drift_data + drift)
     if stored.png == rendered.files["png"]:  # the fast path of every clean run
         if _graphics_baseline_intact(stored.entry, stored.graphics, stored.png):
             return verdict(reasons, data=data, drift=drift_data)
@@ -312,6 +315,32 @@ def judge(
         reasons += findings + found
         drift += image_drift
     return verdict(reasons, data=data, image=image, graphics=graphics, drift=drift)
+
+
+def _judge_hashes(
+    stored: Any, rendered: Any, results: dict[str, Any], ctx: _Context
+) -> tuple[list[str], list[str]]:
+    """Hash-only baselines: the two images as their recorded SHA-256 (reasons, drift).
+
+    Equal bytes pass. On the baselines' own stack the same figure is the same bytes, so a
+    different hash is a real change; on a stack whose rasteriser differs every hash
+    differs, and with no pixels kept there is nothing to measure: it is reported, not
+    failed, and the data layer alone guards the figure there.
+    """
+    if _digest(rendered.files["png"]) == _recorded_digest(stored.entry, "png"):
+        return [], []
+    results["graphics"] = rendered.graphics_layer()
+    same_graphics = _digest(results["graphics"]) == _recorded_digest(stored.entry, "graphics")
+    layer = "image" if same_graphics else "graphics (text hidden)"
+    if ctx.raster_drift:
+        return [], [
+            f"{layer}: its SHA-256 differs from the baseline's (reported, not failed: the stack "
+            "differs, and hash-only baselines keep no pixels to compare)"
+        ]
+    return [
+        f"{layer}: its SHA-256 differs from the baseline's, on the baselines' own stack (hash-only "
+        "baselines keep no PNG to show where: the review page has this run's image)"
+    ], []
 
 
 _RESAMPLED = "this matplotlib resamples otherwise than the baselines'; the images' values are equal"

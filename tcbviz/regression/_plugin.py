@@ -2,10 +2,10 @@
 
 Provides the ``figure_regression`` fixture (anyone's
 matplotlib Figure or pyvista Plotter or mesh), the ``tcbviz_figure`` marker for tests that
-return a figure, the options ``--tcbviz-strict``,
-``--tcbviz-baselines``, ``--tcbviz-results``, ``--tcbviz-accept``, ``--tcbviz-accept-stack``,
-``--tcbviz-no-compare`` and ``--tcbviz-prune``, and four ini options (``tcbviz_baselines``,
-``tcbviz_results``, ``tcbviz_strict``, ``tcbviz_compare``).
+return a figure, the options ``--tcbviz-strict``, ``--tcbviz-baselines``,
+``--tcbviz-results``, ``--tcbviz-accept``, ``--tcbviz-accept-stack``, ``--tcbviz-no-compare``,
+``--tcbviz-hash-only`` and ``--tcbviz-prune``, and five ini options (``tcbviz_baselines``,
+``tcbviz_results``, ``tcbviz_strict``, ``tcbviz_compare``, ``tcbviz_hash_only``).
 At the end of a session it prints a summary that compares the running software stack with
 the baselines', writes an offline review page for every figure that failed or whose image
 drifted, retires the results of figures that now pass, reports baselines no figure owns, and
@@ -42,6 +42,7 @@ class _Session:
     accept: bool = False  # write the baselines of failing and new figures (a project's own)
     accept_stack: bool = False  # ... even where the stack that writes the files differs
     compare: bool = True  # --tcbviz-no-compare: the tests run, no figure is compared
+    hash_only: bool = False  # --tcbviz-hash-only: accepted images are kept as hashes, not PNGs
     prune: bool = False  # --tcbviz-prune: remove stale baselines after a full, green run
     not_compared: int = 0
     review_error: str = ""
@@ -68,6 +69,12 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         "compare figures with their baselines (false: the tests run, nothing is compared)",
         type="bool",
         default=True,
+    )
+    parser.addini(
+        "tcbviz_hash_only",
+        "keep accepted images as their SHA-256 in the manifest, not as PNG files",
+        type="bool",
+        default=False,
     )
     parser.addini(
         "tcbviz_strict",
@@ -110,6 +117,14 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         "without --mpl); the ini option tcbviz_compare = false does the same",
     )
     group.addoption(
+        "--tcbviz-hash-only",
+        action="store_true",
+        default=False,
+        help="with --tcbviz-accept, keep the images as their SHA-256 in the manifest instead of "
+        "PNG files (the data layer stays a file); turns PNG baselines of passing figures into "
+        "hashes too; the ini option tcbviz_hash_only = true does the same",
+    )
+    group.addoption(
         "--tcbviz-prune",
         action="store_true",
         default=False,
@@ -144,6 +159,7 @@ def pytest_configure(config: pytest.Config) -> None:
         accept_stack=bool(config.getoption("tcbviz_accept_stack")),
         compare=not config.getoption("tcbviz_no_compare") and bool(config.getini("tcbviz_compare")),
         prune=bool(config.getoption("tcbviz_prune")),
+        hash_only=bool(config.getoption("tcbviz_hash_only") or config.getini("tcbviz_hash_only")),
     )
     if state.prune and not state.compare:
         raise pytest.UsageError("--tcbviz-prune needs the figures compared: drop --tcbviz-no-compare")
@@ -313,7 +329,7 @@ class FigureRegression:
         from tcbviz.regression._review import record, remove_results, write_failure
 
         name, kind, client = rendered.subject.name, rendered.subject.kind, rendered.subject.approve_with
-        if self._session.accept and not outcome.passed:
+        if self._session.accept and (not outcome.passed or self._converts(name)):
             return self._accept(outcome, rendered)
         verdict = {**record(outcome), "kind": kind, "test": self._node.nodeid if own else None}
         verdict["approve_with"] = client
@@ -350,6 +366,15 @@ class FigureRegression:
             + f"\n{advice}"
         )
 
+    def _converts(self, name: str) -> bool:
+        """Whether accepting in hash-only mode turns this figure's PNG baselines into hashes."""
+        if not self._session.hash_only:
+            return False
+        from tcbviz.regression import _baseline as baseline
+
+        entry = baseline.Baselines(self.baselines).read_manifest()["figures"].get(name)
+        return not (isinstance(entry, dict) and entry.get("hash_only") is True)
+
     def _accept(self, outcome: Any, rendered: Any) -> Any:
         """``--tcbviz-accept``: write a failing or new figure's baselines (stack permitting)."""
         __tracebackhide__ = True
@@ -366,7 +391,9 @@ class FigureRegression:
                 f"approve on their stack, or re-record on this one with --tcbviz-accept-stack"
             )
         try:
-            baseline.Baselines(self.baselines).write(rendered, restamp=bool(writers))
+            baseline.Baselines(self.baselines).write(
+                rendered, restamp=bool(writers), hash_only=self._session.hash_only
+            )
         except OSError as exc:
             raise FigureMismatch(
                 f"figure {name!r}: cannot write its baselines under {self.baselines}: "

@@ -165,3 +165,95 @@ def test_comparison_can_be_turned_off_for_a_run(pytester):
     _run(pytester).assert_outcomes(failed=2)  # on again: no baselines
     usage = _run(pytester, "--tcbviz-no-compare", "--tcbviz-prune")
     usage.stderr.fnmatch_lines(["*--tcbviz-prune needs the figures compared: drop --tcbviz-no-compare*"])
+
+
+# ---- hash-only baselines -------------------------------------------------------------------------
+
+COLOURED = """
+import os
+
+import pytest
+from matplotlib.figure import Figure
+
+
+@pytest.mark.tcbviz_figure(name="wave")
+def test_wave():
+    fig = Figure(figsize=(2, 1.5), dpi=50)
+    ax = fig.add_axes((0.2, 0.2, 0.7, 0.7))
+    peak, colour = float(os.environ.get("PEAK", "1")), os.environ.get("COLOUR", "C0")
+    line = ax.plot([0, 1, 2], [0, peak, 0], color=colour)
+    line[0].set_antialiased(os.environ.get("SMOOTH", "1") == "1")  # pixels only: not a number drawn
+    return fig
+"""
+
+
+def _env_run(pytester, *args, **env):
+    import os
+
+    old = {k: os.environ.get(k) for k in env}
+    os.environ.update(env)
+    try:
+        return _run(pytester, *args)
+    finally:
+        for k, v in old.items():
+            if v is None:
+                del os.environ[k]
+            else:
+                os.environ[k] = v
+
+
+def test_hash_only_baselines_keep_no_png_and_still_catch_every_change(pytester):
+    """A project that keeps no PNG in git: the manifest holds each image's SHA-256, the data
+    layer stays numbers. Oracle: the files left, and pytest's outcomes on real changes."""
+    pytester.makepyfile(test_wave=COLOURED)
+    _run(pytester, "--tcbviz-accept", "--tcbviz-hash-only").assert_outcomes(passed=1)
+    figures = pytester.path / "figures"
+    assert sorted(p.relative_to(figures).as_posix() for p in figures.rglob("*") if p.is_file()) == [
+        "MANIFEST.json",
+        "data/wave.json",
+    ]
+    entry = _manifest(pytester)["wave"]
+    assert entry["hash_only"] is True and set(entry["sha256"]) == {"png", "graphics", "data"}
+    _run(pytester).assert_outcomes(passed=1)
+    data = _env_run(pytester, PEAK="1.001")  # a number moved: the data layer
+    data.assert_outcomes(failed=1)
+    data.stdout.fnmatch_lines(["*data: * values differ*"])
+    colour = _env_run(pytester, COLOUR="C3")  # a colour is data too
+    colour.assert_outcomes(failed=1)
+    colour.stdout.fnmatch_lines(["*data: * values differ*color*"])
+    assert (pytester.path / ".tcbviz-results" / "wave" / "result.png").exists()  # this run's image
+
+
+def test_hash_only_accept_turns_png_baselines_into_hashes(pytester):
+    pytester.makepyfile(test_wave=COLOURED)
+    _run(pytester, "--tcbviz-accept").assert_outcomes(passed=1)
+    figures = pytester.path / "figures"
+    assert (figures / "wave.png").exists() and (figures / "graphics" / "wave.png").exists()
+    converted = _run(pytester, "--tcbviz-accept", "--tcbviz-hash-only")
+    converted.assert_outcomes(passed=1)
+    converted.stdout.fnmatch_lines(["*approved (--tcbviz-accept): 1 figure written: wave*"])
+    assert not (figures / "wave.png").exists() and not (figures / "graphics" / "wave.png").exists()
+    assert _manifest(pytester)["wave"]["hash_only"] is True
+    pytester.makeini("[pytest]\ntcbviz_hash_only = true\n")
+    again = _run(pytester, "--tcbviz-accept")  # already hashes: nothing to write
+    again.assert_outcomes(passed=1)
+    assert "approved" not in again.stdout.str()
+
+
+def test_on_another_stack_a_hash_only_image_is_drift_and_the_data_still_guards(pytester):
+    """No pixels kept, so another matplotlib's bytes cannot be measured: a change of pixels
+    alone (antialiasing off) is reported there, not failed; what the figure draws (a colour,
+    a value) is data and still fails. On the baselines' own stack the pixel change fails."""
+    from helpers import restamp
+
+    pytester.makepyfile(test_wave=COLOURED)
+    _run(pytester, "--tcbviz-accept", "--tcbviz-hash-only").assert_outcomes(passed=1)
+    pixels = _env_run(pytester, SMOOTH="0")
+    pixels.assert_outcomes(failed=1)
+    pixels.stdout.fnmatch_lines(["*SHA-256 differs from the baseline's, on the baselines' own stack*"])
+    restamp(pytester.path / "figures", ("2d",), matplotlib="3.9.4")
+    drifted = _env_run(pytester, SMOOTH="0")
+    drifted.assert_outcomes(passed=1)
+    drifted.stdout.fnmatch_lines(["*drift*SHA-256 differs*reported, not failed: the stack differs*"])
+    _env_run(pytester, COLOUR="C3").assert_outcomes(failed=1)
+    _env_run(pytester, PEAK="1.001").assert_outcomes(failed=1)

@@ -53,7 +53,8 @@ MODES = {
     # every overlay at once: the grid and its numbers, the comb and its length, the vectors'
     # key, beads, phantoms, all four rules, and the graph view with a key chosen
     "overlays": "ex.change(st => { Object.keys(st.show).forEach(k => { st.show[k] = true; }); }, {});"
-    " ex.select([2]); ex.refreshSelection(); ex.showTime(0.4); ex.root.querySelector('.tx-show').open = true;",
+    " ex.select([2]); ex.refreshSelection(); ex.showTime(0.4);"
+    " ex.root.querySelector('.tx-show').open = true;",
     # axe runs while the motion plays (times stretched so that it plays for an hour, however
     # slow the machine): the button then reads "pause", and so must its name
     "playing": "ex.change(st => { st.times = st.times.map(t => t * 720); }, {}); ex.playButton.click();",
