@@ -421,44 +421,55 @@ def _write(
     name = rendered.subject.name
     where = Baselines(root).paths(name)
     contents = _contents(root, where, rendered)
-    images = {}
-    if hash_only:  # the images as hashes: taken out of what is written, and out of the folder
-        images = {
-            layer: contents.pop(path) for layer, path in (("png", where.png), ("graphics", where.graphics))
-        }
+    # hash-only: the images are taken out of what is written (and out of the folder)
+    images = {layer: contents.pop(path) for layer, path in _images(where)} if hash_only else {}
     status = dict.fromkeys((where.data, *contents), "unchanged")
     now = {p: _existing(root, p) for p in (*contents, where.data)}  # refuses links, FIFOs, ...
     pending = {p: b for p, b in contents.items() if now[p] != b}
     entry = _manifest(root)[0]["figures"].get(name)
-    recorded = entry.get("sha256") if isinstance(entry, dict) else None
     if pending:
         _update_manifest(root, name, None)  # until the files are whole again
     for path, blob in pending.items():
         status[path] = "changed" if now[path] is not None else "new"
         write_inside(root, path, blob)
-    for path in (where.png, where.graphics) if hash_only else ():
+    for _, path in _images(where) if hash_only else ():
         if _existing(root, path) is not None:
             path.unlink()
             status[path] = "removed"
     # hashes of what the files now hold: the bytes in hand, or (a kept data file) the file
     digests = {
-        layer: hashlib.sha256(images[layer] if layer in images else contents[path]).hexdigest()
+        layer: hashlib.sha256(images.get(layer) or contents[path]).hexdigest()
         if path in contents or layer in images
         else _digest(root, path)
-        for layer, path in (("png", where.png), ("graphics", where.graphics), ("data", where.data))
+        for layer, path in (*_images(where), ("data", where.data))
     }
-    known = entry.get("stack") if isinstance(entry, dict) else None
-    was_hash_only = isinstance(entry, dict) and entry.get("hash_only") is True
-    if pending or restamp or recorded != digests or not isinstance(known, dict) or was_hash_only != hash_only:
-        # the stack that rendered these files: the running one, unless no file changed
-        keep = isinstance(known, dict) and not pending and not restamp
-        rendered_by = known if keep else for_kind(rendered.subject.kind)
-        subject = rendered.subject
-        entry = {"source": subject.source, "kind": subject.kind, "stack": rendered_by, "sha256": digests}
-        if hash_only:
-            entry["hash_only"] = True
-        _update_manifest(root, name, entry)
+    fresh = _entry(entry, rendered, digests, keep=not pending and not restamp, hash_only=hash_only)
+    if fresh is not None:
+        _update_manifest(root, name, fresh)
     return status
+
+
+def _images(where: BaselinePaths) -> tuple[tuple[str, Path], tuple[str, Path]]:
+    return (("png", where.png), ("graphics", where.graphics))
+
+
+def _entry(
+    entry: Any, rendered: Rendered, digests: dict[str, Any], *, keep: bool, hash_only: bool
+) -> dict[str, Any] | None:
+    """The figure's new manifest entry, or None when the one it has still holds: the same
+    hashes, a stack on record, the same mode, and no file written (``keep``)."""
+    known = entry.get("stack") if isinstance(entry, dict) else None
+    recorded = entry.get("sha256") if isinstance(entry, dict) else None
+    was_hash_only = isinstance(entry, dict) and entry.get("hash_only") is True
+    if keep and recorded == digests and isinstance(known, dict) and was_hash_only == hash_only:
+        return None
+    # the stack that rendered these files: the running one, unless no file changed
+    subject = rendered.subject
+    rendered_by = known if keep and isinstance(known, dict) else for_kind(subject.kind)
+    fresh = {"source": subject.source, "kind": subject.kind, "stack": rendered_by, "sha256": digests}
+    if hash_only:
+        fresh["hash_only"] = True
+    return fresh
 
 
 def _contents(root: Path, where: BaselinePaths, rendered: Rendered) -> dict[Path, bytes]:

@@ -27,8 +27,9 @@ import pytest
 
 from tcbviz._advice import DEFAULT_BASELINES
 
-_RECORD = "tcbviz_figure"
-_UNCOMPARED = "tcbviz_not_compared"
+#: The keys under which a check records its verdict in its test report (_report.py reads them).
+RECORD = "tcbviz_figure"
+UNCOMPARED = "tcbviz_not_compared"
 
 
 @dataclass
@@ -165,54 +166,9 @@ def pytest_configure(config: pytest.Config) -> None:
         raise pytest.UsageError("--tcbviz-prune needs the figures compared: drop --tcbviz-no-compare")
     config.stash[_SESSION] = state
     if not hasattr(config, "workerinput"):  # the controller, or a run without xdist
-        config.pluginmanager.register(_Report(state), "tcbviz-figure-report")
+        from tcbviz.regression._report import Report
 
-
-def _client_command(approve_with: str, names: list[str], baselines: Path, *, stack: bool = False) -> str:
-    """The command a figure's client gives for re-recording ``names`` (see ``Subject.approve_with``)."""
-    import importlib
-
-    module, _, function = approve_with.partition(":")
-    return getattr(importlib.import_module(module), function)(names, baselines, stack=stack)
-
-
-def _file_writers(differences: dict[str, Any], kinds: set[str]) -> dict[str, Any]:
-    """The differences that can change baseline files of figures of ``kinds``."""
-    from tcbviz._stacks import FILE_WRITERS
-
-    keys = {k for kind in kinds for k in FILE_WRITERS.get(kind, ())}
-    return {k: v for k, v in differences.items() if k in keys}
-
-
-def _stack_approval(state: _Session, failed: list[dict[str, Any]], writers: dict[str, Any]) -> str:
-    """What to do to approve ``failed`` (records) when the stack that writes the files differs."""
-    from tcbviz import _advice as advice
-    from tcbviz import _stacks as stacks
-
-    return (
-        f"the stack differs from the baselines' ({stacks.describe(writers)}), so approve on "
-        f"their stack ({advice.stack_advice(writers)}; then {_approve_all(state, failed)}), "
-        f"or re-record them on this stack with: {_approve_all(state, failed, stack=True)}"
-    )
-
-
-def _stack_line(state: _Session, kinds: set[str], differences: dict[str, Any]) -> str:
-    """'baselines rendered with ...; this run ...; differences: ...' for the compared entries."""
-    from tcbviz import _stacks as stacks
-    from tcbviz.regression import _baseline as baseline
-
-    recorded: dict[str, set[str]] = {}
-    for entry in baseline.Baselines(state.baselines).read_manifest()["figures"].values():
-        if entry.get("kind") in kinds and isinstance(entry.get("stack"), dict):
-            for key in stacks.COMPARED:
-                if key in entry["stack"]:
-                    recorded.setdefault(key, set()).add(str(entry["stack"][key]))
-    current = stacks.stack(with_3d="3d" in kinds)
-    keys = [k for k in stacks.COMPARED if k in recorded or k in current]
-    then = ", ".join(f"{k} {'/'.join(sorted(recorded[k]))}" for k in keys if k in recorded) or "(no record)"
-    now = ", ".join(f"{k} {current[k]}" for k in keys if k in current)
-    found = {k: tuple(v) for k, v in differences.items()}
-    return f"baselines rendered with {then}; this run {now}; differences: {stacks.describe(found)}"
+        config.pluginmanager.register(Report(state), "tcbviz-figure-report")
 
 
 class FigureRegression:
@@ -301,7 +257,7 @@ class FigureRegression:
             own = True
         subject = rendered.subject
         if not self._session.compare:  # --tcbviz-no-compare: drawn, named, not compared
-            self._node.user_properties.append((_UNCOMPARED, subject.name))
+            self._node.user_properties.append((UNCOMPARED, subject.name))
             return None
         if subject.name in self._names:
             raise ValueError(
@@ -311,7 +267,9 @@ class FigureRegression:
         if own:
             owner = self._session.owners.setdefault(subject.name, self._node.nodeid)
             if owner != self._node.nodeid:
-                raise ValueError(_shared_name(subject.name, owner, self._node.nodeid))
+                from tcbviz.regression._report import shared_name
+
+                raise ValueError(shared_name(subject.name, owner, self._node.nodeid))
         chosen = None  # check_figure applies the subject's tolerance
         if tolerance is not None:
             from dataclasses import replace
@@ -326,6 +284,7 @@ class FigureRegression:
         __tracebackhide__ = True
         from tcbviz import _stacks as stacks
         from tcbviz.regression._compare import FigureMismatch
+        from tcbviz.regression._report import approve_all, file_writers, stack_approval
         from tcbviz.regression._review import record, remove_results, write_failure
 
         name, kind, client = rendered.subject.name, rendered.subject.kind, rendered.subject.approve_with
@@ -333,7 +292,7 @@ class FigureRegression:
             return self._accept(outcome, rendered)
         verdict = {**record(outcome), "kind": kind, "test": self._node.nodeid if own else None}
         verdict["approve_with"] = client
-        self._node.user_properties.append((_RECORD, verdict))
+        self._node.user_properties.append((RECORD, verdict))
         if outcome.passed and not outcome.drift:
             remove_results(self._session.results, name)
             return outcome
@@ -348,15 +307,15 @@ class FigureRegression:
             if outcome.stack
             else "stack: the baselines' own"
         )
-        approve = _approve_all(self._session, [verdict])
+        approve = approve_all(self._session, [verdict])
         if outcome.missing:
             raise FigureMismatch(
                 f"figure {name!r} has no baseline ({', '.join(map(str, outcome.missing))}); "
                 f"create it with: {approve}"
             )
-        writers = _file_writers(outcome.stack, {kind})
+        writers = file_writers(outcome.stack, {kind})
         if writers:
-            advice = _stack_approval(self._session, [verdict], writers)
+            advice = stack_approval(self._session, [verdict], writers)
         else:
             advice = f"if the change is intended, approve it with: {approve}"
         raise FigureMismatch(
@@ -381,9 +340,10 @@ class FigureRegression:
         from tcbviz import _stacks as stacks
         from tcbviz.regression import _baseline as baseline
         from tcbviz.regression._compare import FigureMismatch
+        from tcbviz.regression._report import file_writers
 
         name, kind = rendered.subject.name, rendered.subject.kind
-        writers = _file_writers(outcome.stack, {kind})
+        writers = file_writers(outcome.stack, {kind})
         if writers and not self._session.accept_stack:
             raise FigureMismatch(
                 f"figure {name!r}: --tcbviz-accept refuses, the stack that writes its files differs "
@@ -404,7 +364,7 @@ class FigureRegression:
             "drift": [], "stack": {}, "numbers": [], "test": self._node.nodeid,
             "approve_with": rendered.subject.approve_with,
         }  # fmt: skip
-        self._node.user_properties.append((_RECORD, verdict))
+        self._node.user_properties.append((RECORD, verdict))
         return outcome
 
     def check_equal(
@@ -464,27 +424,6 @@ def pytest_pyfunc_call(pyfuncitem: pytest.Function) -> bool | None:
     return True
 
 
-def _partial_run(config: pytest.Config, deselected: int) -> str:
-    """Why this run is not a full one (empty when it is): tests deselected, chosen by
-    keyword, marker, path or earlier failures. Conservative: an ini option that narrows
-    every run (addopts = -m ...) makes every run partial."""
-    option = config.option
-    if deselected:
-        return f"{deselected} test(s) were deselected"
-    for flag, what in (("keyword", "-k"), ("markexpr", "-m"), ("deselect", "--deselect"),
-                       ("ignore", "--ignore"), ("ignore_glob", "--ignore-glob"),
-                       ("lf", "--lf"), ("stepwise", "--sw"), ("exitfirst", "-x")):  # fmt: skip
-        if getattr(option, flag, None):
-            return f"the run was narrowed ({what})"
-    if config.args_source == pytest.Config.ArgsSource.ARGS:
-        root = Path(config.rootpath).resolve()
-        paths = {root / p for p in config.getini("testpaths")} or {root}
-        given = {(Path(config.invocation_params.dir) / a).resolve() for a in config.args}
-        if not given <= ({root} | {p.resolve() for p in paths}) or "::" in " ".join(config.args):
-            return "the run was given tests or paths narrower than the project's"
-    return ""
-
-
 def default_name(nodeid: str) -> str:
     """The baseline name of a figure whose test gives none: its pytest node id, which no two
     tests of a run share, made a file name. ``tests/test_plots.py::TestA::test_damped[a/b c]``
@@ -505,13 +444,6 @@ def default_name(nodeid: str) -> str:
     return name
 
 
-def _shared_name(name: str, first: str, second: str) -> str:
-    return (
-        f"figure {name!r} is checked by two tests, {first} and {second}: their baselines would "
-        "overwrite each other; give each test's figure its own name"
-    )
-
-
 def _cache_of(config: pytest.Config) -> Any:
     cache = getattr(config, "cache", None)  # None under -p no:cacheprovider
     return _PytestCache(cache) if cache else None
@@ -528,181 +460,3 @@ class _PytestCache:
 
     def __setitem__(self, key: str, value: Any) -> None:
         self._cache.set(key, value)
-
-
-def _approve_all(state: _Session, failed: list[dict[str, Any]], *, stack: bool = False) -> str:
-    """The commands that approve the figures of records ``failed``: pytest's for figures that
-    tests draw (they re-draw them), and each client's own for the figures it rendered."""
-    from tcbviz._advice import pytest_accept_command
-
-    clients: dict[str, list[str]] = {}
-    for r in failed:
-        if r.get("approve_with"):
-            clients.setdefault(r["approve_with"], []).append(r["name"])
-    tests = list(dict.fromkeys(r["test"] for r in failed if r.get("test") and not r.get("approve_with")))
-    commands = [_client_command(c, names, state.baselines, stack=stack) for c, names in clients.items()]
-    if tests:
-        commands.append(pytest_accept_command(tests, state.baselines, stack=stack))
-    return " and ".join(commands)
-
-
-def _summary(state: _Session) -> tuple[list[dict[str, Any]], list[str], dict[str, Any], set[str]]:
-    failed = [r for r in state.records if r["status"] == "failed"]
-    drifted = [r["name"] for r in state.records if r["status"] == "drift"]
-    differences: dict[str, Any] = {}
-    for r in state.records:
-        differences.update(r["stack"])
-    kinds = {r.get("kind") or "2d" for r in state.records}
-    return failed, drifted, differences, kinds
-
-
-class _Report:
-    """The session's verdicts, gathered from test reports (local or from xdist workers)."""
-
-    def __init__(self, state: _Session) -> None:
-        self.state = state
-        self.deselected = 0
-        self.not_green = {"failed": 0, "skipped": 0}  # tests that did not pass (any phase)
-        self.stale: list[str] = []
-        self.stale_note = ""  # why stale baselines were not looked for, or not removed
-
-    def pytest_deselected(self, items: list[Any]) -> None:
-        self.deselected += len(items)
-
-    @pytest.hookimpl(tryfirst=True)
-    def pytest_runtest_logreport(self, report: pytest.TestReport) -> None:
-        if report.failed:
-            self.not_green["failed"] += 1
-        elif report.skipped:
-            self.not_green["skipped"] += 1
-        if report.when != "call":
-            return
-        for key, value in report.user_properties:
-            if key == _UNCOMPARED:
-                self.state.not_compared += 1
-            if key != _RECORD:
-                continue
-            self.state.records.append(value)
-            test = value.get("test")
-            if test is None:
-                continue
-            owner = self.state.owners.setdefault(value["name"], test)
-            if owner != test:  # two tests (on two xdist workers) share one name: fail the second
-                report.outcome = "failed"
-                report.longrepr = _shared_name(value["name"], owner, test)
-
-    def pytest_sessionfinish(self, session: pytest.Session, exitstatus: int) -> None:
-        state = self.state
-        self._stale(session.config)
-        if not state.records:
-            return
-        from tcbviz.regression._review import remove_results, write_review
-
-        failed, drifted, differences, kinds = _summary(state)
-        for r in state.records:
-            if r["status"] in ("passed", "approved"):
-                remove_results(state.results, r["name"])
-        writers = _file_writers(differences, kinds)
-        approve = (
-            "To approve: " + _stack_approval(state, failed, writers) + "."
-            if writers
-            else f"To approve (rewrites only the failing baselines): {_approve_all(state, failed)}"
-        )
-        try:
-            write_review(
-                state.results,
-                state.baselines,
-                [r["name"] for r in failed] + drifted,
-                _stack_line(state, kinds, differences),
-                approve,
-            )
-        except OSError as exc:
-            state.review_error = f"review page not written: {exc.filename}: {exc.strerror or exc}"
-
-    def _stale(self, config: pytest.Config) -> None:
-        """The baselines of figures drawn by tests that no test checked in this run, when the
-        run was a full one (every test collected and none deselected); removed with
-        --tcbviz-prune when, besides, every test passed."""
-        state = self.state
-        if not state.compare or not state.records:
-            return
-        from tcbviz.regression._baseline import Baselines
-
-        checked = {r["name"] for r in state.records}
-        store = Baselines(state.baselines)
-        entries = store.read_manifest()["figures"]
-        stale = sorted(n for n, e in entries.items() if e.get("source") == "user figure" and n not in checked)
-        partial = _partial_run(config, self.deselected)
-        if partial:
-            if state.prune:
-                self.stale_note = (
-                    f"--tcbviz-prune removed nothing: {partial}, so no baseline can be called stale"
-                )
-            return
-        self.stale = stale
-        if not (state.prune and stale):
-            return
-        failed, skipped = self.not_green["failed"], self.not_green["skipped"]
-        if failed or skipped:
-            self.stale_note = (
-                f"--tcbviz-prune removed nothing: {failed} test report(s) failed and {skipped} skipped, "
-                "and a test that did not run to its check may own one of them"
-            )
-            return
-        for name in stale:
-            store.remove(name)
-        self.stale_note = f"removed (--tcbviz-prune): {len(stale)} stale baseline(s): {', '.join(stale)}"
-        self.stale = []
-
-    def pytest_terminal_summary(self, terminalreporter: Any, exitstatus: int, config: pytest.Config) -> None:
-        state = self.state
-        write = terminalreporter.write_line
-        if state.not_compared:
-            terminalreporter.section("tcbviz figure regression")
-            plural = "s" * (state.not_compared != 1)
-            write(f"{state.not_compared} figure{plural} drawn and not compared (--tcbviz-no-compare)")
-        if not state.records:
-            return
-        failed, drifted, differences, kinds = _summary(state)
-        terminalreporter.section("tcbviz figure regression")
-        write(_stack_line(state, kinds, differences))
-        checked = len(state.records)
-        write(
-            f"{checked} figure{'s' * (checked != 1)} checked against {state.baselines}, {len(failed)} failed"
-            + (
-                f", {len(drifted)} with image drift reported, not failed (the stack differs)"
-                if drifted
-                else ""
-            )
-        )
-        for r in state.records:
-            for line in r["drift"]:
-                write(f"  drift  {r['name']}: {line}")
-        if state.review_error:
-            write(state.review_error)
-        elif failed or drifted:
-            write(f"review page: {state.results / 'index.html'}")
-        writers = _file_writers(differences, kinds)
-        if failed and writers:
-            write("approve: " + _stack_approval(state, failed, writers))
-        elif failed:
-            write(f"approve the changes (only these baselines are rewritten): {_approve_all(state, failed)}")
-        approved = [r["name"] for r in state.records if r["status"] == "approved"]
-        if approved:
-            plural = "s" * (len(approved) != 1)
-            write(
-                f"approved (--tcbviz-accept): {len(approved)} figure{plural} written: {', '.join(approved)}"
-            )
-        from tcbviz.regression._baseline import Baselines
-
-        for orphan in Baselines(state.baselines).orphans({r["name"] for r in state.records}):
-            write(f"baseline without a figure: {orphan}")
-        if self.stale:
-            from tcbviz._advice import pytest_prune_command
-
-            write(
-                f"stale baselines (no test checked them in this full run): {', '.join(self.stale)}; "
-                f"remove them with: {pytest_prune_command(state.baselines)}"
-            )
-        if self.stale_note:
-            write(self.stale_note)
