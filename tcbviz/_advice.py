@@ -65,21 +65,22 @@ def approve_command(names: Iterable[str], baselines: Path | str | None = None, *
 
 
 def pytest_accept_command(
-    nodeids: Iterable[str], baselines: Path | str | None = None, *, stack: bool = False
+    nodeids: Iterable[str], baselines: Path | str | None = None, *, stack: bool = False, mpl: bool = False
 ) -> str:
-    """The pytest command that approves a project's own figures (their tests re-draw them)."""
-    out = ""
-    if baselines is not None and Path(baselines).absolute() != DEFAULT_BASELINES.absolute():
+    """The pytest command that approves a project's own figures (their tests re-draw them);
+    ``mpl``: pytest-mpl's tests run by tcbviz (their folders are the markers')."""
+    out = " --tcbviz-mpl" if mpl else ""
+    if not mpl and baselines is not None and Path(baselines).absolute() != DEFAULT_BASELINES.absolute():
         out = f" --tcbviz-baselines {_shown(Path(baselines).absolute())}"
     option = "--tcbviz-accept-stack" if stack else "--tcbviz-accept"
     named = " ".join(shlex.quote(n) for n in nodeids)
     return f"{_shown(Path(sys.executable))} -m pytest {option}{out}{(' ' + named) if named else ''}"
 
 
-def pytest_prune_command(baselines: Path | str | None = None) -> str:
+def pytest_prune_command(baselines: Path | str | None = None, *, mpl: bool = False) -> str:
     """The pytest command that removes a project's stale baselines (after a full, green run)."""
-    out = ""
-    if baselines is not None and Path(baselines).absolute() != DEFAULT_BASELINES.absolute():
+    out = " --tcbviz-mpl" if mpl else ""
+    if not mpl and baselines is not None and Path(baselines).absolute() != DEFAULT_BASELINES.absolute():
         out = f" --tcbviz-baselines {_shown(Path(baselines).absolute())}"
     return f"{_shown(Path(sys.executable))} -m pytest --tcbviz-prune{out}"
 

@@ -44,6 +44,7 @@ class _Session:
     accept_stack: bool = False  # ... even where the stack that writes the files differs
     compare: bool = True  # --tcbviz-no-compare: the tests run, no figure is compared
     hash_only: bool = False  # --tcbviz-hash-only: accepted images are kept as hashes, not PNGs
+    mpl: bool = False  # --tcbviz-mpl: pytest-mpl's marker is run by tcbviz
     prune: bool = False  # --tcbviz-prune: remove stale baselines after a full, green run
     not_compared: int = 0
     review_error: str = ""
@@ -118,6 +119,13 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         "without --mpl); the ini option tcbviz_compare = false does the same",
     )
     group.addoption(
+        "--tcbviz-mpl",
+        action="store_true",
+        default=False,
+        help="run the tests marked mpl_image_compare (pytest-mpl's) through tcbviz's three layers, "
+        "with their keywords, in the folders pytest-mpl would use",
+    )
+    group.addoption(
         "--tcbviz-hash-only",
         action="store_true",
         default=False,
@@ -161,7 +169,18 @@ def pytest_configure(config: pytest.Config) -> None:
         compare=not config.getoption("tcbviz_no_compare") and bool(config.getini("tcbviz_compare")),
         prune=bool(config.getoption("tcbviz_prune")),
         hash_only=bool(config.getoption("tcbviz_hash_only") or config.getini("tcbviz_hash_only")),
+        mpl=bool(config.getoption("tcbviz_mpl")),
     )
+    if state.mpl:
+        from tcbviz.regression._mpl_compat import _option
+
+        if _option(config, "--mpl"):
+            raise pytest.UsageError(
+                "--tcbviz-mpl and pytest-mpl's --mpl both compare the figures: choose one"
+            )
+        config.addinivalue_line(
+            "markers", "mpl_image_compare: pytest-mpl's marker, run by tcbviz (--tcbviz-mpl)"
+        )
     if state.prune and not state.compare:
         raise pytest.UsageError("--tcbviz-prune needs the figures compared: drop --tcbviz-no-compare")
     config.stash[_SESSION] = state
@@ -180,15 +199,18 @@ class FigureRegression:
     no baseline.
     """
 
-    def __init__(self, session: _Session, node: pytest.Item, cache: Any = None) -> None:
+    def __init__(
+        self, session: _Session, node: pytest.Item, cache: Any = None, *, baselines: Path | None = None
+    ) -> None:
         self._session = session
         self._node = node
         self._cache = cache
         self._names: set[str] = set()
+        self._folder = baselines  # a pytest-mpl test's own folder (--tcbviz-mpl)
 
     @property
     def baselines(self) -> Path:
-        return self._session.baselines
+        return self._folder or self._session.baselines
 
     def check(
         self,
@@ -197,6 +219,7 @@ class FigureRegression:
         *,
         tolerance: Mapping[str, float] | None = None,
         style: Any = None,
+        savefig: Mapping[str, Any] | None = None,
     ) -> Any:
         """Compare a figure with its baseline.
 
@@ -216,6 +239,8 @@ class FigureRegression:
         style : optional
             A matplotlib style for saving the figure; none by default (no style is forced
             on a project's figure).
+        savefig : mapping, optional
+            More keywords for ``Figure.savefig`` (pytest-mpl's ``savefig_kwargs``).
 
         Returns
         -------
@@ -252,7 +277,7 @@ class FigureRegression:
                 raise TypeError(
                     "check(figure, name=...) needs the baseline's name for a figure drawn by the test"
                 )
-            rendered = user_rendered(figure, name, tolerance=tolerance, style=style)
+            rendered = user_rendered(figure, name, tolerance=tolerance, style=style, savefig=savefig)
             tolerance = None  # in the subject now
             own = True
         subject = rendered.subject
@@ -292,6 +317,7 @@ class FigureRegression:
             return self._accept(outcome, rendered)
         verdict = {**record(outcome), "kind": kind, "test": self._node.nodeid if own else None}
         verdict["approve_with"] = client
+        verdict["baselines"], verdict["mpl"] = str(self.baselines), self._folder is not None
         self._node.user_properties.append((RECORD, verdict))
         if outcome.passed and not outcome.drift:
             remove_results(self._session.results, name)
@@ -309,8 +335,15 @@ class FigureRegression:
         )
         approve = approve_all(self._session, [verdict])
         if outcome.missing:
+            image = self.baselines / f"{name}.png"
+            earlier = (
+                " (an image baseline is there, pytest-mpl's perhaps: accepting adopts it where this "
+                "stack renders its pixels, and says so)"
+                if image not in outcome.missing and image.is_file()
+                else ""
+            )
             raise FigureMismatch(
-                f"figure {name!r} has no baseline ({', '.join(map(str, outcome.missing))}); "
+                f"figure {name!r} has no baseline ({', '.join(map(str, outcome.missing))}){earlier}; "
                 f"create it with: {approve}"
             )
         writers = file_writers(outcome.stack, {kind})
@@ -350,10 +383,10 @@ class FigureRegression:
                 f"from its baselines' ({stacks.describe(writers)}), and the folder would mix stacks; "
                 f"approve on their stack, or re-record on this one with --tcbviz-accept-stack"
             )
+        store = baseline.Baselines(self.baselines)
+        note = _adopted(store, name, rendered)
         try:
-            baseline.Baselines(self.baselines).write(
-                rendered, restamp=bool(writers), hash_only=self._session.hash_only
-            )
+            store.write(rendered, restamp=bool(writers), hash_only=self._session.hash_only)
         except OSError as exc:
             raise FigureMismatch(
                 f"figure {name!r}: cannot write its baselines under {self.baselines}: "
@@ -362,7 +395,8 @@ class FigureRegression:
         verdict = {
             "name": name, "kind": kind, "status": "approved", "reasons": list(outcome.reasons),
             "drift": [], "stack": {}, "numbers": [], "test": self._node.nodeid,
-            "approve_with": rendered.subject.approve_with,
+            "approve_with": rendered.subject.approve_with, "note": note,
+            "baselines": str(self.baselines), "mpl": self._folder is not None,
         }  # fmt: skip
         self._node.user_properties.append((RECORD, verdict))
         return outcome
@@ -394,13 +428,32 @@ def figure_regression(request: pytest.FixtureRequest) -> FigureRegression:
     return FigureRegression(request.config.stash[_SESSION], request.node, _cache_of(request.config))
 
 
+def pytest_runtest_setup(item: pytest.Item) -> None:
+    """Under --tcbviz-mpl, keep a pytest-mpl test's own function: pytest-mpl (installed, its
+    --mpl off) wraps it in the call phase to take the figure it returns and close it."""
+    if item.config.stash[_SESSION].mpl and item.get_closest_marker("mpl_image_compare") is not None:
+        from tcbviz.regression._mpl_compat import ORIGINAL
+
+        item.stash[ORIGINAL] = getattr(item, "obj", None)
+
+
 @pytest.hookimpl(tryfirst=True)
 def pytest_pyfunc_call(pyfuncitem: pytest.Function) -> bool | None:
-    """Tests marked ``tcbviz_figure`` return a figure: call them, then check what they return."""
+    """Tests marked ``tcbviz_figure`` return a figure: call them, then check what they return.
+    Under --tcbviz-mpl, so do tests marked ``mpl_image_compare``."""
+    __tracebackhide__ = True
+    state = pyfuncitem.config.stash[_SESSION]
+    if state.mpl and pyfuncitem.get_closest_marker("mpl_image_compare") is not None:
+        from tcbviz.regression import _mpl_compat as compat
+
+        folder = compat.baseline_folder(pyfuncitem)
+        compat.run(
+            pyfuncitem, FigureRegression(state, pyfuncitem, _cache_of(pyfuncitem.config), baselines=folder)
+        )
+        return True
     marker = pyfuncitem.get_closest_marker("tcbviz_figure")
     if marker is None:
         return None
-    __tracebackhide__ = True
     unknown = sorted(set(marker.kwargs) - {"name", "tolerance", "style"})
     if marker.args or unknown:
         raise TypeError(
@@ -422,6 +475,32 @@ def pytest_pyfunc_call(pyfuncitem: pytest.Function) -> bool | None:
 
         close(figure)
     return True
+
+
+def _adopted(store: Any, name: str, rendered: Any) -> str:
+    """What accepting does to an image baseline no manifest records (pytest-mpl's PNG of the
+    same name): '' when there is none; else whether this stack renders its very pixels (it is
+    adopted as the image layer) or not (re-recorded), and by how much."""
+    from tcbviz.regression import _baseline as baseline
+    from tcbviz.regression._images import ImageComparisonError, compare_images
+
+    path = store.paths(name).png
+    try:
+        old = baseline.read_stored(store.root, path)
+    except baseline.BaselineError:
+        return ""
+    if old is None or name in store.read_manifest()["figures"]:
+        return ""
+    try:
+        diff = compare_images(old, rendered.files["png"])
+    except ImageComparisonError as exc:
+        return f"{path.name}: re-recorded, the earlier PNG cannot be compared ({exc})"
+    if diff.differing == 0:
+        return f"{path.name}: adopted as the image layer (this stack renders its pixels)"
+    return (
+        f"{path.name}: re-recorded, this stack renders it otherwise ({diff.differing} pixels differ, "
+        f"RMS {diff.rms:.2f})"
+    )
 
 
 def default_name(nodeid: str) -> str:

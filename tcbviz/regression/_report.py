@@ -57,7 +57,9 @@ def _stack_line(state: Any, kinds: set[str], differences: dict[str, Any]) -> str
     from tcbviz.regression import _baseline as baseline
 
     recorded: dict[str, set[str]] = {}
-    for entry in baseline.Baselines(state.baselines).read_manifest()["figures"].values():
+    folders = {Path(r.get("baselines") or state.baselines) for r in state.records} or {state.baselines}
+    entries = [e for f in sorted(folders) for e in baseline.Baselines(f).read_manifest()["figures"].values()]
+    for entry in entries:
         if entry.get("kind") in kinds and isinstance(entry.get("stack"), dict):
             for key in stacks.COMPARED:
                 if key in entry["stack"]:
@@ -103,7 +105,8 @@ def approve_all(state: Any, failed: list[dict[str, Any]], *, stack: bool = False
     tests = list(dict.fromkeys(r["test"] for r in failed if r.get("test") and not r.get("approve_with")))
     commands = [_client_command(c, names, state.baselines, stack=stack) for c, names in clients.items()]
     if tests:
-        commands.append(pytest_accept_command(tests, state.baselines, stack=stack))
+        mpl = any(r.get("mpl") for r in failed)
+        commands.append(pytest_accept_command(tests, state.baselines, stack=stack, mpl=mpl))
     return " and ".join(commands)
 
 
@@ -189,10 +192,17 @@ class Report:
             return
         from tcbviz.regression._baseline import Baselines
 
-        checked = {r["name"] for r in state.records}
-        store = Baselines(state.baselines)
-        entries = store.read_manifest()["figures"]
-        stale = sorted(n for n, e in entries.items() if e.get("source") == "user figure" and n not in checked)
+        stores: dict[Path, set[str]] = {}  # each folder this run checked in (pytest-mpl's: several)
+        for r in state.records:
+            stores.setdefault(Path(r.get("baselines") or state.baselines), set()).add(r["name"])
+        stale = []
+        for folder, checked in stores.items():
+            entries = Baselines(folder).read_manifest()["figures"]
+            stale += [
+                (folder, n)
+                for n, e in sorted(entries.items())
+                if e.get("source") == "user figure" and n not in checked
+            ]
         partial = _partial_run(config, self.deselected)
         if partial:
             if state.prune:
@@ -200,7 +210,7 @@ class Report:
                     f"--tcbviz-prune removed nothing: {partial}, so no baseline can be called stale"
                 )
             return
-        self.stale = stale
+        self.stale = [n for _, n in stale]
         if not (state.prune and stale):
             return
         failed, skipped = self.not_green["failed"], self.not_green["skipped"]
@@ -210,10 +220,58 @@ class Report:
                 "and a test that did not run to its check may own one of them"
             )
             return
-        for name in stale:
-            store.remove(name)
-        self.stale_note = f"removed (--tcbviz-prune): {len(stale)} stale baseline(s): {', '.join(stale)}"
+        for folder, name in stale:
+            Baselines(folder).remove(name)
+        self.stale_note = f"removed (--tcbviz-prune): {len(stale)} stale baseline(s): {', '.join(self.stale)}"
         self.stale = []
+
+    def _verdicts(self, write: Any, failed: list[dict[str, Any]], drifted: list[str]) -> None:
+        """How many figures were checked where, how many failed or drifted, and the drift."""
+        state = self.state
+        checked = len(state.records)
+        folders = (
+            sorted({str(r.get("baselines")) for r in state.records}) if state.mpl else [str(state.baselines)]
+        )
+        drift = (
+            f", {len(drifted)} with image drift reported, not failed (the stack differs)" if drifted else ""
+        )
+        write(
+            f"{checked} figure{'s' * (checked != 1)} checked against {', '.join(folders)}, "
+            f"{len(failed)} failed{drift}"
+        )
+        for r in state.records:
+            for line in r["drift"]:
+                write(f"  drift  {r['name']}: {line}")
+        if state.review_error:
+            write(state.review_error)
+        elif failed or drifted:
+            write(f"review page: {state.results / 'index.html'}")
+
+    def _approved(self, write: Any) -> None:
+        """What --tcbviz-accept wrote, and what it did to image baselines it found unrecorded."""
+        records = [r for r in self.state.records if r["status"] == "approved"]
+        for r in records:
+            if r.get("note"):
+                write(f"  {r['note']}")
+        if records:
+            plural = "s" * (len(records) != 1)
+            names = ", ".join(r["name"] for r in records)
+            write(f"approved (--tcbviz-accept): {len(records)} figure{plural} written: {names}")
+
+    def _leftovers(self, write: Any) -> None:
+        """Baseline files no figure owns, and stale baselines (after a full run)."""
+        from tcbviz.regression._baseline import Baselines
+
+        state = self.state
+        for orphan in Baselines(state.baselines).orphans({r["name"] for r in state.records}):
+            write(f"baseline without a figure: {orphan}")
+        if self.stale:
+            from tcbviz._advice import pytest_prune_command
+
+            write(
+                f"stale baselines (no test checked them in this full run): {', '.join(self.stale)}; "
+                f"remove them with: {pytest_prune_command(state.baselines, mpl=state.mpl)}"
+            )
 
     def pytest_terminal_summary(self, terminalreporter: Any, exitstatus: int, config: pytest.Config) -> None:
         state = self.state
@@ -227,43 +285,13 @@ class Report:
         failed, drifted, differences, kinds = _summary(state)
         terminalreporter.section("tcbviz figure regression")
         write(_stack_line(state, kinds, differences))
-        checked = len(state.records)
-        write(
-            f"{checked} figure{'s' * (checked != 1)} checked against {state.baselines}, {len(failed)} failed"
-            + (
-                f", {len(drifted)} with image drift reported, not failed (the stack differs)"
-                if drifted
-                else ""
-            )
-        )
-        for r in state.records:
-            for line in r["drift"]:
-                write(f"  drift  {r['name']}: {line}")
-        if state.review_error:
-            write(state.review_error)
-        elif failed or drifted:
-            write(f"review page: {state.results / 'index.html'}")
+        self._verdicts(write, failed, drifted)
         writers = file_writers(differences, kinds)
         if failed and writers:
             write("approve: " + stack_approval(state, failed, writers))
         elif failed:
             write(f"approve the changes (only these baselines are rewritten): {approve_all(state, failed)}")
-        approved = [r["name"] for r in state.records if r["status"] == "approved"]
-        if approved:
-            plural = "s" * (len(approved) != 1)
-            write(
-                f"approved (--tcbviz-accept): {len(approved)} figure{plural} written: {', '.join(approved)}"
-            )
-        from tcbviz.regression._baseline import Baselines
-
-        for orphan in Baselines(state.baselines).orphans({r["name"] for r in state.records}):
-            write(f"baseline without a figure: {orphan}")
-        if self.stale:
-            from tcbviz._advice import pytest_prune_command
-
-            write(
-                f"stale baselines (no test checked them in this full run): {', '.join(self.stale)}; "
-                f"remove them with: {pytest_prune_command(state.baselines)}"
-            )
+        self._approved(write)
+        self._leftovers(write)
         if self.stale_note:
             write(self.stale_note)

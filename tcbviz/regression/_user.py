@@ -78,13 +78,19 @@ def kind_of(figure: object) -> str:
 
 
 def close(figure: Any) -> None:
-    """Free what a user's figure holds once it is rendered: a pyvista Plotter's render window.
+    """Free what a user's figure holds once it is rendered: a pyvista Plotter's render window,
+    or pyplot's hold on a figure it made (pyplot keeps every figure until it is closed, and
+    warns past 20). A matplotlib Figure made without pyplot holds nothing to close."""
+    import sys
 
-    A matplotlib Figure made without pyplot holds nothing that needs closing.
-    """
     method = getattr(figure, "close", None)
     if callable(method) and type(figure).__module__.startswith("pyvista"):
         method()
+        return
+    pyplot = sys.modules.get("matplotlib.pyplot")  # a figure pyplot made: pyplot is imported
+    manager = getattr(getattr(figure, "canvas", None), "manager", None)
+    if pyplot is not None and manager is not None and type(figure).__module__.startswith("matplotlib"):
+        pyplot.close(figure)
 
 
 def subject(
@@ -130,6 +136,7 @@ def rendered(
     tolerance: Mapping[str, float] | None = None,
     style: Any = None,
     source: str = "user figure",
+    savefig: Mapping[str, Any] | None = None,
 ) -> Rendered:
     """The PNG, the data layer and (deferred) the text-free layer of a user's figure.
 
@@ -143,6 +150,9 @@ def rendered(
         Fields of :class:`tcbviz.regression.Tolerance` to change for this figure.
     style : str, dict or path, optional
         A matplotlib style for the saving; none by default (the figure as drawn).
+    savefig : mapping, optional
+        More keywords for ``Figure.savefig`` (a matplotlib figure only), as pytest-mpl's
+        ``savefig_kwargs``.
 
     Returns
     -------
@@ -155,12 +165,12 @@ def rendered(
         from tcbviz.rendering._data import figure_data
 
         with _style(style):
-            png = r2d.save(figure, "png")
+            png = r2d.save(figure, "png", savefig)
             data = figure_data(figure)
 
         def draw_graphics() -> bytes:
             with _style(style):
-                return r2d.graphics_png(figure)
+                return r2d.graphics_png(figure, savefig)
 
         return Rendered(identity, {"png": png}, None, data, draw_graphics)
     import pyvista as pv

@@ -9,7 +9,7 @@ on the same software stack is the same bytes in PNG, SVG and PDF.
 from __future__ import annotations
 
 import io
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from importlib.resources import files
 from typing import Any
@@ -43,12 +43,13 @@ def new_figure(width: float, height: float) -> Any:
     return Figure(figsize=(width, height))
 
 
-def save(fig: Any, fmt: str) -> bytes:
-    """The figure's bytes in ``fmt`` ('png', 'svg' or 'pdf'), free of timestamps."""
+def save(fig: Any, fmt: str, savefig: Mapping[str, Any] | None = None) -> bytes:
+    """The figure's bytes in ``fmt`` ('png', 'svg' or 'pdf'), free of timestamps;
+    ``savefig``: more keywords for ``Figure.savefig`` (dpi, bbox_inches, facecolor, ...)."""
     if fmt not in FORMATS:
         raise ValueError(f"format must be one of {', '.join(map(repr, FORMATS))}; got {fmt!r}")
     buffer = io.BytesIO()
-    fig.savefig(buffer, format=fmt, metadata=FORMATS[fmt])
+    fig.savefig(buffer, **{**dict(savefig or {}), "format": fmt, "metadata": FORMATS[fmt]})
     return buffer.getvalue()
 
 
@@ -67,10 +68,10 @@ def texts_hidden(fig: Any) -> Iterator[None]:
             text.set_visible(True)
 
 
-def graphics_png(fig: Any) -> bytes:
+def graphics_png(fig: Any, savefig: Mapping[str, Any] | None = None) -> bytes:
     """The figure as PNG with every text hidden: the layer font drift cannot touch."""
     with texts_hidden(fig):
-        return save(fig, "png")
+        return save(fig, "png", savefig)
 
 
 def embed_png(png: bytes, formats: list[str]) -> dict[str, bytes]:

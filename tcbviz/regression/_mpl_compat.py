@@ -1,0 +1,142 @@
+"""pytest-mpl's marker run by tcbviz's engine: ``pytest --tcbviz-mpl``.
+
+A project with a pytest-mpl suite switches by adding one flag: every test marked
+``@pytest.mark.mpl_image_compare`` is run as pytest-mpl runs it (the figure drawn inside its
+style, ``classic`` by default, and backend; ``remove_text`` applied to the figure it returns),
+and the figure it returns is checked through tcbviz's three layers in the folder pytest-mpl
+would use (``baseline_dir`` relative to the test's file, ``baseline/`` by default, or
+``--mpl-baseline-path``), under the name pytest-mpl would give its PNG. The figure is closed
+afterwards. Modelled on pytest-mpl 0.19's ``plugin.py`` (its ``pytest_runtest_call``,
+``get_baseline_directory``, ``generate_filename`` and ``pathify``), in tcbviz's own words.
+
+The keywords: ``baseline_dir``, ``filename``, ``style``, ``backend``, ``remove_text`` and
+``savefig_kwargs`` (for the saving, except ``format``: the layers are PNG) act as in
+pytest-mpl; ``tolerance`` (an RMS of the image) and ``deterministic`` have no counterpart
+(the layers have their own tolerances; tcbviz's saves hold no timestamp) and are taken and
+not used; ``hash_library``, ``results_always`` and ``extension`` likewise.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+KEYWORDS = frozenset(
+    {"baseline_dir", "filename", "tolerance", "style", "savefig_kwargs", "remove_text", "deterministic",
+     "backend", "extension", "hash_library", "results_always"}
+)  # fmt: skip
+UNUSED = ("tolerance", "deterministic", "hash_library", "results_always", "extension")
+ORIGINAL = pytest.StashKey[Any]()
+
+
+def _option(config: pytest.Config, name: str) -> Any:
+    """One of pytest-mpl's options, when pytest-mpl (which defines them) is installed."""
+    try:
+        return config.getoption(name)
+    except ValueError:
+        return None
+
+
+def _ini(config: pytest.Config, name: str) -> Any:
+    try:
+        return config.getini(name)
+    except ValueError:
+        return None
+
+
+def baseline_folder(item: pytest.Item) -> Path:
+    """Where pytest-mpl keeps this test's baselines: the marker's ``baseline_dir`` relative to
+    the test's file, else ``--mpl-baseline-path`` (relative to where pytest runs, or with
+    ``--mpl-baseline-relative`` to the test's file), else ``baseline/`` beside the test."""
+    marker = item.get_closest_marker("mpl_image_compare")
+    here = Path(item.path).parent
+    given = marker.kwargs.get("baseline_dir") if marker else None
+    if given:
+        return here / given
+    path = _option(item.config, "--mpl-baseline-path") or _ini(item.config, "mpl-baseline-path")
+    if path:
+        relative = _option(item.config, "--mpl-baseline-relative") or _ini(
+            item.config, "mpl-baseline-relative"
+        )
+        return here / path if relative else Path(item.config.invocation_params.dir) / path
+    return here / "baseline"
+
+
+def figure_name(item: pytest.Item) -> str:
+    """The name pytest-mpl gives the test's PNG, without its extension: ``filename=``, else
+    the test's name (``--mpl-use-full-test-name``: with its module and class), with ``[``,
+    ``]`` and ``/`` made ``_`` as pytest-mpl does, and any other character a baseline name
+    cannot hold made ``_``."""
+    marker = item.get_closest_marker("mpl_image_compare")
+    filename = marker.kwargs.get("filename") if marker else None
+    if filename is None:
+        if _option(item.config, "--mpl-use-full-test-name") or _ini(item.config, "mpl-use-full-test-name"):
+            parts = [item.module.__name__, *([item.cls.__name__] if item.cls else []), item.name]
+            filename = ".".join(parts)
+        else:
+            filename = item.name
+    stem = re.sub(r"\.(png|svg|pdf|eps)$", "", str(filename))
+    stem = stem.replace("[", "_").replace("]", "_").replace("/", "_").rstrip("_")
+    return re.sub(r"[^A-Za-z0-9._-]", "_", stem).lstrip("._-") or "figure"
+
+
+def default_style(config: pytest.Config) -> Any:
+    return _option(config, "--mpl-default-style") or _ini(config, "mpl-default-style") or "classic"
+
+
+def default_backend(config: pytest.Config) -> str:
+    return _option(config, "--mpl-default-backend") or _ini(config, "mpl-default-backend") or "agg"
+
+
+@contextmanager
+def drawing(style: Any, backend: str) -> Iterator[None]:
+    """Inside the style (from matplotlib's defaults, as pytest-mpl draws) and the backend."""
+    import matplotlib
+    import matplotlib.pyplot as plt
+
+    before = matplotlib.get_backend().lower()
+    with plt.style.context(style, after_reset=True):
+        if before != backend.lower():
+            plt.switch_backend(backend)
+        try:
+            yield
+        finally:
+            if before != backend.lower():
+                plt.switch_backend(before)
+
+
+def run(item: pytest.Function, checker: Any) -> None:
+    """Run a test marked ``mpl_image_compare`` and check the figure it returns."""
+    __tracebackhide__ = True
+    marker = item.get_closest_marker("mpl_image_compare")
+    unknown = sorted(set(marker.kwargs) - KEYWORDS)
+    if marker.args or unknown:
+        raise TypeError(
+            "mpl_image_compare takes pytest-mpl's keywords only (" + ", ".join(sorted(KEYWORDS)) + "); got "
+            + (f"positional {marker.args!r}" if marker.args else f"{unknown[0]}=")
+        )  # fmt: skip
+    kwargs = marker.kwargs
+    function = item.stash.get(ORIGINAL, item.obj)  # pytest-mpl's own wrapper keeps the figure
+    arguments = {arg: item.funcargs[arg] for arg in item._fixtureinfo.argnames}
+    savefig = {k: v for k, v in (kwargs.get("savefig_kwargs") or {}).items() if k != "format"}
+    from tcbviz.regression._user import close
+
+    with drawing(
+        kwargs.get("style", default_style(item.config)), kwargs.get("backend", default_backend(item.config))
+    ):
+        figure = function(**arguments)
+        if figure is None:
+            raise TypeError(f"{item.name} is marked mpl_image_compare but returned None: return the figure")
+        try:
+            if kwargs.get("remove_text"):
+                from matplotlib.testing.decorators import remove_ticks_and_titles
+
+                remove_ticks_and_titles(figure)
+            checker.check(figure, figure_name(item), savefig=savefig or None)
+        finally:
+            close(figure)

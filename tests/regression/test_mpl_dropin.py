@@ -1,0 +1,180 @@
+"""``pytest --tcbviz-mpl``: a pytest-mpl suite, its test files unchanged, run through tcbviz's
+three layers (pytester; pytest-mpl 0.19 installed beside tcbviz, as in a project moving).
+
+The suite is written as pytest-mpl's documentation writes one: pyplot figures returned from
+tests, ``baseline_dir``, ``filename``, ``style``, ``remove_text``, ``savefig_kwargs`` and a
+parametrised test; its PNG baselines are made by pytest-mpl itself (``--mpl-generate-path``).
+Oracles: pytest's outcomes, the files in the baseline folders, pyplot's open figures, and the
+rcParams a test sees while it draws.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+
+import pytest
+
+pytestmark = pytest.mark.skipif(
+    importlib.util.find_spec("pytest_mpl") is None, reason="pytest-mpl not installed"
+)
+
+SUITE = """
+import os
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+
+PEAK = float(os.environ.get("PEAK", "1"))
+
+
+@pytest.mark.mpl_image_compare
+def test_line():
+    fig, ax = plt.subplots(figsize=(3, 2))
+    ax.plot([0, 1, 2], [0, PEAK, 0])
+    ax.set_title("a line")
+    return fig
+
+
+@pytest.mark.mpl_image_compare(baseline_dir="other", filename="scatter_plot.png", remove_text=True)
+def test_scatter():
+    fig, ax = plt.subplots(figsize=(3, 2))
+    ax.scatter(np.arange(5), np.arange(5) ** 2 * PEAK)
+    ax.set_title("hidden by remove_text")
+    return fig
+
+
+@pytest.mark.mpl_image_compare(style="default", savefig_kwargs={"dpi": 40})
+def test_styled():
+    import matplotlib
+
+    # drawn inside the style: pytest-mpl's 'default' is not the 'classic' it uses otherwise
+    first = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"][0]
+    if os.environ.get("COMPARING"):
+        assert matplotlib.colors.to_hex(first) == "#1f77b4"
+    fig, ax = plt.subplots(figsize=(3, 2))
+    ax.bar([1, 2, 3], [3 * PEAK, 1, 2])
+    return fig
+
+
+@pytest.mark.mpl_image_compare
+def test_classic_by_default():
+    import matplotlib
+
+    first = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"][0]
+    if os.environ.get("COMPARING"):  # pytest-mpl applies no style when it does not compare
+        assert matplotlib.colors.to_hex(first) == "#0000ff"  # 'classic'
+    fig, ax = plt.subplots(figsize=(3, 2))
+    ax.plot([0, 1], [1, PEAK])
+    return fig
+
+
+@pytest.mark.mpl_image_compare
+@pytest.mark.parametrize("k", [1, 2], ids=["one", "two"])  # pytest-mpl 0.19 fails on a '/' in an id
+def test_param(k):
+    fig, ax = plt.subplots(figsize=(3, 2))
+    ax.plot([0, 1], [0, k * PEAK])
+    return fig
+
+
+def test_open_figures():
+    assert plt.get_fignums() == [], plt.get_fignums()  # every returned figure was closed
+"""
+
+NAMES = {
+    "baseline": {
+        "test_line",
+        "test_styled",
+        "test_classic_by_default",
+        "test_param_one",
+        "test_param_two",
+    },
+    "other": {"scatter_plot"},
+}
+
+
+def _run(pytester, *args, **env):
+    import os
+
+    if "--tcbviz-mpl" in args or any(a.startswith("--mpl") for a in args):
+        env = {**env, "COMPARING": "1"}
+    old = {k: os.environ.get(k) for k in env}
+    os.environ.update(env)
+    try:
+        return pytester.runpytest_subprocess("-p", "no:cacheprovider", *args)
+    finally:
+        for k, v in old.items():
+            if v is None:
+                del os.environ[k]
+            else:
+                os.environ[k] = v
+
+
+def _suite(pytester):
+    pytester.makepyfile(test_plots=SUITE)
+    # the baselines as the project has them: made by pytest-mpl, where pytest-mpl puts them
+    made = _run(pytester, "--mpl-generate-path=baseline", "-k", "not scatter")
+    made.assert_outcomes(skipped=5, passed=1)
+    other = _run(pytester, "--mpl-generate-path=other", "-k", "scatter")
+    other.assert_outcomes(skipped=1)
+    return pytester.path
+
+
+def test_a_pytest_mpl_suite_runs_unchanged_approves_once_and_reruns_clean(pytester):
+    root = _suite(pytester)
+    before = {p.name for p in (root / "baseline").iterdir()}
+    assert before == {f"{n}.png" for n in NAMES["baseline"]}
+    first = _run(pytester, "--tcbviz-mpl")
+    first.assert_outcomes(failed=6, passed=1)  # no data or text-free layer yet
+    first.stdout.fnmatch_lines(
+        ["*has no baseline*an image baseline is there*-m pytest --tcbviz-accept --tcbviz-mpl*"]
+    )
+    accepted = _run(pytester, "--tcbviz-mpl", "--tcbviz-accept")
+    accepted.assert_outcomes(passed=7)
+    # pytest-mpl's own PNGs are the oracle of the drawing: tcbviz draws each in its style,
+    # backend, remove_text and savefig_kwargs, and renders the very same pixels, so every one
+    # is adopted as the image layer (a PNG that differed would be re-recorded, and said so)
+    notes = [
+        line for line in accepted.stdout.lines if "adopted as the image" in line or "re-recorded" in line
+    ]
+    assert len(notes) == 6 and all("adopted" in line for line in notes), accepted.stdout.str()
+    for folder, names in NAMES.items():
+        manifest = json.loads((root / folder / "MANIFEST.json").read_text())["figures"]
+        assert set(manifest) == names
+        for name in names:
+            assert (root / folder / "graphics" / f"{name}.png").exists()
+            assert (root / folder / "data" / f"{name}.json").exists()
+    clean = _run(pytester, "--tcbviz-mpl")
+    clean.assert_outcomes(passed=7)
+    clean.stdout.fnmatch_lines(["*6 figures checked against*, 0 failed*"])
+
+
+def test_a_real_change_fails_every_figure_it_touches(pytester):
+    _suite(pytester)
+    _run(pytester, "--tcbviz-mpl", "--tcbviz-accept").assert_outcomes(passed=7)
+    changed = _run(pytester, "--tcbviz-mpl", PEAK="1.001")  # a 0.1 % data change
+    changed.assert_outcomes(failed=6, passed=1)
+    changed.stdout.fnmatch_lines(["*data: * values differ*"])
+
+
+def test_without_the_flag_pytest_mpl_and_tcbviz_leave_each_other_alone(pytester):
+    _suite(pytester)
+    _run(pytester, "--tcbviz-mpl", "--tcbviz-accept").assert_outcomes(passed=7)
+    plain = _run(pytester)  # neither compares: pytest-mpl's default without --mpl
+    plain.assert_outcomes(passed=7)
+    assert "tcbviz figure regression" not in plain.stdout.str()
+    both = _run(pytester, "--tcbviz-mpl", "--mpl")
+    both.stderr.fnmatch_lines(["*--tcbviz-mpl and pytest-mpl's --mpl both compare the figures: choose one*"])
+
+
+def test_an_unknown_keyword_is_named(pytester):
+    pytester.makepyfile(
+        test_bad="import pytest\nimport matplotlib.pyplot as plt\n\n\n"
+        "@pytest.mark.mpl_image_compare(tolerence=3)\ndef test_typo():\n    return plt.figure()\n"
+    )
+    result = _run(pytester, "--tcbviz-mpl")
+    result.assert_outcomes(failed=1)
+    result.stdout.fnmatch_lines(
+        ["*TypeError: mpl_image_compare takes pytest-mpl's keywords only*got tolerence=*"]
+    )
