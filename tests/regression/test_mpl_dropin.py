@@ -15,9 +15,14 @@ import json
 
 import pytest
 
-pytestmark = pytest.mark.skipif(
-    importlib.util.find_spec("pytest_mpl") is None, reason="pytest-mpl not installed"
-)
+
+@pytest.fixture(autouse=True)
+def _pytest_mpl():
+    """pytest-mpl is this module's oracle (a skip locally, a failure in CI when it is missing)."""
+    from helpers import require
+
+    require(importlib.util.find_spec("pytest_mpl") is not None, "pytest-mpl (pip install pytest-mpl)")
+
 
 SUITE = """
 import os
