@@ -39,7 +39,7 @@ class _Session:
     strict: bool
     root: Path
     records: list[dict[str, Any]] = field(default_factory=list)
-    owners: dict[str, str] = field(default_factory=dict)  # a project's figure name -> its test
+    owners: dict[str, str] = field(default_factory=dict)  # a figure's folder/name -> its test
     accept: bool = False  # write the baselines of failing and new figures (a project's own)
     accept_stack: bool = False  # ... even where the stack that writes the files differs
     compare: bool = True  # --tcbviz-no-compare: the tests run, no figure is compared
@@ -290,7 +290,8 @@ class FigureRegression:
             )
         self._names.add(subject.name)
         if own:
-            owner = self._session.owners.setdefault(subject.name, self._node.nodeid)
+            # one name in two folders (pytest-mpl's baseline_dir per module) is two baselines
+            owner = self._session.owners.setdefault(f"{self.baselines}/{subject.name}", self._node.nodeid)
             if owner != self._node.nodeid:
                 from tcbviz.regression._report import shared_name
 

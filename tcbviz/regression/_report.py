@@ -150,7 +150,8 @@ class Report:
             test = value.get("test")
             if test is None:
                 continue
-            owner = self.state.owners.setdefault(value["name"], test)
+            key = f"{value.get('baselines') or self.state.baselines}/{value['name']}"
+            owner = self.state.owners.setdefault(key, test)
             if owner != test:  # two tests (on two xdist workers) share one name: fail the second
                 report.outcome = "failed"
                 report.longrepr = shared_name(value["name"], owner, test)

@@ -173,6 +173,24 @@ def test_without_the_flag_pytest_mpl_and_tcbviz_leave_each_other_alone(pytester)
     both.stderr.fnmatch_lines(["*--tcbviz-mpl and pytest-mpl's --mpl both compare the figures: choose one*"])
 
 
+def test_one_name_in_two_folders_is_two_baselines_and_in_one_folder_an_error(pytester):
+    """pytest-mpl names a PNG by the test's name: two test_pdf in two modules are two
+    baselines when each module has its own folder (as windrose's suite has), and an error
+    naming both tests when they share one."""
+    body = "import pytest\nimport matplotlib.pyplot as plt\n\n\n"
+    body += "@pytest.mark.mpl_image_compare(baseline_dir={!r})\n"
+    body += "def test_pdf():\n    fig, ax = plt.subplots()\n    ax.plot([0, {}])\n    return fig\n"
+    pytester.makepyfile(test_one=body.format("out/one", 1), test_two=body.format("out/two", 2))
+    _run(pytester, "--tcbviz-mpl", "--tcbviz-accept").assert_outcomes(passed=2)
+    _run(pytester, "--tcbviz-mpl").assert_outcomes(passed=2)
+    pytester.makepyfile(test_two=body.format("out/one", 2))
+    shared = _run(pytester, "--tcbviz-mpl", "--tcbviz-accept")
+    shared.assert_outcomes(passed=1, failed=1)
+    shared.stdout.fnmatch_lines(
+        ["*figure 'test_pdf' is checked by two tests, test_one.py::test_pdf and test_two.py::test_pdf*"]
+    )
+
+
 def test_an_unknown_keyword_is_named(pytester):
     pytester.makepyfile(
         test_bad="import pytest\nimport matplotlib.pyplot as plt\n\n\n"
