@@ -308,8 +308,9 @@ def judge(
     if not image.identical:
         # rasterised from the figure already drawn (Rendered.graphics_layer): no second build
         graphics, findings = _cached_graphics(cache, stored, rendered, results, ctx.tol)
-        if findings and not reasons and _only_inside_images(stored, rendered, results, ctx):
-            drift += [f"{f} (reported, not failed: only inside images, which {_RESAMPLED})" for f in findings]
+        inside = _only_inside(stored, rendered, results, ctx) if findings and not reasons else None
+        if inside:
+            drift += [f"{f} (reported, not failed: only inside {inside})" for f in findings]
             findings = []
         found, image_drift = _judge_image(image, ctx)
         reasons += findings + found
@@ -350,7 +351,7 @@ def _comparable(data: dict[str, Any], ticks: bool = True, labels: bool = False) 
     """The data as the data layer compares them.
 
     Never the images' frames: a frame marks where the PNG holds an image, for the drift rule
-    of :func:`_only_inside_images`; it follows from the axes recorded beside it and, in a PNG
+    of :func:`_only_inside`; it follows from the axes recorded beside it and, in a PNG
     cropped to ``savefig.bbox: tight``, from the extent of the text, which is the font's
     choice. With ``ticks=False`` also without the record of which texts are tick labels (a
     baseline recorded before tcbviz marked them), and with ``labels`` without those texts.
@@ -358,6 +359,11 @@ def _comparable(data: dict[str, Any], ticks: bool = True, labels: bool = False) 
     rest = {k: v for k, v in data.items() if k != "ticks" or ticks}
     if isinstance(data.get("axes"), list):
         rest["axes"] = [_frameless(ax) for ax in data["axes"]]
+    if isinstance(data.get("legends"), list):  # a legend's frame is laid out from its text
+        rest["legends"] = [
+            {k: v for k, v in lg.items() if k != "frame"} if isinstance(lg, dict) else lg
+            for lg in data["legends"]
+        ]
     if labels:
         chosen = set(data.get("ticks", []))
         rest.pop("ticks", None)
@@ -396,18 +402,48 @@ def _library_choices_in_data(stored: Any, rendered: Any, ctx: _Context) -> list[
     ]
 
 
-def _image_frames(data: dict[str, Any]) -> list[list[float]]:
+def _image_frames(data: Any) -> list[list[float]]:
+    if not isinstance(data, dict):
+        return []
     return [
         image["frame"] for ax in data.get("axes", []) for image in ax.get("images", []) if "frame" in image
     ]
 
 
-def _only_inside_images(stored: Any, rendered: Any, results: dict[str, Any], ctx: _Context) -> bool:
-    """Whether, on a stack whose rasteriser differs, the text-free layer differs only inside
-    the figure's images (within 2 px of their frames) while its data agree: then it is the
-    library resampling the same values otherwise (matplotlib 3.9 and 3.11 do), not a change."""
-    frames = _image_frames(rendered.data)
-    if not ctx.raster_drift or not frames or results.get("graphics") is None:
+def _legend_frames(data: Any) -> list[list[float]]:
+    if not isinstance(data, dict) or not isinstance(data.get("legends"), list):
+        return []
+    return [lg["frame"] for lg in data["legends"] if isinstance(lg, dict) and "frame" in lg]
+
+
+_LEGENDS = (
+    "legends, which are laid out from their entries' text extents, the font's choice; their "
+    "place, entries and handles' colours are data and agree"
+)
+
+
+def _only_inside(stored: Any, rendered: Any, results: dict[str, Any], ctx: _Context) -> str | None:
+    """On a stack whose rasteriser differs, while the data agree: what the text-free layer's
+    differences all lie inside, if they do (within 2 px), else None. Images: the library
+    resampling the same values otherwise (matplotlib 3.9 and 3.11 do). Legends, this run's
+    frame and the baseline's: laid out from the width of the hidden text, which another
+    FreeType or matplotlib measures otherwise."""
+    legends = _legend_frames(rendered.data) + _legend_frames(stored.data)
+    images = _image_frames(rendered.data)
+    if not ctx.raster_drift or not (legends or images) or results.get("graphics") is None:
+        return None
+    if _differences_inside(stored, results, ctx, images):
+        return f"images, which {_RESAMPLED}"
+    if legends and _differences_inside(stored, results, ctx, images + legends):
+        return _LEGENDS if not images else f"images and {_LEGENDS}"
+    return None
+
+
+def _differences_inside(
+    stored: Any, results: dict[str, Any], ctx: _Context, frames: list[list[float]]
+) -> bool:
+    """Whether the text-free layer's differing pixels all lie inside ``frames`` (2 px wide)."""
+    if not frames:
         return False
     try:
         a = load_image(stored.graphics, "graphics baseline").astype(np.int16)
@@ -429,13 +465,15 @@ def _only_inside_images(stored: Any, rendered: Any, results: dict[str, Any], ctx
 
 
 def _judge_data(stored: Any, rendered: Any, tol: Tolerance) -> tuple[DataDiff | None, list[str]]:
-    """The data layer: its diff and what fails. The images' frames are not compared, and a
-    baseline recorded before tcbviz marked the tick labels (no ``ticks``) is compared
-    without that mark (see :func:`_comparable`)."""
+    """The data layer: its diff and what fails. The images' and legends' frames are not
+    compared, and a baseline recorded before tcbviz marked the tick labels (no ``ticks``) or
+    recorded its legends (no ``legends``) is compared without them (see :func:`_comparable`)."""
     if stored.data_error is not None:
         return None, [f"data: {stored.data_error}"]
     marked = "ticks" in stored.data
     expected, actual = _comparable(stored.data), _comparable(rendered.data, ticks=marked)
+    if "legends" not in stored.data:  # a baseline recorded before legends were data
+        actual.pop("legends", None)
     data = compare_data(expected, actual, tol.data_rtol, tol.data_atol)
     if data.equal:
         return data, []

@@ -8,6 +8,7 @@ matplotlib, VTK or pyvista version to the next without the drawing changing.
 
 from __future__ import annotations
 
+import contextlib
 from typing import Any
 
 import numpy as np
@@ -95,8 +96,44 @@ def _image(image: Any, saved: tuple[float, float, float, float] | None) -> dict[
     return entry
 
 
+def _legend(legend: Any, saved: tuple[float, float, float, float] | None) -> dict[str, Any]:
+    """A legend as data: where its code asked for it (``loc``) and how each handle is drawn
+    (colours, widths, markers: the figure's choices), and where it lies (``frame``, as an
+    image's): the frame and the handles' places are laid out from the entries' text extents,
+    the font's choice, so they mark a region and are not compared (the entries' strings are
+    texts of the data layer)."""
+    handles = getattr(legend, "legend_handles", None) or getattr(legend, "legendHandles", [])
+    entry: dict[str, Any] = {
+        "loc": legend._loc if isinstance(legend._loc, int) else _numbers(legend._loc),
+        "handles": [_handle(h) for h in handles if h is not None],
+    }
+    frame = _frame(legend, saved)
+    if frame is not None:
+        entry["frame"] = frame
+    return entry
+
+
+def _handle(handle: Any) -> dict[str, Any]:
+    """How a legend handle is drawn, without where (its place follows the text)."""
+    out: dict[str, Any] = {"kind": type(handle).__name__}
+    for name in ("color", "facecolor", "edgecolor", "markerfacecolor", "markeredgecolor"):
+        getter = getattr(handle, f"get_{name}", None)
+        if callable(getter):
+            with contextlib.suppress(TypeError, ValueError):  # not a colour: left out
+                out[name] = _color(getter())
+    for name in ("linewidth", "markersize", "alpha"):
+        getter = getattr(handle, f"get_{name}", None)
+        if callable(getter) and getter() is not None:
+            out[name] = _numbers(getter())
+    for name in ("linestyle", "marker", "hatch"):
+        getter = getattr(handle, f"get_{name}", None)
+        if callable(getter) and getter() is not None:
+            out[name] = str(getter())
+    return out
+
+
 def _frame(image: Any, saved: tuple[float, float, float, float] | None) -> list[float] | None:
-    """Where an image is drawn, as fractions of the text-free layer's PNG (x0, y0, x1, y1;
+    """Where an image (or a legend) is drawn, as fractions of the text-free layer's PNG (x0, y0, x1, y1;
     origin bottom left), the layer the drift rule reads: the whole figure, or with
     ``savefig.bbox: tight`` the box matplotlib crops that PNG to (the tight box of the figure
     without its text, padded by ``savefig.pad_inches``): ``saved``, in inches."""
@@ -166,6 +203,23 @@ def _text(text: Any) -> dict[str, Any]:
     return entry
 
 
+def _axes(ax: Any, saved: tuple[float, float, float, float] | None) -> dict[str, Any]:
+    """One axes' position, limits, lines, collections, patches (and z limits, and images)."""
+    entry: dict[str, Any] = {
+        "position": _numbers(ax.get_position().bounds),
+        "xlim": _numbers(ax.get_xlim()),
+        "ylim": _numbers(ax.get_ylim()),
+        "lines": [_line(line) for line in ax.lines],
+        "collections": [_collection(c) for c in ax.collections],
+        "patches": [_patch(p) for p in ax.patches],
+    }
+    if hasattr(ax, "get_zlim"):
+        entry["zlim"] = _numbers(ax.get_zlim())
+    if ax.images:  # only where there are images: other figures' data stay as they were
+        entry["images"] = [_image(image, saved) for image in ax.images]
+    return entry
+
+
 def figure_data(fig: Any) -> dict[str, Any]:
     """The numbers and strings a figure draws, read back from its artists.
 
@@ -180,25 +234,18 @@ def figure_data(fig: Any) -> dict[str, Any]:
     from matplotlib.text import Text
 
     # where the PNG's crop lies, once for the figure (a tight box costs a layout of its artists)
-    saved = _saved_box(fig) if any(ax.images for ax in fig.axes) else None
-    axes = []
-    for ax in fig.axes:
-        entry: dict[str, Any] = {
-            "position": _numbers(ax.get_position().bounds),
-            "xlim": _numbers(ax.get_xlim()),
-            "ylim": _numbers(ax.get_ylim()),
-            "lines": [_line(line) for line in ax.lines],
-            "collections": [_collection(c) for c in ax.collections],
-            "patches": [_patch(p) for p in ax.patches],
-        }
-        if hasattr(ax, "get_zlim"):
-            entry["zlim"] = _numbers(ax.get_zlim())
-        if ax.images:  # only where there are images: other figures' data stay as they were
-            entry["images"] = [_image(image, saved) for image in ax.images]
-        axes.append(entry)
+    legends = [
+        lg
+        for lg in [*(ax.get_legend() for ax in fig.axes), *fig.legends]
+        if lg is not None and lg.get_visible()
+    ]
+    saved = _saved_box(fig) if legends or any(ax.images for ax in fig.axes) else None
+    axes = [_axes(ax, saved) for ax in fig.axes]
     shown = [t for t in fig.findobj(Text) if t.get_visible() and t.get_text().strip()]
     chosen = {id(t) for t in _tick_labels(fig)}
     data = {"size": _numbers(fig.get_size_inches()), "axes": axes, "texts": [_text(t) for t in shown]}
+    if legends:  # only where there are legends: other figures' data stay as they were
+        data["legends"] = [_legend(lg, saved) for lg in legends]
     ticks = [i for i, t in enumerate(shown) if id(t) in chosen]
     if ticks:  # which texts the axes chose: another matplotlib may choose others (see compare)
         data["ticks"] = ticks

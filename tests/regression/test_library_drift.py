@@ -171,3 +171,76 @@ def test_frames_are_not_data_so_old_tight_baselines_still_pass(tmp_path):
         path.write_text(json.dumps(old))
         again = rendered(_red_block(), "red")
         assert judge(Baselines(tmp_path / "figures").load("red"), again, current_stack=same).passed
+
+
+# ---- legends: laid out from their text's extents ---------------------------------------------
+
+
+def _legended(colour: str = "C1", loc: str = "upper right", peak: float = 1.0) -> Figure:
+    fig = Figure(figsize=(4, 3), dpi=80)
+    ax = fig.add_subplot()
+    t = np.linspace(0, 3, 40)
+    ax.plot(t, peak * np.sin(t), color="C0", label="a sine, long enough to lay out")
+    ax.plot(t, np.cos(t), color=colour, label="cosine")
+    ax.legend(loc=loc)
+    return fig
+
+
+@pytest.fixture
+def wider_text(monkeypatch):
+    """Text measured 12 % wider, as another FreeType or matplotlib measures it: the strings,
+    sizes, fonts and positions (the data) stay, the legend's frame and handles move."""
+    from matplotlib.backends.backend_agg import RendererAgg
+
+    measure = RendererAgg.get_text_width_height_descent
+
+    def wider(self, s, prop, ismath):
+        w, h, d = measure(self, s, prop, ismath)
+        return w * 1.12, h, d
+
+    def apply():
+        monkeypatch.setattr(RendererAgg, "get_text_width_height_descent", wider)
+
+    return apply
+
+
+def test_a_legend_laid_out_from_other_text_metrics_is_drift_on_another_stack(tmp_path, wider_text):
+    """Was: every figure with a legend failed its text-free layer on another FreeType (20 of
+    windrose's 28). Oracle: the verdict rules through judge, and the legend's own frame."""
+    stored = _store(tmp_path, _legended(), "legended")
+    assert "frame" in stored.data["legends"][0] and stored.data["legends"][0]["loc"] == 1
+    wider_text()
+    drifted = rendered(_legended(), "legended")
+    assert drifted.data["legends"][0]["frame"] != stored.data["legends"][0]["frame"]  # it did move
+    same, other = _stacks()
+    on_other = judge(stored, drifted, current_stack=other)
+    assert on_other.passed, on_other.reasons
+    assert any("only inside legends" in d for d in on_other.drift), on_other.drift
+    assert not judge(stored, drifted, current_stack=same).passed  # on the baselines' stack: a change
+    assert not judge(stored, drifted, current_stack=other, strict=True).passed
+
+
+@pytest.mark.parametrize(
+    "change",
+    [{"colour": "C3"}, {"loc": "lower left"}, {"peak": 1.01}],
+    ids=["a handle's colour", "the legend's place", "a line beside it"],
+)
+def test_what_the_code_sets_in_and_beside_a_legend_fails_on_every_stack(tmp_path, wider_text, change):
+    stored = _store(tmp_path, _legended(), "legended")
+    wider_text()
+    changed = rendered(_legended(**change), "legended")
+    _, other = _stacks()
+    verdict = judge(stored, changed, current_stack=other)
+    assert not verdict.passed and any(r.startswith("data:") for r in verdict.reasons), verdict.reasons
+
+
+def test_a_baseline_recorded_before_legends_were_data_still_passes(tmp_path):
+    import json
+
+    stored = _store(tmp_path, _legended(), "legended")
+    old = json.loads(stored.paths.data.read_text())
+    del old["legends"]
+    stored.paths.data.write_text(json.dumps(old))
+    again = Baselines(tmp_path / "figures").load("legended")
+    same, _ = _stacks()
+    assert judge(again, rendered(_legended(), "legended"), current_stack=same).passed
