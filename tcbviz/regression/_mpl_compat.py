@@ -137,6 +137,9 @@ def run(item: pytest.Function, checker: Any) -> None:
                 from matplotlib.testing.decorators import remove_ticks_and_titles
 
                 remove_ticks_and_titles(figure)
+            # a filename= that several tests give is one baseline they must all match, as in
+            # pytest-mpl (mpl-scatter-density's two origins draw one picture): not a clash
+            checker.shared = "filename" in kwargs
             checker.check(figure, figure_name(item), savefig=savefig or None)
         finally:
             close(figure)

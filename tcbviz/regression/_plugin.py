@@ -207,6 +207,7 @@ class FigureRegression:
         self._cache = cache
         self._names: set[str] = set()
         self._folder = baselines  # a pytest-mpl test's own folder (--tcbviz-mpl)
+        self.shared = False  # a pytest-mpl filename= several tests give: one baseline, on purpose
 
     @property
     def baselines(self) -> Path:
@@ -289,7 +290,7 @@ class FigureRegression:
                 f"figure {subject.name!r} is checked twice in this test: give each check its own name"
             )
         self._names.add(subject.name)
-        if own:
+        if own and not self.shared:
             # one name in two folders (pytest-mpl's baseline_dir per module) is two baselines
             owner = self._session.owners.setdefault(f"{self.baselines}/{subject.name}", self._node.nodeid)
             if owner != self._node.nodeid:
@@ -319,6 +320,7 @@ class FigureRegression:
         verdict = {**record(outcome), "kind": kind, "test": self._node.nodeid if own else None}
         verdict["approve_with"] = client
         verdict["baselines"], verdict["mpl"] = str(self.baselines), self._folder is not None
+        verdict["shared"] = self.shared
         self._node.user_properties.append((RECORD, verdict))
         if outcome.passed and not outcome.drift:
             remove_results(self._session.results, name)
@@ -397,7 +399,7 @@ class FigureRegression:
             "name": name, "kind": kind, "status": "approved", "reasons": list(outcome.reasons),
             "drift": [], "stack": {}, "numbers": [], "test": self._node.nodeid,
             "approve_with": rendered.subject.approve_with, "note": note,
-            "baselines": str(self.baselines), "mpl": self._folder is not None,
+            "baselines": str(self.baselines), "mpl": self._folder is not None, "shared": self.shared,
         }  # fmt: skip
         self._node.user_properties.append((RECORD, verdict))
         return outcome

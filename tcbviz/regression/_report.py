@@ -148,7 +148,7 @@ class Report:
                 continue
             self.state.records.append(value)
             test = value.get("test")
-            if test is None:
+            if test is None or value.get("shared"):
                 continue
             key = f"{value.get('baselines') or self.state.baselines}/{value['name']}"
             owner = self.state.owners.setdefault(key, test)

@@ -191,6 +191,20 @@ def test_one_name_in_two_folders_is_two_baselines_and_in_one_folder_an_error(pyt
     )
 
 
+def test_a_filename_that_several_tests_give_is_one_baseline_they_all_match(pytester):
+    """As mpl-scatter-density's suite has it: two parametrised tests that must draw one
+    picture name one PNG with filename=; the second compares with what the first wrote."""
+    body = "import pytest\nimport matplotlib.pyplot as plt\n\n\n"
+    body += '@pytest.mark.parametrize("k", [1, {}])\n@pytest.mark.mpl_image_compare(filename="same.png")\n'
+    body += "def test_same(k):\n    fig, ax = plt.subplots()\n    ax.plot([0, k])\n    return fig\n"
+    pytester.makepyfile(test_same=body.format(1))
+    _run(pytester, "--tcbviz-mpl", "--tcbviz-accept").assert_outcomes(passed=2)
+    _run(pytester, "--tcbviz-mpl").assert_outcomes(passed=2)
+    _run(pytester, "--tcbviz-mpl", "-n", "2").assert_outcomes(passed=2)
+    pytester.makepyfile(test_same=body.format(2))  # the second now draws another picture
+    _run(pytester, "--tcbviz-mpl").assert_outcomes(passed=1, failed=1)
+
+
 def test_an_unknown_keyword_is_named(pytester):
     pytester.makepyfile(
         test_bad="import pytest\nimport matplotlib.pyplot as plt\n\n\n"
