@@ -151,6 +151,16 @@ def serve(folder: Path) -> Iterator[str]:
         server.server_close()
 
 
+def run_pytest(pytester: Any, *args: str, **env: str) -> Any:
+    """A pytester run in a subprocess (without the cache plugin), with ``env`` set for it alone."""
+    import pytest
+
+    with pytest.MonkeyPatch.context() as patch:
+        for key, value in env.items():
+            patch.setenv(key, value)
+        return pytester.runpytest_subprocess("-p", "no:cacheprovider", *args)
+
+
 # ---- the explorer in headless Chromium -----------------------------------------------------
 
 #: The note's six keys (Geometric Tools' unit test), the explorer's default curve.

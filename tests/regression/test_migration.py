@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 
 import pytest
+from helpers import run_pytest
 
 from tcbviz.regression._plugin import default_name
 
@@ -33,7 +34,7 @@ TWO_MODULES = {
 
 
 def _run(pytester, *args):
-    return pytester.runpytest_subprocess("-p", "no:cacheprovider", *args)
+    return run_pytest(pytester, *args)
 
 
 def _manifest(pytester) -> dict:
@@ -188,18 +189,7 @@ def test_wave():
 
 
 def _env_run(pytester, *args, **env):
-    import os
-
-    old = {k: os.environ.get(k) for k in env}
-    os.environ.update(env)
-    try:
-        return _run(pytester, *args)
-    finally:
-        for k, v in old.items():
-            if v is None:
-                del os.environ[k]
-            else:
-                os.environ[k] = v
+    return run_pytest(pytester, *args, **env)
 
 
 def test_hash_only_baselines_keep_no_png_and_still_catch_every_change(pytester):

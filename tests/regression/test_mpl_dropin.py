@@ -14,6 +14,7 @@ import importlib.util
 import json
 
 import pytest
+from helpers import run_pytest
 
 
 @pytest.fixture(autouse=True)
@@ -100,20 +101,9 @@ NAMES = {
 
 
 def _run(pytester, *args, **env):
-    import os
-
     if "--tcbviz-mpl" in args or any(a.startswith("--mpl") for a in args):
-        env = {**env, "COMPARING": "1"}
-    old = {k: os.environ.get(k) for k in env}
-    os.environ.update(env)
-    try:
-        return pytester.runpytest_subprocess("-p", "no:cacheprovider", *args)
-    finally:
-        for k, v in old.items():
-            if v is None:
-                del os.environ[k]
-            else:
-                os.environ[k] = v
+        env = {**env, "COMPARING": "1"}  # the suite checks the style it draws in
+    return run_pytest(pytester, *args, **env)
 
 
 def _suite(pytester):

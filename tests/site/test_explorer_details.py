@@ -14,25 +14,10 @@ import itertools
 import json
 import re
 import urllib.parse
-from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers import NOTE_KEYS, build_site, open_page, page_state, screen_of
-
-
-@pytest.fixture(scope="module")
-def site(tmp_path_factory) -> Path:
-    pages = {"index.rst": "Explore\n=======\n\n.. tcbviz-explorer::\n"}
-    return build_site(tmp_path_factory.mktemp("details"), pages, conf='html_theme = "furo"\n')
-
-
-@pytest.fixture
-def page(browser, site):
-    ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
-    yield page
-    assert problems == [], problems
-    ctx.close()
+from helpers import NOTE_KEYS, open_page, page_state, screen_of
 
 
 def _run(page, code: str):

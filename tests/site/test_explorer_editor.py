@@ -15,31 +15,16 @@ import json
 import re
 import shutil
 import subprocess
-from pathlib import Path
 
 import numpy as np
 import pytest
 import warm
-from helpers import NOTE_KEYS, ROOT, build_site, key_file, open_page, page_state, screen_of, spline_of
+from helpers import NOTE_KEYS, ROOT, key_file, open_page, page_state, screen_of, spline_of
 
 from tcbviz import TCBSpline
 from tcbviz.core._ends import neighbours
 
 EXPLORER = ROOT / "tcbviz" / "site" / "explorer"
-
-
-@pytest.fixture(scope="module")
-def site(tmp_path_factory) -> Path:
-    pages = {"index.rst": "Explore\n=======\n\n.. tcbviz-explorer::\n"}
-    return build_site(tmp_path_factory.mktemp("editor"), pages, conf='html_theme = "furo"\n')
-
-
-@pytest.fixture
-def page(browser, site):
-    ctx, page, problems = open_page(browser, (site / "index.html").as_uri())
-    yield page
-    assert problems == [], problems
-    ctx.close()
 
 
 def _page_spline(page, field: str = "spline"):

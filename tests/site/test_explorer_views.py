@@ -12,17 +12,10 @@ from __future__ import annotations
 import io
 import itertools
 import re
-from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers import NOTE_KEYS, build_site, open_page, page_state, screen_of, spline_of
-
-
-@pytest.fixture(scope="module")
-def site(tmp_path_factory) -> Path:
-    pages = {"index.rst": "Explore\n=======\n\n.. tcbviz-explorer::\n"}
-    return build_site(tmp_path_factory.mktemp("views"), pages, conf='html_theme = "furo"\n')
+from helpers import NOTE_KEYS, open_page, page_state, screen_of, spline_of
 
 
 @pytest.fixture

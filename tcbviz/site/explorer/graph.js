@@ -14,7 +14,7 @@
   "use strict";
   var ns = root.tcbviz, U = ns.view.ui;
   var S = ns.state;
-  var HIT = U.HIT, el = U.el, fmt = U.fmt, tickText = U.tickText, ticks = U.ticks, track = U.track, chunkSize = U.chunkSize, chunksOf = U.chunksOf;
+  var HIT = U.HIT, el = U.el, fmt = U.fmt, track = U.track, chunkSize = U.chunkSize, chunksOf = U.chunksOf;
   var P = ns.view.graph = {};
 
   var NAMES = ["x", "y", "z"];
@@ -108,19 +108,8 @@
   };
 
   P.drawGraphAxes = function () {
-    var F = this.speedF, G = this.graphF, self = this, g = el("svg:g", { "class": "tx-axes" }, this.graph);
-    el("svg:line", { x1: F.left, x2: G.W - F.right, y1: G.H - G.bottom, y2: G.H - G.bottom, "class": "tx-axis" }, g);
-    el("svg:line", { x1: F.left, x2: F.left, y1: G.top, y2: G.H - G.bottom, "class": "tx-axis" }, g);
-    ticks(G.v0, G.v1, 4).forEach(function (v) {
-      var y = self.graphY(v);
-      el("svg:line", { x1: F.left - 4, x2: F.left, y1: y, y2: y, "class": "tx-axis" }, g);
-      el("svg:text", { x: F.left - 6, y: y + 4, "text-anchor": "end", "class": "tx-label", text: tickText(v) }, g);
-    });
-    ticks(F.t0, F.t1, Math.max(2, Math.floor((F.W - F.left) / 70))).forEach(function (t) {
-      var x = self.speedX(t);
-      el("svg:line", { x1: x, x2: x, y1: G.H - G.bottom, y2: G.H - G.bottom + 4, "class": "tx-axis" }, g);
-      el("svg:text", { x: x, y: G.H - 6, "text-anchor": "middle", "class": "tx-label", text: tickText(t) }, g);
-    });
+    var G = this.graphF, g = el("svg:g", { "class": "tx-axes" }, this.graph);
+    U.plotAxes(g, this.speedF, G, G.v0, G.v1, this.speedX, this.graphY);
   };
 
   /* Rewrite the graph's segments ``segs`` and keys ``keys`` (null: all); false (and a full

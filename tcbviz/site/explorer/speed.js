@@ -8,7 +8,7 @@
   "use strict";
   var ns = root.tcbviz, U = ns.view.ui;
   var S = ns.state;
-  var TICKS_UP_TO = U.TICKS_UP_TO, HIT = U.HIT, el = U.el, fmt = U.fmt, tickText = U.tickText, speedOf = U.speedOf, ticks = U.ticks, samplesFor = U.samplesFor, track = U.track, addPaints = U.addPaints, chunkSize = U.chunkSize, chunksOf = U.chunksOf;
+  var TICKS_UP_TO = U.TICKS_UP_TO, HIT = U.HIT, el = U.el, fmt = U.fmt, speedOf = U.speedOf, samplesFor = U.samplesFor, track = U.track, addPaints = U.addPaints, chunkSize = U.chunkSize, chunksOf = U.chunksOf;
   var P = ns.view.speed = {};
 
   P.measure = function () {
@@ -87,20 +87,8 @@
   };
 
   P.drawSpeedAxes = function () {
-    var F = this.speedF, g = this.axisGroup, self = this;
-    g.innerHTML = "";
-    el("svg:line", { x1: F.left, x2: F.W - F.right, y1: F.H - F.bottom, y2: F.H - F.bottom, "class": "tx-axis" }, g);
-    el("svg:line", { x1: F.left, x2: F.left, y1: F.top, y2: F.H - F.bottom, "class": "tx-axis" }, g);
-    ticks(0, this.vmax, 4).forEach(function (v) {
-      var y = self.speedY(v);
-      el("svg:line", { x1: F.left - 4, x2: F.left, y1: y, y2: y, "class": "tx-axis" }, g);
-      el("svg:text", { x: F.left - 6, y: y + 4, "text-anchor": "end", "class": "tx-label", text: tickText(v) }, g);
-    });
-    ticks(F.t0, F.t1, Math.max(2, Math.floor((F.W - F.left) / 70))).forEach(function (t) {
-      var x = self.speedX(t);
-      el("svg:line", { x1: x, x2: x, y1: F.H - F.bottom, y2: F.H - F.bottom + 4, "class": "tx-axis" }, g);
-      el("svg:text", { x: x, y: F.H - 6, "text-anchor": "middle", "class": "tx-label", text: tickText(t) }, g);
-    });
+    this.axisGroup.innerHTML = "";
+    U.plotAxes(this.axisGroup, this.speedF, this.speedF, 0, this.vmax, this.speedX, this.speedY);
   };
 
   /* The top of the speed plot: the largest speed of both curves, times ``headroom``. */

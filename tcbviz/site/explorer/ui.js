@@ -99,6 +99,25 @@
     });
   }
 
+  /* A plot's two axes on the time axis of the speed plot: the box (left, right, top, H, bottom
+   * of frame ``F``, in the plot's own units), values ``lo``..``hi`` up the left at ``Y(v)``, and
+   * times along the bottom at ``X(t)``; the speed plot and the graph view share it. */
+  function plotAxes(g, F, box, lo, hi, X, Y) {
+    var base = box.H - box.bottom;
+    el("svg:line", { x1: F.left, x2: F.W - F.right, y1: base, y2: base, "class": "tx-axis" }, g);
+    el("svg:line", { x1: F.left, x2: F.left, y1: box.top, y2: base, "class": "tx-axis" }, g);
+    ticks(lo, hi, 4).forEach(function (v) {
+      var y = Y(v);
+      el("svg:line", { x1: F.left - 4, x2: F.left, y1: y, y2: y, "class": "tx-axis" }, g);
+      el("svg:text", { x: F.left - 6, y: y + 4, "text-anchor": "end", "class": "tx-label", text: tickText(v) }, g);
+    });
+    ticks(F.t0, F.t1, Math.max(2, Math.floor((F.W - F.left) / 70))).forEach(function (t) {
+      var x = X(t);
+      el("svg:line", { x1: x, x2: x, y1: base, y2: base + 4, "class": "tx-axis" }, g);
+      el("svg:text", { x: x, y: box.H - 6, "text-anchor": "middle", "class": "tx-label", text: tickText(t) }, g);
+    });
+  }
+
   function pointsAttr(samples) {
     var out = new Array(samples.length);
     for (var k = 0; k < samples.length; k++) out[k] = samples[k].p[0] + "," + (samples[k].p[1] || 0);
@@ -139,5 +158,5 @@
   }
 
   ns.view = ns.view || {};
-  ns.view.ui = { SVG: SVG, RULE_COLOURS: RULE_COLOURS, SYMBOL: SYMBOL, BEADS: BEADS, ROWS: ROWS, KEY_LIMIT: KEY_LIMIT, PROGRESS_FROM: PROGRESS_FROM, EXPORTS_LIVE_UP_TO: EXPORTS_LIVE_UP_TO, LINK_KEYS: LINK_KEYS, HANDLES_UP_TO: HANDLES_UP_TO, TICKS_UP_TO: TICKS_UP_TO, NODES_UP_TO: NODES_UP_TO, HIT: HIT, ACTIVE: ACTIVE, el: el, fmt: fmt, tickText: tickText, speedOf: speedOf, niceStep: niceStep, ticks: ticks, samplesFor: samplesFor, track: track, addPaints: addPaints, addArrowheads: addArrowheads, pointsAttr: pointsAttr, chunkSize: chunkSize, chunksOf: chunksOf, chunkPoints: chunkPoints, hullBox: hullBox };
+  ns.view.ui = { SVG: SVG, RULE_COLOURS: RULE_COLOURS, SYMBOL: SYMBOL, BEADS: BEADS, ROWS: ROWS, KEY_LIMIT: KEY_LIMIT, PROGRESS_FROM: PROGRESS_FROM, EXPORTS_LIVE_UP_TO: EXPORTS_LIVE_UP_TO, LINK_KEYS: LINK_KEYS, HANDLES_UP_TO: HANDLES_UP_TO, TICKS_UP_TO: TICKS_UP_TO, NODES_UP_TO: NODES_UP_TO, HIT: HIT, ACTIVE: ACTIVE, el: el, fmt: fmt, tickText: tickText, speedOf: speedOf, niceStep: niceStep, ticks: ticks, samplesFor: samplesFor, track: track, addPaints: addPaints, addArrowheads: addArrowheads, plotAxes: plotAxes, pointsAttr: pointsAttr, chunkSize: chunkSize, chunksOf: chunksOf, chunkPoints: chunkPoints, hullBox: hullBox };
 })(globalThis);
