@@ -69,9 +69,7 @@ def pytest_accept_command(
 ) -> str:
     """The pytest command that approves a project's own figures (their tests re-draw them);
     ``mpl``: pytest-mpl's tests run by tcbviz (their folders are the markers')."""
-    out = " --tcbviz-mpl" if mpl else ""
-    if not mpl and baselines is not None and Path(baselines).absolute() != DEFAULT_BASELINES.absolute():
-        out = f" --tcbviz-baselines {_shown(Path(baselines).absolute())}"
+    out = _where_options(baselines, mpl)
     option = "--tcbviz-accept-stack" if stack else "--tcbviz-accept"
     named = " ".join(shlex.quote(n) for n in nodeids)
     return f"{_shown(Path(sys.executable))} -m pytest {option}{out}{(' ' + named) if named else ''}"
@@ -79,10 +77,17 @@ def pytest_accept_command(
 
 def pytest_prune_command(baselines: Path | str | None = None, *, mpl: bool = False) -> str:
     """The pytest command that removes a project's stale baselines (after a full, green run)."""
-    out = " --tcbviz-mpl" if mpl else ""
-    if not mpl and baselines is not None and Path(baselines).absolute() != DEFAULT_BASELINES.absolute():
-        out = f" --tcbviz-baselines {_shown(Path(baselines).absolute())}"
-    return f"{_shown(Path(sys.executable))} -m pytest --tcbviz-prune{out}"
+    return f"{_shown(Path(sys.executable))} -m pytest --tcbviz-prune{_where_options(baselines, mpl)}"
+
+
+def _where_options(baselines: Path | str | None, mpl: bool) -> str:
+    """The options that point a pytest run at its baselines: ``--tcbviz-mpl`` (each test's
+    pytest-mpl folder), else ``--tcbviz-baselines DIR`` unless it is the default folder."""
+    if mpl:
+        return " --tcbviz-mpl"
+    if baselines is not None and Path(baselines).absolute() != DEFAULT_BASELINES.absolute():
+        return f" --tcbviz-baselines {_shown(Path(baselines).absolute())}"
+    return ""
 
 
 def accept_stack_command(baselines: Path | str | None = None) -> str:

@@ -432,27 +432,25 @@ def _only_inside(stored: Any, rendered: Any, results: dict[str, Any], ctx: _Cont
     images = _image_frames(rendered.data)
     if not ctx.raster_drift or not (legends or images) or results.get("graphics") is None:
         return None
-    if _differences_inside(stored, results, ctx, images):
-        return f"images, which {_RESAMPLED}"
-    if legends and _differences_inside(stored, results, ctx, images + legends):
-        return _LEGENDS if not images else f"images and {_LEGENDS}"
-    return None
-
-
-def _differences_inside(
-    stored: Any, results: dict[str, Any], ctx: _Context, frames: list[list[float]]
-) -> bool:
-    """Whether the text-free layer's differing pixels all lie inside ``frames`` (2 px wide)."""
-    if not frames:
-        return False
     try:
         a = load_image(stored.graphics, "graphics baseline").astype(np.int16)
         b = load_image(results["graphics"], "graphics layer").astype(np.int16)
     except ImageComparisonError:
-        return False
+        return None
     if a.shape != b.shape:
-        return False
+        return None
     differing = np.abs(a - b).max(axis=2) > ctx.tol.channel
+    if images and _differences_inside(differing, ctx, images):
+        return f"images, which {_RESAMPLED}"
+    if legends and _differences_inside(differing, ctx, images + legends):
+        return _LEGENDS if not images else f"images and {_LEGENDS}"
+    return None
+
+
+def _differences_inside(differing: np.ndarray, ctx: _Context, frames: list[list[float]]) -> bool:
+    """Whether the differing pixels (a mask of the text-free layer) all lie inside
+    ``frames``, 2 px wide."""
+    differing = differing.copy()
     height, width = differing.shape
     for x0, y0, x1, y1 in frames:  # fractions of the PNG, origin bottom left; rows from the top
         left, right = max(0, int(x0 * width) - 2), min(width, int(np.ceil(x1 * width)) + 2)

@@ -30,11 +30,10 @@ KEYWORDS = frozenset(
     {"baseline_dir", "filename", "tolerance", "style", "savefig_kwargs", "remove_text", "deterministic",
      "backend", "extension", "hash_library", "results_always"}
 )  # fmt: skip
-UNUSED = ("tolerance", "deterministic", "hash_library", "results_always", "extension")
 ORIGINAL = pytest.StashKey[Any]()
 
 
-def _option(config: pytest.Config, name: str) -> Any:
+def pytest_mpl_option(config: pytest.Config, name: str) -> Any:
     """One of pytest-mpl's options, when pytest-mpl (which defines them) is installed."""
     try:
         return config.getoption(name)
@@ -42,7 +41,11 @@ def _option(config: pytest.Config, name: str) -> Any:
         return None
 
 
-def _ini(config: pytest.Config, name: str) -> Any:
+def _setting(config: pytest.Config, name: str) -> Any:
+    """pytest-mpl's setting ``name``: its option ``--name``, else its ini value ``name``."""
+    option = pytest_mpl_option(config, f"--{name}")
+    if option:
+        return option
     try:
         return config.getini(name)
     except ValueError:
@@ -58,11 +61,9 @@ def baseline_folder(item: pytest.Item) -> Path:
     given = marker.kwargs.get("baseline_dir") if marker else None
     if given:
         return here / given
-    path = _option(item.config, "--mpl-baseline-path") or _ini(item.config, "mpl-baseline-path")
+    path = _setting(item.config, "mpl-baseline-path")
     if path:
-        relative = _option(item.config, "--mpl-baseline-relative") or _ini(
-            item.config, "mpl-baseline-relative"
-        )
+        relative = _setting(item.config, "mpl-baseline-relative")
         return here / path if relative else Path(item.config.invocation_params.dir) / path
     return here / "baseline"
 
@@ -75,7 +76,7 @@ def figure_name(item: pytest.Item) -> str:
     marker = item.get_closest_marker("mpl_image_compare")
     filename = marker.kwargs.get("filename") if marker else None
     if filename is None:
-        if _option(item.config, "--mpl-use-full-test-name") or _ini(item.config, "mpl-use-full-test-name"):
+        if _setting(item.config, "mpl-use-full-test-name"):
             parts = [item.module.__name__, *([item.cls.__name__] if item.cls else []), item.name]
             filename = ".".join(parts)
         else:
@@ -86,11 +87,11 @@ def figure_name(item: pytest.Item) -> str:
 
 
 def default_style(config: pytest.Config) -> Any:
-    return _option(config, "--mpl-default-style") or _ini(config, "mpl-default-style") or "classic"
+    return _setting(config, "mpl-default-style") or "classic"
 
 
 def default_backend(config: pytest.Config) -> str:
-    return _option(config, "--mpl-default-backend") or _ini(config, "mpl-default-backend") or "agg"
+    return _setting(config, "mpl-default-backend") or "agg"
 
 
 @contextmanager

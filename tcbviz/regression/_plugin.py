@@ -172,9 +172,9 @@ def pytest_configure(config: pytest.Config) -> None:
         mpl=bool(config.getoption("tcbviz_mpl")),
     )
     if state.mpl:
-        from tcbviz.regression._mpl_compat import _option
+        from tcbviz.regression._mpl_compat import pytest_mpl_option
 
-        if _option(config, "--mpl"):
+        if pytest_mpl_option(config, "--mpl"):
             raise pytest.UsageError(
                 "--tcbviz-mpl and pytest-mpl's --mpl both compare the figures: choose one"
             )
@@ -272,17 +272,22 @@ class FigureRegression:
             rendered = figure
             own = figure.subject.approve_with is None  # else its client re-records it
         else:
+            from tcbviz.regression._user import check_name, kind_of
             from tcbviz.regression._user import rendered as user_rendered
 
             if name is None:
                 raise TypeError(
                     "check(figure, name=...) needs the baseline's name for a figure drawn by the test"
                 )
+            if not self._session.compare:  # --tcbviz-no-compare: a figure, named, not rendered
+                kind_of(figure)
+                self._node.user_properties.append((UNCOMPARED, check_name(name)))
+                return None
             rendered = user_rendered(figure, name, tolerance=tolerance, style=style, savefig=savefig)
             tolerance = None  # in the subject now
             own = True
         subject = rendered.subject
-        if not self._session.compare:  # --tcbviz-no-compare: drawn, named, not compared
+        if not self._session.compare:  # --tcbviz-no-compare: not compared
             self._node.user_properties.append((UNCOMPARED, subject.name))
             return None
         if subject.name in self._names:
@@ -319,8 +324,7 @@ class FigureRegression:
             return self._accept(outcome, rendered)
         verdict = {**record(outcome), "kind": kind, "test": self._node.nodeid if own else None}
         verdict["approve_with"] = client
-        verdict["baselines"], verdict["mpl"] = str(self.baselines), self._folder is not None
-        verdict["shared"] = self.shared
+        verdict.update(self._where())
         self._node.user_properties.append((RECORD, verdict))
         if outcome.passed and not outcome.drift:
             remove_results(self._session.results, name)
@@ -361,6 +365,11 @@ class FigureRegression:
             + f"\n{advice}"
         )
 
+    def _where(self) -> dict[str, Any]:
+        """What a verdict records of where it was judged: the folder, whether pytest-mpl's
+        marker chose it, and whether its name is a filename= several tests share."""
+        return {"baselines": str(self.baselines), "mpl": self._folder is not None, "shared": self.shared}
+
     def _converts(self, name: str) -> bool:
         """Whether accepting in hash-only mode turns this figure's PNG baselines into hashes."""
         if not self._session.hash_only:
@@ -398,8 +407,7 @@ class FigureRegression:
         verdict = {
             "name": name, "kind": kind, "status": "approved", "reasons": list(outcome.reasons),
             "drift": [], "stack": {}, "numbers": [], "test": self._node.nodeid,
-            "approve_with": rendered.subject.approve_with, "note": note,
-            "baselines": str(self.baselines), "mpl": self._folder is not None, "shared": self.shared,
+            "approve_with": rendered.subject.approve_with, "note": note, **self._where(),
         }  # fmt: skip
         self._node.user_properties.append((RECORD, verdict))
         return outcome

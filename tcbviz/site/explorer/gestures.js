@@ -368,7 +368,7 @@
       this.change(function (st) {
         keys.forEach(function (k) {
           var p = st.points[k], moved = [p[0] + dx].concat(p.length > 1 ? [p[1] + dy] : []);
-          if (snapping) moved = self.snap(moved.concat([0]).slice(0, 2)).slice(0, moved.length);
+          if (snapping) moved = self.snap(moved);
           st.points[k] = moved.concat(p.slice(moved.length));
         });
       },

@@ -97,12 +97,13 @@
     });
   };
 
-  /* The key to the arrows at the play dot, while they show. */
+  /* The key to the arrows at the play dot, while they show (drawn when that changes: not
+   * on every frame of play). */
   P.drawVectorKey = function () {
-    var g = this.vectorKey;
-    if (!g) return;
+    var g = this.vectorKey, shown = this.state.show.vectors && this.playTime !== null;
+    if (!g || (g.childNodes.length > 0) === shown) return;
     g.innerHTML = "";
-    if (!this.state.show.vectors || this.playTime === null) return;
+    if (!shown) return;
     [["tx-velocity", "velocity × Δ/3"], ["tx-acceleration", "acceleration × (Δ/3)²"]].forEach(function (item, k) {
       var y = this.overlayMap.H - 44 + 16 * k, x = this.overlayMap.W - 190;
       el("svg:line", { x1: x, x2: x + 22, y1: y - 4, y2: y - 4, "class": item[0], "stroke-width": 2, "marker-end": "url(#" + this.uid(item[0].slice(3) + "-head") + ")" }, g);
