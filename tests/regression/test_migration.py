@@ -247,3 +247,56 @@ def test_on_another_stack_a_hash_only_image_is_drift_and_the_data_still_guards(p
     drifted.stdout.fnmatch_lines(["*drift*SHA-256 differs*reported, not failed: the stack differs*"])
     _env_run(pytester, COLOUR="C3").assert_outcomes(failed=1)
     _env_run(pytester, PEAK="1.001").assert_outcomes(failed=1)
+
+
+# ---- hostile places: prune and hash-only meet a FIFO, a device, a folder or a link ------------
+
+
+def _hostile(path, kind, secret):
+    import os
+    import stat
+
+    if kind == "device":
+        path.unlink(missing_ok=True)
+        try:
+            os.mknod(path, stat.S_IFCHR | 0o600, os.makedev(1, 3))  # /dev/null's numbers
+        except PermissionError:  # a device node takes root (CI runs as root)
+            pytest.skip("making a device node needs root")
+        return
+    from test_hostile_store import _plant
+
+    _plant(path, kind, secret)
+
+
+@pytest.mark.parametrize("kind", ["fifo", "device", "folder", "symlink"])
+@pytest.mark.parametrize(
+    "layer", ["test_beta.test_pdf.png", "graphics/test_beta.test_pdf.png", "data/test_beta.test_pdf.json"]
+)
+def test_prune_leaves_what_is_not_a_file_where_a_stale_baseline_was(pytester, tmp_path, kind, layer):
+    """End to end through pytest: nothing hangs on a FIFO or a device, no link is followed
+    out of the folder, and what is not a regular file stays as it is."""
+    figures = _renamed(pytester)
+    secret = tmp_path / "secret.txt"
+    secret.write_text("outside the folder")
+    place = figures / layer
+    _hostile(place, kind, secret)
+    pruned = _run(pytester, "--tcbviz-prune")
+    pruned.assert_outcomes(passed=2)
+    assert "test_beta.test_pdf" not in _manifest(pytester)
+    assert place.exists() or place.is_symlink()  # left, not opened, not removed
+    assert secret.read_text() == "outside the folder"
+
+
+@pytest.mark.parametrize("kind", ["fifo", "folder", "symlink"])
+def test_hash_only_refuses_to_remove_what_is_not_a_png_it_wrote(pytester, tmp_path, kind):
+    pytester.makepyfile(test_wave=COLOURED)
+    _run(pytester, "--tcbviz-accept").assert_outcomes(passed=1)
+    secret = tmp_path / "secret.png"
+    secret.write_bytes(b"outside the folder")
+    place = pytester.path / "figures" / "wave.png"
+    _hostile(place, kind, secret)
+    refused = _run(pytester, "--tcbviz-accept", "--tcbviz-hash-only")
+    refused.assert_outcomes(failed=1)
+    refused.stdout.fnmatch_lines(["*figure 'wave': cannot write its baselines under*"])
+    assert place.exists() or place.is_symlink()
+    assert secret.read_bytes() == b"outside the folder"
