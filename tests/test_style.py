@@ -78,6 +78,17 @@ def test_no_script_is_over_700_lines_and_each_uses_the_one_namespace():
         assert "globalThis" in text, path.name
 
 
+def test_no_python_module_is_over_600_lines():
+    """The house rule for the package: a module one concern small enough to read whole."""
+    package = Path(__file__).resolve().parent.parent / "tcbviz"
+    long = {
+        str(p.relative_to(package)): n
+        for p in package.rglob("*.py")
+        if (n := p.read_text().count("\n")) > 600
+    }
+    assert long == {}
+
+
 def test_the_explorers_modules_pass_their_node_unit_tests():
     """state.js, keyio.js and export.js under node's own test runner (tests/site/js/)."""
     node = shutil.which("node")

@@ -190,3 +190,12 @@ def _differences(e: Any, a: Any, rtol: float, atol: float) -> tuple[Any, Any]:
         finite = np.isfinite(e) & np.isfinite(a)  # a non-finite number matches only itself
         bad = ~alike & ~(finite & (delta <= atol + rtol * np.abs(e)))
     return delta, bad
+
+
+def describe_data(data: DataDiff) -> str:
+    """``N of M values differ`` and what kind: the largest numeric difference when numbers
+    differ, else that texts or the structure do (a number's "largest by" would mislead)."""
+    head = f"{data.mismatches} of {data.compared} values differ"
+    if data.numbers_differing:
+        return f"{head} (largest by {data.max_abs:.3g})"
+    return f"{head} (texts, flags or structure; no number beyond the tolerance)"

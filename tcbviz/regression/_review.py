@@ -22,7 +22,7 @@ from typing import Any
 from tcbviz._atomic import write_inside
 from tcbviz._files import FileRefused, confined, read_regular
 from tcbviz.regression import _baseline as baseline
-from tcbviz.regression._compare import describe_data
+from tcbviz.regression._datadiff import describe_data
 from tcbviz.regression._images import ImageComparisonError, diff_image, load_image
 
 SUMMARY = "summary.json"

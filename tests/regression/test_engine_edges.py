@@ -13,8 +13,8 @@ import math
 import numpy as np
 import pytest
 
-from tcbviz.regression._compare import Tolerance, describe_data
-from tcbviz.regression._datadiff import compare_data, from_json, to_json
+from tcbviz.regression._compare import Tolerance
+from tcbviz.regression._datadiff import compare_data, describe_data, from_json, to_json
 from tcbviz.regression._images import compare_images
 
 NAN_PROJECT = """

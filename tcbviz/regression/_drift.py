@@ -1,0 +1,157 @@
+"""What another stack may change without the figure changing: the drift rules.
+
+The baselines' own stack draws the same figure as the same bytes, so there every difference
+is a real change. Another matplotlib or FreeType chooses some things itself: the text
+extents (and so where a legend's frame and its handles go), how an image is resampled, and
+which tick labels an axis picks. These rules say when a difference lies only in such a
+choice, so that :func:`tcbviz.regression._compare.judge` reports it instead of failing: the
+data layer compares everything the figure's own code decided (:func:`judge_data`), and the
+text-free layer's pixels may differ only inside the frames of what the stack lays out
+(:func:`only_inside`).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from tcbviz.regression._datadiff import DataDiff, compare_data, describe_data
+from tcbviz.regression._images import ImageComparisonError, load_image
+
+if TYPE_CHECKING:
+    from tcbviz.regression._compare import Tolerance, _Context
+
+
+_RESAMPLED = "this matplotlib resamples otherwise than the baselines'; the images' values are equal"
+
+
+def _comparable(data: dict[str, Any], ticks: bool = True, labels: bool = False) -> dict[str, Any]:
+    """The data as the data layer compares them.
+
+    Never the images' frames: a frame marks where the PNG holds an image, for the drift rule
+    of :func:`only_inside`; it follows from the axes recorded beside it and, in a PNG
+    cropped to ``savefig.bbox: tight``, from the extent of the text, which is the font's
+    choice. With ``ticks=False`` also without the record of which texts are tick labels (a
+    baseline recorded before tcbviz marked them), and with ``labels`` without those texts.
+    """
+    rest = {k: v for k, v in data.items() if k != "ticks" or ticks}
+    if isinstance(data.get("axes"), list):
+        rest["axes"] = [_frameless(ax) for ax in data["axes"]]
+    if isinstance(data.get("legends"), list):  # a legend's frame is laid out from its text
+        rest["legends"] = [
+            {k: v for k, v in lg.items() if k != "frame"} if isinstance(lg, dict) else lg
+            for lg in data["legends"]
+        ]
+    if labels:
+        chosen = set(data.get("ticks", []))
+        rest.pop("ticks", None)
+        rest["texts"] = [t for i, t in enumerate(data.get("texts", [])) if i not in chosen]
+    return rest
+
+
+def _frameless(ax: Any) -> Any:
+    if not isinstance(ax, dict) or not isinstance(ax.get("images"), list):
+        return ax
+    images = [
+        {k: v for k, v in im.items() if k != "frame"} if isinstance(im, dict) else im for im in ax["images"]
+    ]
+    return {**ax, "images": images}
+
+
+def library_choices_in_data(stored: Any, rendered: Any, ctx: _Context) -> list[str]:
+    """When the data differ only in the axes' tick labels and the stack that draws them
+    differs from the baselines', that is the library's choice, not the figure's: drift.
+
+    Matplotlib's locators and formatters pick the ticks of an axis (3.9 and 3.11 label a log
+    axis differently); everything the figure's own code draws must still agree.
+    """
+    if not ctx.raster_drift or "ticks" not in stored.data or "ticks" not in rendered.data:
+        return []
+    expected, actual = _comparable(stored.data, labels=True), _comparable(rendered.data, labels=True)
+    rest = compare_data(expected, actual, ctx.tol.data_rtol, ctx.tol.data_atol)
+    if not rest.equal:
+        return []
+    from tcbviz import _stacks as stacks
+
+    before, after = len(stored.data["ticks"]), len(rendered.data["ticks"])
+    return [
+        f"data: only the axes' tick labels differ ({before} -> {after} labels); the axis chooses them "
+        f"(reported, not failed: {stacks.describe(ctx.stack)})"
+    ]
+
+
+def _image_frames(data: Any) -> list[list[float]]:
+    if not isinstance(data, dict):
+        return []
+    return [
+        image["frame"] for ax in data.get("axes", []) for image in ax.get("images", []) if "frame" in image
+    ]
+
+
+def _legend_frames(data: Any) -> list[list[float]]:
+    if not isinstance(data, dict) or not isinstance(data.get("legends"), list):
+        return []
+    return [lg["frame"] for lg in data["legends"] if isinstance(lg, dict) and "frame" in lg]
+
+
+_LEGENDS = (
+    "legends, which are laid out from their entries' text extents, the font's choice; their "
+    "place, entries and handles' colours are data and agree"
+)
+
+
+def only_inside(stored: Any, rendered: Any, results: dict[str, Any], ctx: _Context) -> str | None:
+    """On a stack whose rasteriser differs, while the data agree: what the text-free layer's
+    differences all lie inside, if they do (within 2 px), else None. Images: the library
+    resampling the same values otherwise (matplotlib 3.9 and 3.11 do). Legends, this run's
+    frame and the baseline's: laid out from the width of the hidden text, which another
+    FreeType or matplotlib measures otherwise."""
+    legends = _legend_frames(rendered.data) + _legend_frames(stored.data)
+    images = _image_frames(rendered.data)
+    if not ctx.raster_drift or not (legends or images) or results.get("graphics") is None:
+        return None
+    try:
+        a = load_image(stored.graphics, "graphics baseline").astype(np.int16)
+        b = load_image(results["graphics"], "graphics layer").astype(np.int16)
+    except ImageComparisonError:
+        return None
+    if a.shape != b.shape:
+        return None
+    differing = np.abs(a - b).max(axis=2) > ctx.tol.channel
+    if images and _differences_inside(differing, ctx, images):
+        return f"images, which {_RESAMPLED}"
+    if legends and _differences_inside(differing, ctx, images + legends):
+        return _LEGENDS if not images else f"images and {_LEGENDS}"
+    return None
+
+
+def _differences_inside(differing: np.ndarray, ctx: _Context, frames: list[list[float]]) -> bool:
+    """Whether the differing pixels (a mask of the text-free layer) all lie inside
+    ``frames``, 2 px wide."""
+    differing = differing.copy()
+    height, width = differing.shape
+    for x0, y0, x1, y1 in frames:  # fractions of the PNG, origin bottom left; rows from the top
+        left, right = max(0, int(x0 * width) - 2), min(width, int(np.ceil(x1 * width)) + 2)
+        top, bottom = (
+            max(0, int(height - y1 * height) - 2),
+            min(height, int(np.ceil(height - y0 * height)) + 2),
+        )
+        differing[top:bottom, left:right] = False
+    return int(differing.sum()) <= ctx.tol.graphics_pixels
+
+
+def judge_data(stored: Any, rendered: Any, tol: Tolerance) -> tuple[DataDiff | None, list[str]]:
+    """The data layer: its diff and what fails. The images' and legends' frames are not
+    compared, and a baseline recorded before tcbviz marked the tick labels (no ``ticks``) or
+    recorded its legends (no ``legends``) is compared without them (see :func:`_comparable`)."""
+    if stored.data_error is not None:
+        return None, [f"data: {stored.data_error}"]
+    marked = "ticks" in stored.data
+    expected, actual = _comparable(stored.data), _comparable(rendered.data, ticks=marked)
+    if "legends" not in stored.data:  # a baseline recorded before legends were data
+        actual.pop("legends", None)
+    data = compare_data(expected, actual, tol.data_rtol, tol.data_atol)
+    if data.equal:
+        return data, []
+    return data, [f"data: {describe_data(data)}; first: {data.details[0]}"]
