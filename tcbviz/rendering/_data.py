@@ -169,16 +169,49 @@ def _saved_box(figure: Any) -> tuple[float, float, float, float] | None:
     return float(tight.x0), float(tight.y0), float(tight.width), float(tight.height)
 
 
+def _fixed(locator: Any) -> bool:
+    """Whether the tick positions are the code's: a FixedLocator (``set_xticks``), also inside
+    the locator a polar axis wraps around it (``RadialLocator.base``, ``ThetaLocator.base``)."""
+    from matplotlib.ticker import FixedLocator
+
+    for _ in range(4):
+        if isinstance(locator, FixedLocator):
+            return True
+        locator = getattr(locator, "base", None)
+    return False
+
+
+def _labels_are_the_codes(axis: Any, which: str) -> bool:
+    """Whether the figure's code wrote this axis's ``which`` ("major", "minor") tick labels.
+
+    Fixed strings (``set_xticklabels``, ``set_xticks(labels=…)``, ``set_thetagrids(labels=…)``
+    install a FuncFormatter over a dict of them, or a FixedFormatter where the positions are
+    not fixed), categories, or the code's own format at the code's own positions. Everything
+    else, the default locators and formatters, is the axis's choice, which another matplotlib
+    may make otherwise (3.9 and 3.11 label a log axis differently).
+    """
+    from matplotlib.category import StrCategoryFormatter
+    from matplotlib.ticker import FixedFormatter, FormatStrFormatter, FuncFormatter, StrMethodFormatter
+
+    formatter = axis.get_major_formatter() if which == "major" else axis.get_minor_formatter()
+    locator = axis.get_major_locator() if which == "major" else axis.get_minor_locator()
+    if isinstance(formatter, FixedFormatter | StrCategoryFormatter):
+        return True
+    return isinstance(formatter, FuncFormatter | StrMethodFormatter | FormatStrFormatter) and _fixed(locator)
+
+
 def _tick_labels(fig: Any) -> list[Any]:
-    """Every visible tick label of every axis: text the axis locator and formatter chose."""
+    """Every visible tick label that the axis chose (its locator and formatter, not the code)."""
     found = []
     for ax in fig.axes:
         for axis in (getattr(ax, name, None) for name in ("xaxis", "yaxis", "zaxis")):
             if axis is None:
                 continue
-            for text in [*axis.get_majorticklabels(), *axis.get_minorticklabels()]:
-                if text.get_visible() and text.get_text().strip():
-                    found.append(text)
+            for which in ("major", "minor"):
+                if _labels_are_the_codes(axis, which):
+                    continue
+                texts = axis.get_majorticklabels() if which == "major" else axis.get_minorticklabels()
+                found += [t for t in texts if t.get_visible() and t.get_text().strip()]
     return found
 
 
@@ -225,7 +258,8 @@ def figure_data(fig: Any) -> dict[str, Any]:
 
     Every axes' position and limits, every line's vertices, every collection's offsets and
     paths, every patch's outline, every visible text with its position (and, under ``ticks``,
-    which of them are tick labels, chosen by the axis, not the figure's code): what the data layer
+    which of them are tick labels the axis chose, not the figure's code: see
+    :func:`_labels_are_the_codes`): what the data layer
     of the regression tests compares. It is read from the finished figure, so it holds what
     is drawn, not what a builder meant to draw. Call it right after the figure was saved as
     PNG: drawing settles some positions (axes titles), and a later draw with other artists

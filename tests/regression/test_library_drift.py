@@ -51,7 +51,8 @@ def _store(tmp_path, figure, name):
 
 def _stacks(kind="2d"):
     same = stacks.for_kind(kind)
-    other = {**same, "matplotlib": "3.9.4", "freetype": "2.6.1"}
+    # another matplotlib and FreeType than the running ones, whichever those are
+    other = {**same, "matplotlib": f"{same['matplotlib']}-other", "freetype": f"{same['freetype']}-other"}
     return same, other
 
 
@@ -67,6 +68,43 @@ def test_tick_labels_the_axis_chose_differently_are_drift_on_another_matplotlib(
     # a text of the figure's own (its title) is no library choice, on any stack
     retitled = rendered(_decay(label="decay!"), "decay")
     assert not judge(stored, retitled, current_stack=other).passed
+
+
+def _compass(how: str, east: str = "N-E") -> Figure:
+    """A figure whose code writes its tick labels, in one of the ways matplotlib offers."""
+    from matplotlib.ticker import FixedFormatter, FixedLocator, FuncFormatter
+
+    names = ["N", east, "E", "S-E"]
+    fig = Figure(figsize=(4, 3), dpi=80)
+    ax = fig.add_subplot(projection="polar" if how == "thetagrids" else None)
+    ax.plot([0, 1, 2, 3], [1, 3, 2, 4])
+    if how == "thetagrids":
+        ax.set_thetagrids([0, 45, 90, 135], labels=names)
+    elif how == "set_xticks":
+        ax.set_xticks([0, 1, 2, 3], labels=names)
+    elif how == "FixedFormatter":
+        ax.xaxis.set_major_locator(FixedLocator([0, 1, 2, 3]))
+        ax.xaxis.set_major_formatter(FixedFormatter(names))
+    else:  # the code's own format at the code's own positions
+        ax.xaxis.set_major_locator(FixedLocator([0, 1, 2, 3]))
+        ax.xaxis.set_major_formatter(FuncFormatter(lambda x, _: names[int(x)]))
+    return fig
+
+
+@pytest.mark.parametrize("how", ["set_xticks", "thetagrids", "FixedFormatter", "FuncFormatter"])
+def test_tick_labels_the_code_wrote_are_data_on_every_stack(tmp_path, how):
+    """Oracle: the labels are the code's strings, so "N-E" becoming "NE" is a change of the
+    figure on every stack, while the axis's own labels of the other axis stay its choice."""
+    stored = _store(tmp_path, _compass(how), "compass")
+    marked = {stored.data["texts"][i]["text"] for i in stored.data.get("ticks", [])}
+    assert not marked & {"N", "N-E", "E", "S-E"}  # not recorded as the axis's choice
+    assert marked  # the y axis's labels are (the default locator and formatter)
+    same, other = _stacks()
+    renamed = rendered(_compass(how, east="NE"), "compass")
+    for stack in (same, other):
+        verdict = judge(stored, renamed, current_stack=stack)
+        assert not verdict.passed and any("data:" in r for r in verdict.reasons), verdict.drift
+    assert judge(stored, rendered(_compass(how), "compass"), current_stack=other).passed
 
 
 def test_an_image_resampled_otherwise_is_drift_but_a_change_beside_it_fails(tmp_path):
