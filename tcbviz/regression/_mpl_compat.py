@@ -14,6 +14,17 @@ The keywords: ``baseline_dir``, ``filename``, ``style``, ``backend``, ``remove_t
 pytest-mpl; ``tolerance`` (an RMS of the image) and ``deterministic`` have no counterpart
 (the layers have their own tolerances; tcbviz's saves hold no timestamp) and are taken and
 not used; ``hash_library``, ``results_always`` and ``extension`` likewise.
+
+pytest-mpl's options, where they have a meaning (:func:`configure`): ``--mpl-baseline-path``
+(with ``--mpl-baseline-relative``), ``--mpl-use-full-test-name``, ``--mpl-default-style``
+and ``--mpl-default-backend`` as above; ``--mpl-generate-path=DIR`` accepts every figure
+into ``DIR`` (one folder for all, as pytest-mpl writes it); ``--mpl-results-path=DIR`` is
+where failed figures' results and the review page go; ``--mpl-generate-summary`` takes
+pytest-mpl's formats: ``json`` writes ``results.json`` there (every figure's verdict, keyed
+by test, with pytest-mpl's keys where they have a meaning), ``html`` and ``basic-html`` are
+tcbviz's review page, written whenever a figure fails or drifts. Where pytest-mpl is not
+installed tcbviz defines these options and pytest-mpl's ini names itself
+(:func:`add_options`), so that a project that removed it keeps its flags and configuration.
 """
 
 from __future__ import annotations
@@ -26,6 +37,21 @@ from typing import Any
 
 import pytest
 
+#: pytest-mpl's command-line options that tcbviz reads, and how they store (its own, 0.19).
+OPTIONS = {
+    "mpl-baseline-path": "store", "mpl-baseline-relative": "store_true", "mpl-generate-path": "store",
+    "mpl-results-path": "store", "mpl-generate-summary": "store", "mpl-use-full-test-name": "store_true",
+    "mpl-default-style": "store", "mpl-default-backend": "store",
+}  # fmt: skip
+#: pytest-mpl's ini names and their types: those tcbviz reads, and those it takes unused.
+INI = {
+    "mpl-baseline-path": "string", "mpl-results-path": "string", "mpl-generate-summary": "string",
+    "mpl-use-full-test-name": "bool", "mpl-default-style": "string", "mpl-default-backend": "string",
+    "mpl-default-tolerance": "string", "mpl-results-always": "string", "mpl-hash-library": "string",
+    "mpl-deterministic": "bool",
+}  # fmt: skip
+SUMMARIES = ("html", "json", "basic-html")
+_RECORDED = ("name", "status", "reasons", "drift", "numbers", "stack", "baselines")  # in results.json
 KEYWORDS = frozenset(
     {"baseline_dir", "filename", "tolerance", "style", "savefig_kwargs", "remove_text", "deterministic",
      "backend", "extension", "hash_library", "results_always"}
@@ -50,6 +76,77 @@ def _setting(config: pytest.Config, name: str) -> Any:
         return config.getini(name)
     except ValueError:
         return None
+
+
+def add_options(parser: pytest.Parser) -> None:
+    """pytest-mpl's options and ini names, for a run without pytest-mpl installed."""
+    group = parser.getgroup("tcbviz", "figure regression tests (tcbviz)")
+    for name, action in OPTIONS.items():
+        group.addoption(
+            f"--{name}", action=action, default=None, help=f"pytest-mpl's {name}, read under --tcbviz-mpl"
+        )
+    for name, kind in INI.items():
+        parser.addini(name, f"pytest-mpl's {name} (--tcbviz-mpl)", type=kind, default=None)  # type: ignore[arg-type]
+
+
+def configure(config: pytest.Config, state: Any) -> None:
+    """Read pytest-mpl's options into the session (``state``) for ``--tcbviz-mpl``.
+
+    Paths given on the command line are relative to where pytest runs, as pytest-mpl has
+    them; ``--mpl-generate-path`` turns accepting on, into that folder.
+    """
+    if pytest_mpl_option(config, "--mpl"):
+        raise pytest.UsageError("--tcbviz-mpl and pytest-mpl's --mpl both compare the figures: choose one")
+    here = Path(config.invocation_params.dir)
+    generate = pytest_mpl_option(config, "--mpl-generate-path")
+    if generate:
+        state.accept, state.generated = True, here / generate
+    results = _setting(config, "mpl-results-path")
+    if results:
+        state.results = here / results
+    summary = _setting(config, "mpl-generate-summary")
+    if summary:
+        formats = {part.strip().lower() for part in str(summary).split(",") if part.strip()}
+        unknown = sorted(formats - set(SUMMARIES))
+        if unknown:
+            raise pytest.UsageError(
+                f"--mpl-generate-summary: {unknown[0]!r} is not one of {', '.join(SUMMARIES)} "
+                f"(got {summary!r})"
+            )
+        state.summaries = frozenset(formats)
+    config.addinivalue_line("markers", "mpl_image_compare: pytest-mpl's marker, run by tcbviz (--tcbviz-mpl)")
+
+
+def write_summary(state: Any) -> Path | None:
+    """``results.json`` for ``--mpl-generate-summary=json``: every figure's verdict keyed by
+    its test, with pytest-mpl's keys (``status``, ``status_msg``, ``baseline_image``,
+    ``result_image``, ``diff_image``, image paths relative to the results folder) and
+    tcbviz's own (``tcbviz``: the layers' reasons, the drift, the numbers, the stack)."""
+    import json
+
+    from tcbviz._atomic import write_inside
+
+    if "json" not in state.summaries:
+        return None
+    summary = {}
+    for r in state.records:
+        folder = Path(state.results) / r["name"]
+        images = {
+            f"{kind}_image": f"{r['name']}/{kind}.png"
+            for kind in ("baseline", "result", "diff")
+            if (folder / f"{kind}.png").is_file()
+        }
+        status = {"drift": "passed", "approved": "passed"}.get(r["status"], r["status"])
+        summary[r.get("test") or r["name"]] = {
+            "status": status,
+            "status_msg": "; ".join(r["reasons"] or r["drift"]) or None,
+            **images,
+            "tcbviz": {k: r.get(k) for k in _RECORDED},
+        }
+    path = Path(state.results) / "results.json"
+    Path(state.results).mkdir(parents=True, exist_ok=True)
+    write_inside(state.results, path, json.dumps(summary, indent=2, sort_keys=True).encode())
+    return path
 
 
 def baseline_folder(item: pytest.Item) -> Path:

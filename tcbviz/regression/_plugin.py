@@ -45,6 +45,9 @@ class _Session:
     compare: bool = True  # --tcbviz-no-compare: the tests run, no figure is compared
     hash_only: bool = False  # --tcbviz-hash-only: accepted images are kept as hashes, not PNGs
     mpl: bool = False  # --tcbviz-mpl: pytest-mpl's marker is run by tcbviz
+    generated: Path | None = None  # --mpl-generate-path: every pytest-mpl figure accepted here
+    summaries: frozenset[str] = frozenset()  # --mpl-generate-summary's formats
+    summary_path: Path | None = None  # where results.json went
     prune: bool = False  # --tcbviz-prune: remove stale baselines after a full, green run
     not_compared: int = 0
     review_error: str = ""
@@ -84,7 +87,7 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         type="bool",
         default=False,
     )
-    group = parser.getgroup("tcbviz")
+    group = parser.getgroup("tcbviz", "figure regression tests (tcbviz)")
     group.addoption(
         "--tcbviz-baselines",
         metavar="DIR",
@@ -148,6 +151,17 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         "the OpenGL renderer differ from the baselines' (default: report it)",
     )
 
+    from importlib.util import find_spec
+
+    try:
+        mpl_present = find_spec("pytest_mpl") is not None
+    except (ImportError, ValueError):  # a broken or blocked install: not there
+        mpl_present = False
+    if not mpl_present:  # else pytest-mpl defines its own options
+        from tcbviz.regression._mpl_compat import add_options
+
+        add_options(parser)
+
 
 def pytest_configure(config: pytest.Config) -> None:
     config.addinivalue_line(
@@ -172,15 +186,9 @@ def pytest_configure(config: pytest.Config) -> None:
         mpl=bool(config.getoption("tcbviz_mpl")),
     )
     if state.mpl:
-        from tcbviz.regression._mpl_compat import pytest_mpl_option
+        from tcbviz.regression._mpl_compat import configure
 
-        if pytest_mpl_option(config, "--mpl"):
-            raise pytest.UsageError(
-                "--tcbviz-mpl and pytest-mpl's --mpl both compare the figures: choose one"
-            )
-        config.addinivalue_line(
-            "markers", "mpl_image_compare: pytest-mpl's marker, run by tcbviz (--tcbviz-mpl)"
-        )
+        configure(config, state)
     if state.prune and not state.compare:
         raise pytest.UsageError("--tcbviz-prune needs the figures compared: drop --tcbviz-no-compare")
     config.stash[_SESSION] = state
@@ -457,7 +465,7 @@ def pytest_pyfunc_call(pyfuncitem: pytest.Function) -> bool | None:
     if state.mpl and pyfuncitem.get_closest_marker("mpl_image_compare") is not None:
         from tcbviz.regression import _mpl_compat as compat
 
-        folder = compat.baseline_folder(pyfuncitem)
+        folder = state.generated or compat.baseline_folder(pyfuncitem)
         compat.run(
             pyfuncitem, FigureRegression(state, pyfuncitem, _cache_of(pyfuncitem.config), baselines=folder)
         )

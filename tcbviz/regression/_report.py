@@ -183,6 +183,13 @@ class Report:
             )
         except OSError as exc:
             state.review_error = f"review page not written: {exc.filename}: {exc.strerror or exc}"
+        if state.summaries:
+            from tcbviz.regression._mpl_compat import write_summary
+
+            try:
+                state.summary_path = write_summary(state)
+            except OSError as exc:
+                state.review_error += f" results.json not written: {exc.filename}: {exc.strerror or exc}"
 
     def _stale(self, config: pytest.Config) -> None:
         """The baselines of figures drawn by tests that no test checked in this run, when the
@@ -247,6 +254,8 @@ class Report:
             write(state.review_error)
         elif failed or drifted:
             write(f"review page: {state.results / 'index.html'}")
+        if state.summary_path is not None:
+            write(f"a JSON report of every figure (--mpl-generate-summary=json): {state.summary_path}")
 
     def _approved(self, write: Any) -> None:
         """What --tcbviz-accept wrote, and what it did to image baselines it found unrecorded."""

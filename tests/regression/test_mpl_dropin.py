@@ -205,3 +205,88 @@ def test_an_unknown_keyword_is_named(pytester):
     result.stdout.fnmatch_lines(
         ["*TypeError: mpl_image_compare takes pytest-mpl's keywords only*got tolerence=*"]
     )
+
+
+def test_generate_path_accepts_every_figure_into_one_folder(pytester):
+    """``--mpl-generate-path=DIR``: as pytest-mpl writes its PNGs, every figure into DIR, here
+    with all three layers; the folder then serves as ``--mpl-baseline-path``."""
+    pytester.makepyfile(test_plots=SUITE)
+    made = _run(pytester, "--tcbviz-mpl", "--mpl-generate-path=generated")
+    made.assert_outcomes(passed=7)
+    generated = pytester.path / "generated"
+    names = NAMES["baseline"] | NAMES["other"]
+    assert set(json.loads((generated / "MANIFEST.json").read_text())["figures"]) == names
+    assert {p.stem for p in (generated / "data").iterdir()} == names
+    assert not (pytester.path / "baseline").exists()
+    _run(pytester, "--tcbviz-mpl", "--mpl-baseline-path=generated", "-k", "not scatter").assert_outcomes(
+        passed=6
+    )
+
+
+def test_results_path_and_a_json_summary_say_what_failed_and_where(pytester):
+    """``--mpl-results-path`` holds the failed figures' results and the review page;
+    ``--mpl-generate-summary=json`` adds ``results.json`` with pytest-mpl's keys (oracle:
+    the test outcomes, and the files named there exist)."""
+    _suite(pytester)
+    _run(pytester, "--tcbviz-mpl", "--tcbviz-accept").assert_outcomes(passed=7)
+    changed = _run(
+        pytester, "--tcbviz-mpl", "--mpl-results-path=res", "--mpl-generate-summary=json,html", PEAK="1.001"
+    )
+    changed.assert_outcomes(failed=6, passed=1)
+    res = pytester.path / "res"
+    changed.stdout.fnmatch_lines(
+        [f"*review page: {res / 'index.html'}*", f"*JSON report*{res / 'results.json'}*"]
+    )
+    summary = json.loads((res / "results.json").read_text())
+    assert set(summary) == {f"test_plots.py::{n}" for n in ("test_line", "test_scatter", "test_styled",
+                            "test_classic_by_default", "test_param[one]", "test_param[two]")}  # fmt: skip
+    for entry in summary.values():
+        assert entry["status"] == "failed" and "data:" in entry["status_msg"]
+        assert (res / entry["result_image"]).is_file() and (res / entry["baseline_image"]).is_file()
+    assert (res / "index.html").is_file() and not (pytester.path / ".tcbviz-results").exists()
+
+
+def test_a_summary_format_pytest_mpl_lacks_is_a_usage_error(pytester):
+    pytester.makepyfile(test_plots=SUITE)
+    bad = _run(pytester, "--tcbviz-mpl", "--mpl-generate-summary=json,pdf")
+    bad.stderr.fnmatch_lines(["*--mpl-generate-summary: 'pdf' is not one of html, json, basic-html*"])
+
+
+GONE = """
+import sys
+
+
+class Gone:
+    def find_spec(self, name, path=None, target=None):
+        if name.partition(".")[0] == "pytest_mpl":
+            raise ModuleNotFoundError(name)
+
+
+sys.meta_path.insert(0, Gone())
+"""
+
+
+def test_without_pytest_mpl_installed_its_flags_and_ini_names_still_work(pytester):
+    """A project that removed pytest-mpl keeps its flags and its ini configuration: tcbviz
+    defines them (oracle: pytest accepts them with warnings as errors, and the figures land
+    where they say)."""
+    pytester.makepyfile(test_plots=SUITE)
+    pytester.makeini("[pytest]\nmpl-results-path = from-ini\nmpl-default-tolerance = 5\n")
+    # pytest-mpl made unimportable and its plugin not loaded, as if not installed: a plugin
+    # loaded first (-p) puts a finder that refuses it ahead of every other, pytest's own too
+    pytester.makepyfile(gone=GONE)
+    code = (
+        "import sys, pytest; sys.exit(pytest.main(['-p', 'gone', '-p', 'no:pytest_mpl', '-p', "
+        "'no:cacheprovider', '-W', 'error', '--tcbviz-mpl', '--mpl-generate-path=generated', "
+        "'--mpl-use-full-test-name']))"
+    )
+    import sys
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setenv("COMPARING", "1")
+        done = pytester.run(sys.executable, "-c", code)
+    assert done.ret == 0, done.stdout.str() + done.stderr.str()
+    manifest = json.loads((pytester.path / "generated" / "MANIFEST.json").read_text())["figures"]
+    assert "test_plots.test_line" in manifest  # --mpl-use-full-test-name was read
+    broken = pytester.run(sys.executable, "-c", code.replace("--mpl-generate-path=generated", "--mpl-bogus"))
+    assert broken.ret != 0 and "--mpl-bogus" in broken.stderr.str()
