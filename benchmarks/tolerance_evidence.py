@@ -27,7 +27,8 @@ from pathlib import Path
 from tcbviz._atomic import write_bytes_atomic
 from tcbviz.figures import REGISTRY, render
 from tcbviz.regression import _baseline as baseline
-from tcbviz.regression._compare import DEFAULT_TOLERANCE, compare_data
+from tcbviz.regression._compare import DEFAULT_TOLERANCE
+from tcbviz.regression._datadiff import compare_data
 from tcbviz.regression._images import compare_images
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))  # the suite's mutations

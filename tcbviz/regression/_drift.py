@@ -54,7 +54,8 @@ def _frameless(ax: Any) -> Any:
     if not isinstance(ax, dict) or not isinstance(ax.get("images"), list):
         return ax
     images = [
-        {k: v for k, v in im.items() if k != "frame"} if isinstance(im, dict) else im for im in ax["images"]
+        {k: v for k, v in im.items() if k not in ("frame", "drawn")} if isinstance(im, dict) else im
+        for im in ax["images"]
     ]
     return {**ax, "images": images}
 
@@ -144,7 +145,8 @@ def _differences_inside(differing: np.ndarray, ctx: _Context, frames: list[list[
 def judge_data(stored: Any, rendered: Any, tol: Tolerance) -> tuple[DataDiff | None, list[str]]:
     """The data layer: its diff and what fails. The images' and legends' frames are not
     compared, and a baseline recorded before tcbviz marked the tick labels (no ``ticks``) or
-    recorded its legends (no ``legends``) is compared without them (see :func:`_comparable`)."""
+    recorded its legends (no ``legends``) is compared without them (see :func:`_comparable`).
+    An image's values are compared as drawn, whatever its origin and extent's direction."""
     if stored.data_error is not None:
         return None, [f"data: {stored.data_error}"]
     marked = "ticks" in stored.data
@@ -154,4 +156,22 @@ def judge_data(stored: Any, rendered: Any, tol: Tolerance) -> tuple[DataDiff | N
     data = compare_data(expected, actual, tol.data_rtol, tol.data_atol)
     if data.equal:
         return data, []
-    return data, [f"data: {describe_data(data)}; first: {data.details[0]}"]
+    return data, [
+        f"data: {describe_data(data)}; first: {data.details[0]}",
+        *_read_in_stored_order(stored, rendered),
+    ]
+
+
+def _read_in_stored_order(stored: Any, rendered: Any) -> list[str]:
+    """Why an image's values may differ only in their order: the baseline was recorded
+    before tcbviz read images as drawn (no ``drawn``), and this one had to be flipped."""
+    pairs = zip(stored.data.get("axes") or [], rendered.data.get("axes") or [])
+    for k, (old, new) in enumerate(pairs):
+        for j, (a, b) in enumerate(zip(old.get("images") or [], new.get("images") or [])):
+            if isinstance(a, dict) and isinstance(b, dict) and "drawn" not in a and b.get("drawn"):
+                return [
+                    f"data: axes {k} image {j} was recorded in its stored order, before tcbviz read "
+                    f"images as drawn; this one is drawn with its {' and '.join(b['drawn'])} the other "
+                    "way round: accept it again (--tcbviz-accept) to record it as drawn"
+                ]
+    return []

@@ -36,7 +36,8 @@ def check_figures_equal(
     -------
     EqualityCheck
     """
-    from tcbviz.regression._compare import DEFAULT_TOLERANCE, compare_data
+    from tcbviz.regression._compare import DEFAULT_TOLERANCE
+    from tcbviz.regression._datadiff import compare_data
     from tcbviz.regression._images import ImageComparisonError, compare_images
     from tcbviz.regression._user import kind_of, rendered
 

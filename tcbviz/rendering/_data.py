@@ -73,10 +73,28 @@ def _patch(patch: Any) -> dict[str, Any]:
     }
 
 
+def _as_drawn(image: Any, array: np.ndarray) -> tuple[np.ndarray, list[float], list[str]]:
+    """The image's values as it is drawn: row 0 at the bottom of its extent in data
+    coordinates and column 0 at its left, with the extent as (left, right, bottom, top); and
+    what was flipped to get there. ``origin="upper"`` puts row 0 at the extent's last y, and
+    an extent may run backwards: two images that draw one picture (an artist that flips its
+    array for ``origin="upper"``) are then the same data."""
+    x0, x1, y0, y1 = (float(v) for v in image.get_extent())
+    flipped = []
+    row_0_y, other_y = (y1, y0) if getattr(image, "origin", "lower") == "upper" else (y0, y1)
+    if row_0_y > other_y:
+        array, flipped = array[::-1], ["rows"]
+    if x0 > x1:
+        array, flipped = array[:, ::-1], [*flipped, "columns"]
+    return array, [min(x0, x1), max(x0, x1), min(y0, y1), max(y0, y1)], flipped
+
+
 def _image(image: Any, saved: tuple[float, float, float, float] | None) -> dict[str, Any]:
-    """An image's placement, colour mapping and values, block-averaged to at most 16 × 16,
-    and where it is drawn (``frame``, see :func:`_frame`; ``saved`` is :func:`_saved_box`)."""
-    array = np.ma.filled(np.ma.asarray(image.get_array(), dtype=np.float64), np.nan)
+    """An image's placement, colour mapping and values as drawn (:func:`_as_drawn`),
+    block-averaged to at most 16 × 16, and where it is drawn (``frame``, see :func:`_frame`;
+    ``saved`` is :func:`_saved_box`)."""
+    stored = np.ma.filled(np.ma.asarray(image.get_array(), dtype=np.float64), np.nan)
+    array, extent, flipped = _as_drawn(image, stored)
     rows, cols = array.shape[:2]
     step_r, step_c = max(1, -(-rows // 16)), max(1, -(-cols // 16))
     blocks = [
@@ -84,11 +102,12 @@ def _image(image: Any, saved: tuple[float, float, float, float] | None) -> dict[
         for r in range(0, rows, step_r)
     ]
     entry = {
-        "extent": _numbers(image.get_extent()),
+        "extent": _numbers(extent),
         "shape": list(array.shape),
         "clim": _no_nan(_numbers([np.nan if v is None else v for v in image.get_clim()])),
         "cmap": image.get_cmap().name,
         "values": _no_nan(_numbers(blocks)),  # a fully masked block is None, not NaN (JSON)
+        "drawn": flipped,  # not compared: what reading it as drawn flipped
     }
     frame = _frame(image, saved)
     if frame is not None:

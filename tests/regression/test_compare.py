@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from tcbviz.regression._compare import FigureMismatch, compare_data
+from tcbviz.regression._compare import FigureMismatch
+from tcbviz.regression._datadiff import compare_data
 from tcbviz.regression._images import ImageComparisonError, compare_images, diff_image, load_image
 
 

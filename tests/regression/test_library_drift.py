@@ -282,3 +282,43 @@ def test_a_baseline_recorded_before_legends_were_data_still_passes(tmp_path):
     again = Baselines(tmp_path / "figures").load("legended")
     same, _ = _stacks()
     assert judge(again, rendered(_legended(), "legended"), current_stack=same).passed
+
+
+def _picture(origin: str, flip_array: bool, extent=(0, 9, 0, 12)) -> Figure:
+    """An image drawn with ``origin``; with ``flip_array`` its array is flipped first, as an
+    artist that keeps one picture for both origins does (mpl-scatter-density's)."""
+    fig = Figure(figsize=(4, 3), dpi=80)
+    ax = fig.add_subplot()
+    values = np.add.outer(np.arange(12.0) ** 2, np.arange(9.0))
+    ax.imshow(values[::-1] if flip_array else values, origin=origin, extent=extent, vmin=0, vmax=130)
+    return fig
+
+
+def test_an_image_is_data_as_drawn_whatever_its_origin(tmp_path):
+    """Oracle: the picture. One picture drawn with either origin (the array flipped for
+    "upper") is the same data and the same pixels; the same array with the other origin is
+    another picture, and fails on every stack; so does an extent that runs the other way."""
+    stored = _store(tmp_path, _picture("lower", flip_array=False), "picture")
+    assert stored.data["axes"][0]["images"][0]["drawn"] == []
+    same, other = _stacks()
+    upper = rendered(_picture("upper", flip_array=True), "picture")
+    assert upper.data["axes"][0]["images"][0]["drawn"] == ["rows"]
+    assert judge(stored, upper, current_stack=same).passed
+    turned = rendered(_picture("upper", flip_array=False), "picture")
+    for stack in (same, other):
+        assert not judge(stored, turned, current_stack=stack).passed
+    mirrored = rendered(_picture("lower", flip_array=False, extent=(9, 0, 0, 12)), "picture")
+    assert mirrored.data["axes"][0]["images"][0]["drawn"] == ["columns"]
+    assert not judge(stored, mirrored, current_stack=same).passed
+
+
+def test_an_image_recorded_in_stored_order_says_to_accept_it_again(tmp_path):
+    """A baseline recorded before images were read as drawn (no ``drawn``, values in their
+    stored order): where the order differs, the failure says why and what to do."""
+    stored = _store(tmp_path, _picture("upper", flip_array=False), "picture")
+    image = stored.data["axes"][0]["images"][0]
+    image.pop("drawn")
+    image["values"] = image["values"][::-1]  # as the earlier reading stored an "upper" image
+    verdict = judge(stored, rendered(_picture("upper", flip_array=False), "picture"))
+    assert not verdict.passed
+    assert any("recorded in its stored order" in r and "--tcbviz-accept" in r for r in verdict.reasons)
