@@ -125,8 +125,9 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         "--tcbviz-mpl",
         action="store_true",
         default=False,
-        help="run the tests marked mpl_image_compare (pytest-mpl's) through tcbviz's three layers, "
-        "with their keywords, in the folders pytest-mpl would use",
+        help="run the tests marked mpl_image_compare (pytest-mpl's) and those using "
+        "verify_image_cache (pytest-pyvista's) through tcbviz's three layers, with their "
+        "keywords, in the folders those plugins would use",
     )
     group.addoption(
         "--tcbviz-hash-only",
@@ -161,6 +162,14 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         from tcbviz.regression._mpl_compat import add_options
 
         add_options(parser)
+    try:
+        pyvista_present = find_spec("pytest_pyvista") is not None
+    except (ImportError, ValueError):
+        pyvista_present = False
+    if not pyvista_present:  # else pytest-pyvista defines its own
+        from tcbviz.regression import _pyvista_compat
+
+        _pyvista_compat.add_options(parser)
 
 
 def pytest_configure(config: pytest.Config) -> None:
@@ -189,6 +198,9 @@ def pytest_configure(config: pytest.Config) -> None:
         from tcbviz.regression._mpl_compat import configure
 
         configure(config, state)
+        from tcbviz.regression import _pyvista_compat
+
+        _pyvista_compat.configure(config, state)
     if state.prune and not state.compare:
         raise pytest.UsageError("--tcbviz-prune needs the figures compared: drop --tcbviz-no-compare")
     config.stash[_SESSION] = state
@@ -216,6 +228,7 @@ class FigureRegression:
         self._names: set[str] = set()
         self._folder = baselines  # a pytest-mpl test's own folder (--tcbviz-mpl)
         self.shared = False  # a pytest-mpl filename= several tests give: one baseline, on purpose
+        self.accept_missing = False  # pytest-pyvista's --add_missing_images: record new ones
 
     @property
     def baselines(self) -> Path:
@@ -329,6 +342,8 @@ class FigureRegression:
 
         name, kind, client = rendered.subject.name, rendered.subject.kind, rendered.subject.approve_with
         if self._session.accept and (not outcome.passed or self._converts(name)):
+            return self._accept(outcome, rendered)
+        if self.accept_missing and outcome.missing:
             return self._accept(outcome, rendered)
         verdict = {**record(outcome), "kind": kind, "test": self._node.nodeid if own else None}
         verdict["approve_with"] = client
