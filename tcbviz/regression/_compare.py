@@ -25,7 +25,12 @@ from typing import Any
 import numpy as np
 
 from tcbviz.regression._datadiff import ATOL, RTOL, DataDiff
-from tcbviz.regression._drift import judge_data, library_choices_in_data, only_inside
+from tcbviz.regression._drift import (
+    judge_data,
+    laid_out_as_the_baseline,
+    library_choices_in_data,
+    only_inside,
+)
 from tcbviz.regression._images import (
     DEFAULT_CHANNEL,
     ImageComparisonError,
@@ -309,6 +314,19 @@ def judge(
     if not image.identical:
         # rasterised from the figure already drawn (Rendered.graphics_layer): no second build
         graphics, findings = _cached_graphics(cache, stored, rendered, results, ctx.tol)
+        positions = laid_out_as_the_baseline(stored, rendered, ctx) if findings and not reasons else None
+        if positions is not None:  # a layout engine placed the axes from the text: redraw at the baseline's
+            results["graphics"] = rendered.draw_graphics_at(positions)
+            graphics, findings = _compare_graphics(
+                stored.paths.graphics, stored.graphics, results["graphics"], ctx.tol
+            )
+            if not findings:
+                drift.append(
+                    f"graphics (text hidden): the {stored.data['layout']} layout placed the axes from the "
+                    "text's extents; drawn where the baseline's text placed them, it agrees (reported, not "
+                    "failed)"
+                )
+        findings += _laid_out_before(stored, rendered) if findings else []
         inside = only_inside(stored, rendered, results, ctx) if findings and not reasons else None
         if inside:
             drift += [f"{f} (reported, not failed: only inside {inside})" for f in findings]
@@ -317,6 +335,18 @@ def judge(
         reasons += findings + found
         drift += image_drift
     return verdict(reasons, data=data, image=image, graphics=graphics, drift=drift)
+
+
+def _laid_out_before(stored: Any, rendered: Any) -> list[str]:
+    """Why a text-free layer may differ on the baselines' own stack: it was recorded before
+    tcbviz kept a layout engine from laying the figure out again without its text."""
+    if rendered.data.get("layout") and "layout" not in stored.data:
+        return [
+            f"graphics (text hidden): the baseline was recorded before tcbviz kept the "
+            f"{rendered.data['layout']} layout of the PNG for the text-free layer (it used to lay the "
+            "figure out again without its text): accept it again (--tcbviz-accept) to record it"
+        ]
+    return []
 
 
 def _judge_hashes(

@@ -26,18 +26,30 @@ if TYPE_CHECKING:
 _RESAMPLED = "this matplotlib resamples otherwise than the baselines'; the images' values are equal"
 
 
-def _comparable(data: dict[str, Any], ticks: bool = True, labels: bool = False) -> dict[str, Any]:
+def _comparable(
+    data: dict[str, Any], ticks: bool = True, labels: bool = False, placed: bool = False
+) -> dict[str, Any]:
     """The data as the data layer compares them.
 
     Never the images' frames: a frame marks where the PNG holds an image, for the drift rule
     of :func:`only_inside`; it follows from the axes recorded beside it and, in a PNG
     cropped to ``savefig.bbox: tight``, from the extent of the text, which is the font's
     choice. With ``ticks=False`` also without the record of which texts are tick labels (a
-    baseline recorded before tcbviz marked them), and with ``labels`` without those texts.
+    baseline recorded before tcbviz marked them), with ``labels`` without those texts, and
+    with ``placed`` without the positions matplotlib derives from the text's extents: those
+    of the texts it places beside others (``placed``) and, under a tight or constrained
+    layout engine (``layout``), the axes'.
     """
     rest = {k: v for k, v in data.items() if k != "ticks" or ticks}
+    if placed:
+        rest.pop("placed", None)
+        where = set(data.get("placed", []))
+        rest["texts"] = [
+            {k: v for k, v in t.items() if k != "position"} if i in where and isinstance(t, dict) else t
+            for i, t in enumerate(data.get("texts", []))
+        ]
     if isinstance(data.get("axes"), list):
-        rest["axes"] = [_frameless(ax) for ax in data["axes"]]
+        rest["axes"] = [_frameless(ax, position=not (placed and data.get("layout"))) for ax in data["axes"]]
     if isinstance(data.get("legends"), list):  # a legend's frame is laid out from its text
         rest["legends"] = [
             {k: v for k, v in lg.items() if k != "frame"} if isinstance(lg, dict) else lg
@@ -46,12 +58,16 @@ def _comparable(data: dict[str, Any], ticks: bool = True, labels: bool = False) 
     if labels:
         chosen = set(data.get("ticks", []))
         rest.pop("ticks", None)
-        rest["texts"] = [t for i, t in enumerate(data.get("texts", [])) if i not in chosen]
+        rest["texts"] = [t for i, t in enumerate(rest.get("texts", [])) if i not in chosen]
     return rest
 
 
-def _frameless(ax: Any) -> Any:
-    if not isinstance(ax, dict) or not isinstance(ax.get("images"), list):
+def _frameless(ax: Any, position: bool = True) -> Any:
+    if not isinstance(ax, dict):
+        return ax
+    if not position:
+        ax = {k: v for k, v in ax.items() if k != "position"}
+    if not isinstance(ax.get("images"), list):
         return ax
     images = [
         {k: v for k, v in im.items() if k not in ("frame", "drawn")} if isinstance(im, dict) else im
@@ -61,25 +77,62 @@ def _frameless(ax: Any) -> Any:
 
 
 def library_choices_in_data(stored: Any, rendered: Any, ctx: _Context) -> list[str]:
-    """When the data differ only in the axes' tick labels and the stack that draws them
-    differs from the baselines', that is the library's choice, not the figure's: drift.
-
-    Matplotlib's locators and formatters pick the ticks of an axis (3.9 and 3.11 label a log
-    axis differently); everything the figure's own code draws must still agree.
+    """When the data differ only in what matplotlib decides from the text and the stack that
+    draws it differs from the baselines', that is the library's choice, not the figure's:
+    drift. The tick labels an axis picks (its locators and formatters: 3.9 and 3.11 label a
+    log axis differently), and the positions it derives from text extents (an axis label
+    beside its tick labels, a title above them, and under a tight or constrained layout
+    engine the axes themselves). Everything the figure's own code decided must still agree.
     """
-    if not ctx.raster_drift or "ticks" not in stored.data or "ticks" not in rendered.data:
+    if not ctx.raster_drift:
         return []
-    expected, actual = _comparable(stored.data, labels=True), _comparable(rendered.data, labels=True)
-    rest = compare_data(expected, actual, ctx.tol.data_rtol, ctx.tol.data_atol)
-    if not rest.equal:
-        return []
+    labels = "ticks" in stored.data and "ticks" in rendered.data
+    placed = ("placed" in stored.data and "placed" in rendered.data) or (
+        stored.data.get("layout") is not None and stored.data.get("layout") == rendered.data.get("layout")
+    )
+    for strip_labels, strip_placed in ((labels, False), (False, placed), (labels, placed)):
+        if not (strip_labels or strip_placed):
+            continue
+        expected = _comparable(stored.data, labels=strip_labels, placed=strip_placed)
+        actual = _comparable(rendered.data, labels=strip_labels, placed=strip_placed)
+        if compare_data(expected, actual, ctx.tol.data_rtol, ctx.tol.data_atol).equal:
+            return _choices(stored, rendered, ctx, strip_labels, strip_placed)
+    return []
+
+
+def _choices(stored: Any, rendered: Any, ctx: _Context, labels: bool, placed: bool) -> list[str]:
     from tcbviz import _stacks as stacks
 
-    before, after = len(stored.data["ticks"]), len(rendered.data["ticks"])
-    return [
-        f"data: only the axes' tick labels differ ({before} -> {after} labels); the axis chooses them "
-        f"(reported, not failed: {stacks.describe(ctx.stack)})"
-    ]
+    found = []
+    if labels:
+        before, after = len(stored.data["ticks"]), len(rendered.data["ticks"])
+        found.append(f"only the axes' tick labels differ ({before} -> {after} labels); the axis chooses them")
+    if placed:
+        layout = stored.data.get("layout")
+        axes = f", and the axes, which the {layout} layout places around the text" if layout else ""
+        found.append(
+            "only positions matplotlib derives from the text's extents differ (axis labels and titles "
+            f"beside their tick labels{axes}); the font measures the text"
+        )
+    return [f"data: {'; '.join(found)} (reported, not failed: {stacks.describe(ctx.stack)})"]
+
+
+def laid_out_as_the_baseline(stored: Any, rendered: Any, ctx: _Context) -> list[list[float]] | None:
+    """The baseline's axes positions, where a layout engine placed this run's axes elsewhere
+    from the text's extents on a stack that measures text otherwise, and the figure can be
+    drawn again at them (:attr:`Rendered.draw_graphics_at`); else None. Drawn there, the
+    text-free layer is the drawing the baseline's text extents laid out, and must agree
+    with its baseline pixel for pixel."""
+    layout = stored.data.get("layout")
+    if not ctx.raster_drift or not layout or rendered.data.get("layout") != layout:
+        return None
+    if getattr(rendered, "draw_graphics_at", None) is None:
+        return None
+    old = [ax.get("position") for ax in stored.data.get("axes", []) if isinstance(ax, dict)]
+    new = [ax.get("position") for ax in rendered.data.get("axes", []) if isinstance(ax, dict)]
+    if len(old) != len(new) or old == new or not all(isinstance(p, list) and len(p) == 4 for p in old):
+        return None
+    return old
 
 
 def _image_frames(data: Any) -> list[list[float]]:
@@ -109,7 +162,7 @@ def only_inside(stored: Any, rendered: Any, results: dict[str, Any], ctx: _Conte
     frame and the baseline's: laid out from the width of the hidden text, which another
     FreeType or matplotlib measures otherwise."""
     legends = _legend_frames(rendered.data) + _legend_frames(stored.data)
-    images = _image_frames(rendered.data)
+    images = _image_frames(rendered.data) + _image_frames(stored.data)  # stored: a re-laid drawing
     if not ctx.raster_drift or not (legends or images) or results.get("graphics") is None:
         return None
     try:
@@ -151,8 +204,9 @@ def judge_data(stored: Any, rendered: Any, tol: Tolerance) -> tuple[DataDiff | N
         return None, [f"data: {stored.data_error}"]
     marked = "ticks" in stored.data
     expected, actual = _comparable(stored.data), _comparable(rendered.data, ticks=marked)
-    if "legends" not in stored.data:  # a baseline recorded before legends were data
-        actual.pop("legends", None)
+    for key in ("legends", "placed", "layout"):  # a baseline recorded before these were data
+        if key not in stored.data:
+            actual.pop(key, None)
     data = compare_data(expected, actual, tol.data_rtol, tol.data_atol)
     if data.equal:
         return data, []

@@ -49,7 +49,10 @@ class Rendered:
 
     ``graphics`` may be None with ``draw_graphics`` given: the layer is then rasterised by
     :meth:`graphics_layer` the first time a check needs it (only when the PNG differs from
-    its baseline).
+    its baseline). ``draw_graphics_at``, where given, rasterises the text-free layer with the
+    axes at other positions (one ``[left, bottom, width, height]`` per axes, in figure
+    coordinates): a baseline's, when a layout engine placed the axes from the text's extents
+    and another stack measures the text otherwise.
     """
 
     subject: Subject
@@ -57,6 +60,9 @@ class Rendered:
     graphics: bytes | None
     data: dict[str, Any]
     draw_graphics: Callable[[], bytes] | None = field(default=None, repr=False, compare=False)
+    draw_graphics_at: Callable[[list[list[float]]], bytes] | None = field(
+        default=None, repr=False, compare=False
+    )
 
     def __post_init__(self) -> None:
         if self.graphics is None and self.draw_graphics is None:

@@ -172,7 +172,11 @@ def rendered(
             with _style(style):
                 return r2d.graphics_png(figure, savefig)
 
-        return Rendered(identity, {"png": png}, None, data, draw_graphics)
+        def draw_graphics_at(positions: list[list[float]]) -> bytes:
+            with _style(style):
+                return r2d.graphics_png(figure, savefig, positions)
+
+        return Rendered(identity, {"png": png}, None, data, draw_graphics, draw_graphics_at)
     import pyvista as pv
 
     from tcbviz.rendering import _vtk as render3d

@@ -234,6 +234,33 @@ def _tick_labels(fig: Any) -> list[Any]:
     return found
 
 
+def _layout_from_text(fig: Any) -> str | None:
+    """``"tight"`` or ``"constrained"`` when such a layout engine places the figure's axes
+    (from the extents of the text around them), else None."""
+    engine = fig.get_layout_engine()
+    name = type(engine).__name__ if engine is not None else ""
+    return {"TightLayoutEngine": "tight", "ConstrainedLayoutEngine": "constrained"}.get(name)
+
+
+def _placed_from_text(fig: Any) -> list[Any]:
+    """The texts matplotlib places from other texts' extents as it draws: each axis's label
+    (beside its tick labels), its offset text, and the axes' titles (raised above top tick
+    labels). Their strings, sizes and colours are the code's; their positions the font's."""
+    found = []
+    for ax in fig.axes:
+        for axis in (getattr(ax, name, None) for name in ("xaxis", "yaxis", "zaxis")):
+            if axis is None:
+                continue
+            found.append(axis.get_offset_text())
+            if getattr(axis, "_autolabelpos", True):  # not where set_label_coords placed it
+                found.append(axis.label)
+        if getattr(ax, "_autotitlepos", None) is not False:  # not where set_title(y=...) put it
+            found += [
+                getattr(ax, name) for name in ("title", "_left_title", "_right_title") if hasattr(ax, name)
+            ]
+    return found
+
+
 def _no_nan(values: Any) -> Any:
     if isinstance(values, list):
         return [_no_nan(v) for v in values]
@@ -278,7 +305,7 @@ def figure_data(fig: Any) -> dict[str, Any]:
     Every axes' position and limits, every line's vertices, every collection's offsets and
     paths, every patch's outline, every visible text with its position (and, under ``ticks``,
     which of them are tick labels the axis chose, not the figure's code: see
-    :func:`_labels_are_the_codes`): what the data layer
+    ``_labels_are_the_codes``): what the data layer
     of the regression tests compares. It is read from the finished figure, so it holds what
     is drawn, not what a builder meant to draw. Call it right after the figure was saved as
     PNG: drawing settles some positions (axes titles), and a later draw with other artists
@@ -297,6 +324,12 @@ def figure_data(fig: Any) -> dict[str, Any]:
     shown = [t for t in fig.findobj(Text) if t.get_visible() and t.get_text().strip()]
     chosen = {id(t) for t in _tick_labels(fig)}
     data = {"size": _numbers(fig.get_size_inches()), "axes": axes, "texts": [_text(t) for t in shown]}
+    layout = _layout_from_text(fig)
+    if layout:  # only where an engine lays the axes out: other figures' data stay as they were
+        data["layout"] = layout
+    placed = {id(t) for t in _placed_from_text(fig)}
+    if any(id(t) in placed for t in shown):
+        data["placed"] = [i for i, t in enumerate(shown) if id(t) in placed]
     if legends:  # only where there are legends: other figures' data stay as they were
         data["legends"] = [_legend(lg, saved) for lg in legends]
     ticks = [i for i, t in enumerate(shown) if id(t) in chosen]

@@ -55,22 +55,65 @@ def save(fig: Any, fmt: str, savefig: Mapping[str, Any] | None = None) -> bytes:
 
 @contextmanager
 def texts_hidden(fig: Any) -> Iterator[None]:
-    """Every visible text of the figure hidden for as long as the context lasts."""
+    """Every text of the figure hidden for as long as the context lasts: the visible ones
+    set invisible (so a layout engine lays the figure out without them), and the Agg
+    renderer drawing no glyph (tick labels an axis creates while it draws, for ticks it adds
+    then, are new texts no one hid)."""
+    from matplotlib.backends.backend_agg import RendererAgg
     from matplotlib.text import Text
 
     texts = [t for t in fig.findobj(Text) if t.get_visible()]
     for text in texts:
         text.set_visible(False)
+    draw_text, draw_tex = RendererAgg.draw_text, RendererAgg.draw_tex
+    RendererAgg.draw_text = RendererAgg.draw_tex = _no_glyphs  # type: ignore[method-assign]
     try:
         yield
     finally:
+        RendererAgg.draw_text, RendererAgg.draw_tex = draw_text, draw_tex  # type: ignore[method-assign]
         for text in texts:
             text.set_visible(True)
 
 
-def graphics_png(fig: Any, savefig: Mapping[str, Any] | None = None) -> bytes:
-    """The figure as PNG with every text hidden: the layer font drift cannot touch."""
-    with texts_hidden(fig):
+def _no_glyphs(*args: Any, **kwargs: Any) -> None:
+    """A renderer's text drawing that draws nothing."""
+
+
+@contextmanager
+def layout_kept(fig: Any, positions: list[list[float]] | None = None) -> Iterator[None]:
+    """The figure's layout engine off for as long as the context lasts, so that the axes stay
+    where its last draw put them (laid out with the text, as in the PNG), or, given
+    ``positions`` (one ``[left, bottom, width, height]`` per axes, in figure coordinates),
+    where those say. A figure without a layout engine and no ``positions`` is left alone."""
+    engine = fig.get_layout_engine()
+    if engine is None and positions is None:
+        yield
+        return
+    kept = [ax.get_position(original=True) for ax in fig.axes]
+    if engine is not None:
+        fig.set_layout_engine("none")
+    try:
+        for ax, bounds in zip(fig.axes, positions or []):
+            ax.set_position(bounds)
+        yield
+    finally:
+        for ax, bounds in zip(fig.axes, kept):
+            ax.set_position(bounds)
+        if engine is not None:
+            fig.set_layout_engine(engine)
+
+
+def graphics_png(
+    fig: Any, savefig: Mapping[str, Any] | None = None, positions: list[list[float]] | None = None
+) -> bytes:
+    """The figure as PNG with every text hidden: the layer font drift cannot touch.
+
+    Call it after the figure was saved as PNG: a layout engine (tight, constrained) is kept
+    from laying the figure out again without its text, so the axes are where the PNG has
+    them; ``positions`` puts them elsewhere (see :func:`layout_kept`): a baseline's, to draw
+    this figure as the baseline's text extents laid it out.
+    """
+    with layout_kept(fig, positions), texts_hidden(fig):
         return save(fig, "png", savefig)
 
 

@@ -322,3 +322,105 @@ def test_an_image_recorded_in_stored_order_says_to_accept_it_again(tmp_path):
     verdict = judge(stored, rendered(_picture("upper", flip_array=False), "picture"))
     assert not verdict.passed
     assert any("recorded in its stored order" in r and "--tcbviz-accept" in r for r in verdict.reasons)
+
+
+def _laid_out(layout: str | None, grid: bool = False, peak: float = 1.0, labels: bool = True) -> Figure:
+    fig = Figure(figsize=(5, 3.5), dpi=80, layout=layout)
+    ax = fig.add_subplot(121)
+    ax.plot([0, 1, 2], [1, 3 * peak, 2], color="C0")
+    ax.grid(grid)
+    right = fig.add_subplot(122)
+    mesh = right.pcolormesh(np.add.outer(np.arange(3.0), np.arange(4.0)), vmin=0, vmax=6)
+    fig.colorbar(mesh, ax=right, label="level" if labels else None)
+    if labels:
+        ax.set_title("a title above the ticks")
+        ax.set_ylabel("a label beside them")
+    else:
+        for each in fig.axes:
+            each.tick_params(labelbottom=False, labelleft=False, labelright=False)
+    return fig
+
+
+@pytest.mark.parametrize("layout", ["constrained", "tight", None])
+def test_what_a_layout_derives_from_text_extents_is_drift_on_another_stack(tmp_path, wider_text, layout):
+    """Was: on another FreeType a figure under a tight or constrained layout failed both its
+    data (the axes' positions) and its text-free layer (every axes moved), and any figure its
+    axis labels' positions. Oracle: the verdict rules through judge, and the positions."""
+    stored = _store(tmp_path, _laid_out(layout), "laid-out")
+    assert stored.data.get("layout") == layout and stored.data["placed"]
+    wider_text()
+    drifted = rendered(_laid_out(layout), "laid-out")
+    moved = [
+        not np.allclose(a["position"], b["position"], rtol=1e-9)
+        for a, b in zip(stored.data["axes"], drifted.data["axes"])
+    ]
+    assert any(moved) == (layout is not None)  # the layout engine did place them otherwise
+    same, other = _stacks()
+    on_other = judge(stored, drifted, current_stack=other)
+    assert on_other.passed, on_other.reasons
+    assert any("derives from the text's extents" in d for d in on_other.drift), on_other.drift
+    assert not judge(stored, rendered(_laid_out(layout), "laid-out"), current_stack=same).passed
+    assert not judge(stored, rendered(_laid_out(layout), "laid-out"), current_stack=other, strict=True).passed
+
+
+@pytest.mark.parametrize("change", [{"grid": True}, {"peak": 1.01}], ids=["a grid, pixels only", "a value"])
+@pytest.mark.parametrize("layout", ["constrained", "tight"])
+def test_what_the_code_draws_under_a_layout_engine_fails_on_every_stack(tmp_path, wider_text, layout, change):
+    """The text-free layer is drawn again where the baseline's text placed the axes, and must
+    then agree pixel for pixel: a grid the data layer does not record still fails."""
+    stored = _store(tmp_path, _laid_out(layout), "laid-out")
+    wider_text()
+    _, other = _stacks()
+    verdict = judge(stored, rendered(_laid_out(layout, **change), "laid-out"), current_stack=other)
+    assert not verdict.passed, verdict.drift
+    layer = "graphics" if "grid" in change else "data"
+    assert any(r.startswith(layer) for r in verdict.reasons), verdict.reasons
+
+
+def test_hidden_text_stays_hidden_when_a_layout_engine_adds_tick_labels(monkeypatch):
+    """A tight layout laid out again without the text gives the axes room for more ticks, and
+    the labels an axis then adds are texts no one hid (they showed, cut off at the figure's
+    edge). Oracle: the same drawing with matplotlib's Text.draw made to draw nothing."""
+    from matplotlib.text import Text
+
+    from tcbviz.rendering import _mpl as r2d
+
+    fig = Figure(figsize=(5, 3.5), layout="tight")
+    ax = fig.add_subplot(121)
+    ax.plot([0, 1, 2], [1, 3, 2])
+    ax.set_title("left")
+    ax.set_ylabel("value")
+    fig.suptitle("both")
+    right = fig.add_subplot(122)
+    fig.colorbar(right.imshow(np.arange(12.0).reshape(3, 4)), ax=right, label="level")
+    rendered(fig, "tight")  # drawn once with its text and read, as the engine does first
+    with r2d.texts_hidden(fig):
+        hidden = r2d.save(fig, "png")
+    monkeypatch.setattr(Text, "draw", lambda self, renderer: None)
+    with r2d.texts_hidden(fig):
+        none_drawn = r2d.save(fig, "png")
+    assert hidden == none_drawn
+
+
+def test_a_baseline_recorded_before_the_layout_was_kept_says_to_accept_it_again(tmp_path, wider_text):
+    """Before, the text-free layer was laid out again without its text, and the data had no
+    ``layout``. Such a baseline still passes on its own stack (the PNG is the same bytes); on
+    another, its text-free layer cannot be redrawn as it was, and the failure says why."""
+    from dataclasses import replace
+
+    from tcbviz.rendering import _mpl as r2d
+
+    fig = _laid_out("constrained")
+    now = rendered(fig, "laid-out")
+    with r2d.texts_hidden(fig):  # the old text-free layer: laid out again, without the text
+        relaid = r2d.save(fig, "png")
+    old = replace(now, graphics=relaid, data={k: v for k, v in now.data.items() if k != "layout"})
+    store = Baselines(tmp_path / "figures")
+    store.write(old)
+    stored = store.load("laid-out")
+    same, other = _stacks()
+    assert judge(stored, rendered(_laid_out("constrained"), "laid-out"), current_stack=same).passed
+    wider_text()
+    verdict = judge(stored, rendered(_laid_out("constrained"), "laid-out"), current_stack=other)
+    assert not verdict.passed
+    assert any("accept it again" in r for r in verdict.reasons), verdict.reasons
