@@ -151,6 +151,17 @@ def serve(folder: Path) -> Iterator[str]:
         server.server_close()
 
 
+def unimportable(package: str) -> str:
+    """The source of a plugin that, loaded first (``-p gone``), makes ``package`` unimportable
+    for the rest of the run, as if it were not installed: a finder ahead of every other,
+    pytest's own too."""
+    return (
+        "import sys\n\n\nclass Gone:\n    def find_spec(self, name, path=None, target=None):\n"
+        f"        if name.partition('.')[0] == {package!r}:\n"
+        "            raise ModuleNotFoundError(name)\n\n\nsys.meta_path.insert(0, Gone())\n"
+    )
+
+
 def run_pytest(pytester: Any, *args: str, **env: str) -> Any:
     """A pytester run in a subprocess (without the cache plugin), with ``env`` set for it alone."""
     import pytest

@@ -14,7 +14,7 @@ import importlib.util
 import json
 
 import pytest
-from helpers import run_pytest
+from helpers import run_pytest, unimportable
 
 
 @pytest.fixture(autouse=True)
@@ -252,20 +252,6 @@ def test_a_summary_format_pytest_mpl_lacks_is_a_usage_error(pytester):
     bad.stderr.fnmatch_lines(["*--mpl-generate-summary: 'pdf' is not one of html, json, basic-html*"])
 
 
-GONE = """
-import sys
-
-
-class Gone:
-    def find_spec(self, name, path=None, target=None):
-        if name.partition(".")[0] == "pytest_mpl":
-            raise ModuleNotFoundError(name)
-
-
-sys.meta_path.insert(0, Gone())
-"""
-
-
 def test_without_pytest_mpl_installed_its_flags_and_ini_names_still_work(pytester):
     """A project that removed pytest-mpl keeps its flags and its ini configuration: tcbviz
     defines them (oracle: pytest accepts them with warnings as errors, and the figures land
@@ -274,7 +260,7 @@ def test_without_pytest_mpl_installed_its_flags_and_ini_names_still_work(pyteste
     pytester.makeini("[pytest]\nmpl-results-path = from-ini\nmpl-default-tolerance = 5\n")
     # pytest-mpl made unimportable and its plugin not loaded, as if not installed: a plugin
     # loaded first (-p) puts a finder that refuses it ahead of every other, pytest's own too
-    pytester.makepyfile(gone=GONE)
+    pytester.makepyfile(gone=unimportable("pytest_mpl"))
     code = (
         "import sys, pytest; sys.exit(pytest.main(['-p', 'gone', '-p', 'no:pytest_mpl', '-p', "
         "'no:cacheprovider', '-W', 'error', '--tcbviz-mpl', '--mpl-generate-path=generated', "

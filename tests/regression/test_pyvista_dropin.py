@@ -16,6 +16,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from helpers import unimportable
 
 pytestmark = pytest.mark.figures
 
@@ -67,20 +68,6 @@ def test_their_own_callback(verify_image_cache):
 """
 INI = "[pytest]\nimage_cache_dir = cache\n"
 NAMES = {"sphere", "two_views", "two_views_1", "mesh_plot", "their_own_callback"}
-GONE = """
-import sys
-
-
-class Gone:
-    def find_spec(self, name, path=None, target=None):
-        if name.partition(".")[0] == "pytest_pyvista":
-            raise ModuleNotFoundError(name)
-
-
-sys.meta_path.insert(0, Gone())
-"""
-
-
 #: Where ``bash .ci/setup --tests`` installs pytest-pyvista: a folder that only these tests
 #: put on the path (installed in the venv, its plugin would load into every pytest run there).
 ORACLE = Path(sys.prefix) / "pytest-pyvista"
@@ -108,7 +95,7 @@ def _suite(pytester):
 def _without_pytest_pyvista(pytester, *args):
     """A run in which pytest-pyvista cannot be imported and its plugin is not loaded (a plugin
     loaded first puts a finder that refuses it ahead of every other)."""
-    pytester.makepyfile(gone=GONE)
+    pytester.makepyfile(gone=unimportable("pytest_pyvista"))
     code = (
         "import sys, pytest; sys.exit(pytest.main(['-p', 'gone', '-p', 'no:pyvista', '-p', "
         f"'no:cacheprovider', '-W', 'error', *{list(args)!r}]))"
