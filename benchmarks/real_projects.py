@@ -78,8 +78,8 @@ PROJECTS = [
                 (f"mpl_scatter_density/{module}.py", "dpi=72", "dpi=70")
                 for module in ("base_image_artist", "generic_density_artist", "scatter_density_axes")
             ),
-            "downsampling while panning 4 to 3": (
-                ("mpl_scatter_density/scatter_density_axes.py", "downres_factor=4", "downres_factor=3"),
+            "a one-colour map's clear end 10 % opaque": (
+                ("mpl_scatter_density/color.py", "'alpha': [(0.0, 0.0, 0.0),", "'alpha': [(0.0, 0.1, 0.1),"),
             ),
         },
         folders={
@@ -164,8 +164,9 @@ def junit_run(
 ) -> tuple[list[tuple[str, str]], float]:
     """One pytest run in ``folder``: the tests that failed or erred (classname, name), read
     from its JUnit XML report, and the wall time."""
+    report.unlink(missing_ok=True)
     start = time.perf_counter()
-    subprocess.run(
+    done = subprocess.run(
         [str(python), "-m", "pytest", "-q", f"--junitxml={report}", *args],
         cwd=folder,
         env=env,
@@ -173,6 +174,8 @@ def junit_run(
         text=True,
     )
     elapsed = time.perf_counter() - start
+    if not report.exists():  # pytest did not get to run the tests: say why, count nothing
+        raise SystemExit(f"bench: pytest {' '.join(args)} in {folder} ran no test:\n{done.stdout[-2000:]}")
     failed = [
         (case.get("classname", ""), case.get("name", ""))
         for case in ET.parse(report).getroot().iter("testcase")

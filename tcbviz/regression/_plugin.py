@@ -56,7 +56,7 @@ class _Session:
 _SESSION = pytest.StashKey[_Session]()
 
 
-def pytest_addoption(parser: pytest.Parser) -> None:
+def pytest_addoption(parser: pytest.Parser, pluginmanager: pytest.PytestPluginManager) -> None:
     parser.addini(
         "tcbviz_baselines",
         "folder of the committed figure baselines",
@@ -152,24 +152,26 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         "the OpenGL renderer differ from the baselines' (default: report it)",
     )
 
-    from importlib.util import find_spec
-
-    try:
-        mpl_present = find_spec("pytest_mpl") is not None
-    except (ImportError, ValueError):  # a broken or blocked install: not there
-        mpl_present = False
-    if not mpl_present:  # else pytest-mpl defines its own options
+    if not _loads(pluginmanager, "pytest_mpl", "pytest_mpl"):  # else pytest-mpl defines its own options
         from tcbviz.regression._mpl_compat import add_options
 
         add_options(parser)
-    try:
-        pyvista_present = find_spec("pytest_pyvista") is not None
-    except (ImportError, ValueError):
-        pyvista_present = False
-    if not pyvista_present:  # else pytest-pyvista defines its own
+    if not _loads(pluginmanager, "pytest_pyvista", "pyvista"):  # else pytest-pyvista defines its own
         from tcbviz.regression import _pyvista_compat
 
         _pyvista_compat.add_options(parser)
+
+
+def _loads(pluginmanager: pytest.PytestPluginManager, module: str, plugin: str) -> bool:
+    """Whether a plugin will define its options in this run: installed (its module can be
+    found) and not blocked (``-p no:NAME``)."""
+    from importlib.util import find_spec
+
+    try:
+        installed = find_spec(module) is not None
+    except (ImportError, ValueError):  # a broken or blocked install: not there
+        installed = False
+    return installed and not pluginmanager.is_blocked(plugin)
 
 
 def pytest_configure(config: pytest.Config) -> None:

@@ -125,6 +125,8 @@ def test_a_pytest_pyvista_suite_runs_unchanged_approves_once_and_reruns_clean(py
     clean = _run(pytester, "--tcbviz-mpl")
     clean.assert_outcomes(passed=5)
     clean.stdout.fnmatch_lines(["*5 figures checked against*cache, 0 failed*"])
+    # installed but blocked (-p no:pyvista): tcbviz defines its options and ini name itself
+    _run(pytester, "--tcbviz-mpl", "-p", "no:pyvista", "-W", "error").assert_outcomes(passed=5)
     # without the flag pytest-pyvista is back in charge, and the folder tcbviz wrote is its cache
     theirs = _run(pytester)
     theirs.assert_outcomes(passed=5)
