@@ -165,6 +165,8 @@ def verify_image_cache(request: pytest.FixtureRequest, monkeypatch: pytest.Monke
 
     def checked_show(plotter: Any, *args: Any, **kwargs: Any) -> Any:
         theirs = kwargs.pop("before_close_callback", None)
+        if theirs is None:  # what show() would run otherwise: the theme's
+            theirs = getattr(pyvista.global_theme, "before_close_callback", None)
 
         def before_close(shown: Any) -> None:
             __tracebackhide__ = True
