@@ -43,11 +43,7 @@ def _comparable(
     rest = {k: v for k, v in data.items() if k != "ticks" or ticks}
     if placed:
         rest.pop("placed", None)
-        where = set(data.get("placed", []))
-        rest["texts"] = [
-            {k: v for k, v in t.items() if k != "position"} if i in where and isinstance(t, dict) else t
-            for i, t in enumerate(data.get("texts", []))
-        ]
+        rest["texts"] = _unplaced(data)
     if isinstance(data.get("axes"), list):
         rest["axes"] = [_frameless(ax, position=not (placed and data.get("layout"))) for ax in data["axes"]]
     if isinstance(data.get("legends"), list):  # a legend's frame is laid out from its text
@@ -60,6 +56,15 @@ def _comparable(
         rest.pop("ticks", None)
         rest["texts"] = [t for i, t in enumerate(rest.get("texts", [])) if i not in chosen]
     return rest
+
+
+def _unplaced(data: dict[str, Any]) -> list[Any]:
+    """The texts, those matplotlib placed beside others (``placed``) without their positions."""
+    where = set(data.get("placed", []))
+    return [
+        {k: v for k, v in t.items() if k != "position"} if i in where and isinstance(t, dict) else t
+        for i, t in enumerate(data.get("texts", []))
+    ]
 
 
 def _frameless(ax: Any, position: bool = True) -> Any:

@@ -322,20 +322,27 @@ def figure_data(fig: Any) -> dict[str, Any]:
     saved = _saved_box(fig) if legends or any(ax.images for ax in fig.axes) else None
     axes = [_axes(ax, saved) for ax in fig.axes]
     shown = [t for t in fig.findobj(Text) if t.get_visible() and t.get_text().strip()]
-    chosen = {id(t) for t in _tick_labels(fig)}
     data = {"size": _numbers(fig.get_size_inches()), "axes": axes, "texts": [_text(t) for t in shown]}
-    layout = _layout_from_text(fig)
-    if layout:  # only where an engine lays the axes out: other figures' data stay as they were
-        data["layout"] = layout
-    placed = {id(t) for t in _placed_from_text(fig)}
-    if any(id(t) in placed for t in shown):
-        data["placed"] = [i for i, t in enumerate(shown) if id(t) in placed]
     if legends:  # only where there are legends: other figures' data stay as they were
         data["legends"] = [_legend(lg, saved) for lg in legends]
-    ticks = [i for i, t in enumerate(shown) if id(t) in chosen]
-    if ticks:  # which texts the axes chose: another matplotlib may choose others (see compare)
-        data["ticks"] = ticks
-    return data
+    return {**data, **_library_marks(fig, shown)}
+
+
+def _library_marks(fig: Any, shown: list[Any]) -> dict[str, Any]:
+    """What of the figure's data matplotlib decided from the text, for the drift rules: the
+    tick labels the axes chose (``ticks``), the texts it placed beside others (``placed``),
+    both as indices into ``shown``, and the layout engine that placed the axes (``layout``).
+    Each only where there is one: other figures' data stay as they were."""
+    marks: dict[str, Any] = {}
+    layout = _layout_from_text(fig)
+    if layout:
+        marks["layout"] = layout
+    for key, texts in (("placed", _placed_from_text(fig)), ("ticks", _tick_labels(fig))):
+        chosen = {id(t) for t in texts}
+        indices = [i for i, t in enumerate(shown) if id(t) in chosen]
+        if indices:
+            marks[key] = indices
+    return marks
 
 
 def scene_texts(plotter: Any) -> list[str]:
