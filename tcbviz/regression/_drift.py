@@ -100,6 +100,7 @@ def library_choices_in_data(stored: Any, rendered: Any, ctx: _Context) -> list[s
             continue
         expected = _comparable(stored.data, labels=strip_labels, placed=strip_placed)
         actual = _comparable(rendered.data, labels=strip_labels, placed=strip_placed)
+        _as_recorded_then(expected, actual)
         if compare_data(expected, actual, ctx.tol.data_rtol, ctx.tol.data_atol).equal:
             return _choices(stored, rendered, ctx, strip_labels, strip_placed)
     return []
@@ -212,6 +213,7 @@ def judge_data(stored: Any, rendered: Any, tol: Tolerance) -> tuple[DataDiff | N
     for key in ("legends", "placed", "layout"):  # a baseline recorded before these were data
         if key not in stored.data:
             actual.pop(key, None)
+    _as_recorded_then(expected, actual)
     data = compare_data(expected, actual, tol.data_rtol, tol.data_atol)
     if data.equal:
         return data, []
@@ -219,6 +221,19 @@ def judge_data(stored: Any, rendered: Any, tol: Tolerance) -> tuple[DataDiff | N
         f"data: {describe_data(data)}; first: {data.details[0]}",
         *_read_in_stored_order(stored, rendered),
     ]
+
+
+def _as_recorded_then(expected: dict[str, Any], actual: dict[str, Any]) -> None:
+    """Leave out of ``actual`` the images' keys that an older baseline (``expected``) did not
+    record yet (their map's colours and alpha), so that it is compared as it was made."""
+    for old, new in zip(expected.get("axes") or [], actual.get("axes") or []):
+        if not (isinstance(old, dict) and isinstance(new, dict)):
+            continue
+        for a, b in zip(old.get("images") or [], new.get("images") or []):
+            if isinstance(a, dict) and isinstance(b, dict):
+                for key in ("colors", "alpha"):
+                    if key not in a:
+                        b.pop(key, None)
 
 
 def _read_in_stored_order(stored: Any, rendered: Any) -> list[str]:

@@ -90,7 +90,8 @@ def _as_drawn(image: Any, array: np.ndarray) -> tuple[np.ndarray, list[float], l
 
 
 def _image(image: Any, saved: tuple[float, float, float, float] | None) -> dict[str, Any]:
-    """An image's placement, colour mapping and values as drawn (:func:`_as_drawn`),
+    """An image's placement, colour mapping (its map's name and nine of its colours, and the
+    image's alpha) and values as drawn (:func:`_as_drawn`),
     block-averaged to at most 16 × 16, and where it is drawn (``frame``, see :func:`_frame`;
     ``saved`` is :func:`_saved_box`)."""
     stored = np.ma.filled(np.ma.asarray(image.get_array(), dtype=np.float64), np.nan)
@@ -106,6 +107,9 @@ def _image(image: Any, saved: tuple[float, float, float, float] | None) -> dict[
         "shape": list(array.shape),
         "clim": _no_nan(_numbers([np.nan if v is None else v for v in image.get_clim()])),
         "cmap": image.get_cmap().name,
+        # what the map paints, not only its name: two maps may share one ("custom")
+        "colors": _numbers(image.get_cmap()(np.linspace(0.0, 1.0, 9))),
+        "alpha": None if image.get_alpha() is None else float(image.get_alpha()),
         "values": _no_nan(_numbers(blocks)),  # a fully masked block is None, not NaN (JSON)
         "drawn": flipped,  # not compared: what reading it as drawn flipped
     }

@@ -424,3 +424,41 @@ def test_a_baseline_recorded_before_the_layout_was_kept_says_to_accept_it_again(
     verdict = judge(stored, rendered(_laid_out("constrained"), "laid-out"), current_stack=other)
     assert not verdict.passed
     assert any("accept it again" in r for r in verdict.reasons), verdict.reasons
+
+
+def _tinted(clear_end: float = 0.0) -> Figure:
+    """An image in a one-colour map made on the spot, as mpl-scatter-density makes its own:
+    every such map is called "custom"."""
+    from matplotlib.colors import LinearSegmentedColormap
+
+    ramp = [(0.0, clear_end, clear_end), (1.0, 1.0, 1.0)]
+    red = LinearSegmentedColormap("custom", {"red": [(0, 1, 1), (1, 1, 1)], "green": [(0, 0, 0), (1, 0, 0)],
+                                             "blue": [(0, 0, 0), (1, 0, 0)], "alpha": ramp})  # fmt: skip
+    fig = Figure(figsize=(3, 3), dpi=80)
+    ax = fig.add_subplot()
+    ax.imshow(np.add.outer(np.arange(6.0), np.arange(6.0)), cmap=red, interpolation="bilinear")
+    return fig
+
+
+def test_a_colour_map_changed_under_the_same_name_fails_on_every_stack(tmp_path):
+    """Was: on another matplotlib a change inside an image whose values agree was taken for
+    resampling, and a map of the same name ("custom") painting otherwise passed
+    (mpl-scatter-density, its clear end made 10 % opaque). Oracle: the verdict rules."""
+    stored = _store(tmp_path, _tinted(), "tinted")
+    same, other = _stacks()
+    for stack in (same, other):
+        verdict = judge(stored, rendered(_tinted(clear_end=0.1), "tinted"), current_stack=stack)
+        assert not verdict.passed and any("colors" in r for r in verdict.reasons), verdict.reasons
+
+
+def test_a_baseline_recorded_before_map_colours_were_data_still_passes(tmp_path):
+    import json
+
+    stored = _store(tmp_path, _tinted(), "tinted")
+    old = json.loads(stored.paths.data.read_text())
+    for image in old["axes"][0]["images"]:
+        del image["colors"], image["alpha"]
+    stored.paths.data.write_text(json.dumps(old))
+    again = Baselines(tmp_path / "figures").load("tinted")
+    same, _ = _stacks()
+    assert judge(again, rendered(_tinted(), "tinted"), current_stack=same).passed
