@@ -26,21 +26,18 @@ if TYPE_CHECKING:
 _RESAMPLED = "this matplotlib resamples otherwise than the baselines'; the images' values are equal"
 
 
-def _comparable(
-    data: dict[str, Any], ticks: bool = True, labels: bool = False, placed: bool = False
-) -> dict[str, Any]:
+def _comparable(data: dict[str, Any], labels: bool = False, placed: bool = False) -> dict[str, Any]:
     """The data as the data layer compares them.
 
     Never the images' frames: a frame marks where the PNG holds an image, for the drift rule
     of :func:`only_inside`; it follows from the axes recorded beside it and, in a PNG
     cropped to ``savefig.bbox: tight``, from the extent of the text, which is the font's
-    choice. With ``ticks=False`` also without the record of which texts are tick labels (a
-    baseline recorded before tcbviz marked them), with ``labels`` without those texts, and
+    choice. With ``labels`` without the texts the axes chose (``ticks``), and
     with ``placed`` without the positions matplotlib derives from the text's extents: those
     of the texts it places beside others (``placed``) and, under a tight or constrained
     layout engine (``layout``), the axes'.
     """
-    rest = {k: v for k, v in data.items() if k != "ticks" or ticks}
+    rest = dict(data)
     if placed:
         rest.pop("placed", None)
         rest["texts"] = _unplaced(data)
@@ -203,16 +200,12 @@ def _differences_inside(differing: np.ndarray, ctx: _Context, frames: list[list[
 
 def judge_data(stored: Any, rendered: Any, tol: Tolerance) -> tuple[DataDiff | None, list[str]]:
     """The data layer: its diff and what fails. The images' and legends' frames are not
-    compared, and a baseline recorded before tcbviz marked the tick labels (no ``ticks``) or
-    recorded its legends (no ``legends``) is compared without them (see :func:`_comparable`).
-    An image's values are compared as drawn, whatever its origin and extent's direction."""
+    compared, and a baseline recorded before tcbviz recorded some of the data is compared
+    without them (see :func:`_as_recorded_then`). An image's values are compared as drawn,
+    whatever its origin and extent's direction."""
     if stored.data_error is not None:
         return None, [f"data: {stored.data_error}"]
-    marked = "ticks" in stored.data
-    expected, actual = _comparable(stored.data), _comparable(rendered.data, ticks=marked)
-    for key in ("legends", "placed", "layout"):  # a baseline recorded before these were data
-        if key not in stored.data:
-            actual.pop(key, None)
+    expected, actual = _comparable(stored.data), _comparable(rendered.data)
     _as_recorded_then(expected, actual)
     data = compare_data(expected, actual, tol.data_rtol, tol.data_atol)
     if data.equal:
@@ -223,15 +216,24 @@ def judge_data(stored: Any, rendered: Any, tol: Tolerance) -> tuple[DataDiff | N
     ]
 
 
+#: What tcbviz's data layer came to record after its first baselines: the figure's keys, and
+#: each image's. An older baseline lacks them, and is compared as it was made.
+_ADDED = ("ticks", "legends", "placed", "layout")
+_ADDED_TO_IMAGES = ("colors", "alpha")
+
+
 def _as_recorded_then(expected: dict[str, Any], actual: dict[str, Any]) -> None:
-    """Leave out of ``actual`` the images' keys that an older baseline (``expected``) did not
-    record yet (their map's colours and alpha), so that it is compared as it was made."""
+    """Leave out of ``actual`` what an older baseline (``expected``) did not record yet
+    (``_ADDED``, ``_ADDED_TO_IMAGES``), so that it is compared as it was made."""
+    for key in _ADDED:
+        if key not in expected:
+            actual.pop(key, None)
     for old, new in zip(expected.get("axes") or [], actual.get("axes") or []):
         if not (isinstance(old, dict) and isinstance(new, dict)):
             continue
         for a, b in zip(old.get("images") or [], new.get("images") or []):
             if isinstance(a, dict) and isinstance(b, dict):
-                for key in ("colors", "alpha"):
+                for key in _ADDED_TO_IMAGES:
                     if key not in a:
                         b.pop(key, None)
 

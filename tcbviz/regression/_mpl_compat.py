@@ -59,8 +59,9 @@ KEYWORDS = frozenset(
 ORIGINAL = pytest.StashKey[Any]()
 
 
-def pytest_mpl_option(config: pytest.Config, name: str) -> Any:
-    """One of pytest-mpl's options, when pytest-mpl (which defines them) is installed."""
+def peer_option(config: pytest.Config, name: str) -> Any:
+    """An option of pytest-mpl's or pytest-pyvista's, or None where no plugin defines it
+    (the plugin not installed, and tcbviz not defining it either)."""
     try:
         return config.getoption(name)
     except ValueError:
@@ -69,7 +70,7 @@ def pytest_mpl_option(config: pytest.Config, name: str) -> Any:
 
 def _setting(config: pytest.Config, name: str) -> Any:
     """pytest-mpl's setting ``name``: its option ``--name``, else its ini value ``name``."""
-    option = pytest_mpl_option(config, f"--{name}")
+    option = peer_option(config, f"--{name}")
     if option:
         return option
     try:
@@ -95,10 +96,10 @@ def configure(config: pytest.Config, state: Any) -> None:
     Paths given on the command line are relative to where pytest runs, as pytest-mpl has
     them; ``--mpl-generate-path`` turns accepting on, into that folder.
     """
-    if pytest_mpl_option(config, "--mpl"):
+    if peer_option(config, "--mpl"):
         raise pytest.UsageError("--tcbviz-mpl and pytest-mpl's --mpl both compare the figures: choose one")
     here = Path(config.invocation_params.dir)
-    generate = pytest_mpl_option(config, "--mpl-generate-path")
+    generate = peer_option(config, "--mpl-generate-path")
     if generate:
         state.accept, state.generated = True, here / generate
     results = _setting(config, "mpl-results-path")

@@ -38,6 +38,8 @@ from typing import Any
 
 import pytest
 
+from tcbviz.regression._mpl_compat import peer_option
+
 #: pytest-pyvista's command-line options (0.3) and how they store: those tcbviz reads first.
 OPTIONS = {
     "image_cache_dir": "store", "reset_image_cache": "store_true", "add_missing_images": "store_true",
@@ -64,17 +66,10 @@ def add_options(parser: pytest.Parser) -> None:
         parser.addini(name, f"pytest-pyvista's {name} (--tcbviz-mpl)", default=None)
 
 
-def _option(config: pytest.Config, name: str) -> Any:
-    try:
-        return config.getoption(name)
-    except ValueError:  # neither pytest-pyvista nor add_options defined it
-        return None
-
-
 def cache_folder(config: pytest.Config) -> Path:
     """Where pytest-pyvista keeps the images: ``--image_cache_dir``, else the ini value, else
     ``image_cache_dir``; relative to pytest's root directory, as pytest-pyvista has it."""
-    given = _option(config, "image_cache_dir")
+    given = peer_option(config, "image_cache_dir")
     if given is None:
         try:
             given = config.getini("image_cache_dir")
@@ -90,9 +85,9 @@ def configure(config: pytest.Config, state: Any) -> None:
     installed too, tcbviz's ``verify_image_cache`` is the one its tests get under the flag
     (pytest uses the last definition of a name), and pytest-pyvista's otherwise.
     """
-    if _option(config, "reset_image_cache"):
+    if peer_option(config, "reset_image_cache"):
         state.accept = True
-    config.stash[_ACCEPT_MISSING] = bool(_option(config, "add_missing_images"))
+    config.stash[_ACCEPT_MISSING] = bool(peer_option(config, "add_missing_images"))
     import sys
 
     config.pluginmanager.register(sys.modules[__name__], "tcbviz-pyvista")
@@ -160,7 +155,9 @@ def verify_image_cache(request: pytest.FixtureRequest, monkeypatch: pytest.Monke
         config.stash[_SESSION], request.node, _cache_of(config), baselines=cache_folder(config)
     )
     checker.accept_missing = config.stash.get(_ACCEPT_MISSING, False)
-    verify = VerifyImageCache(checker, request.node.name, ignore=bool(_option(config, "ignore_image_cache")))
+    verify = VerifyImageCache(
+        checker, request.node.name, ignore=bool(peer_option(config, "ignore_image_cache"))
+    )
     show = pyvista.Plotter.show
 
     def checked_show(plotter: Any, *args: Any, **kwargs: Any) -> Any:
@@ -181,7 +178,7 @@ def verify_image_cache(request: pytest.FixtureRequest, monkeypatch: pytest.Monke
     yield verify
     useless = verify.allow_useless_fixture
     if useless is None:
-        useless = bool(_option(config, "allow_useless_fixture"))
+        useless = bool(peer_option(config, "allow_useless_fixture"))
     if (
         not useless
         and not verify.skipped
