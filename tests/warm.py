@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import atexit
 import contextlib
+import gc
 import json
 import os
 import select
@@ -41,6 +42,7 @@ PRELOAD = (
     "matplotlib.figure",
     "matplotlib.pyplot",
     "matplotlib.backends.backend_agg",
+    "pyvista",
     "PIL.Image",
     "PIL.PngImagePlugin",
     "pytest",
@@ -59,6 +61,10 @@ def _serve() -> None:  # pragma: no cover - runs in the helper process
     os.environ.setdefault("MPLBACKEND", "agg")
     for name in PRELOAD:
         importlib.import_module(name)
+    # What is imported now lives as long as any child: the collector need not walk it again in
+    # each of them (pytest collects twice as it ends a run, ~0.1 s each over these libraries).
+    gc.collect()
+    gc.freeze()
     sys.stdout.write("ready\n")
     sys.stdout.flush()
     for line in sys.stdin:
