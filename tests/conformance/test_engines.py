@@ -10,6 +10,7 @@ spline it is, the other as nothing known.
 
 from __future__ import annotations
 
+import functools
 import warnings
 from functools import partial
 
@@ -67,21 +68,35 @@ def _run(model, supports, precision):
         return harness.run(model, supports=supports, precision=precision)
 
 
+@functools.cache
+def _model_report(name: str, build: str):
+    """Engine ``name``'s model judged in its own build: ``"own"`` (float32 for the four float
+    engines, judged so) or ``"float64"`` (their double build, or Qt's own). One run per test
+    run: several tests here read the same report."""
+    model, supports, in_float32, _ = ENGINES[name]
+    if build == "float64" and in_float32:
+        model = partial(model, dtype=np.float64)
+    return _run(model, supports, "float32" if build == "own" and in_float32 else "float64")
+
+
+@functools.cache
+def _model_summary(name: str, build: str) -> list[str]:
+    """The lines of :func:`_model_report`'s summary, its diagnosis first (computed once)."""
+    return _model_report(name, build).summary().splitlines()
+
+
 @pytest.mark.parametrize("name", ENGINES)
 def test_each_engine_gets_the_diagnosis_its_source_says(name):
-    model, supports, in_float32, sentence = ENGINES[name]
-    report = _run(model, supports, "float32" if in_float32 else "float64")
-    assert report.failed, "each engine differs from the cases somewhere"
-    first = report.summary().splitlines()[0]
+    _, _, _, sentence = ENGINES[name]
+    assert _model_report(name, "own").failed, "each engine differs from the cases somewhere"
+    first = _model_summary(name, "own")[0]
     assert first.startswith("diagnosis: ") and sentence in first, first
 
 
 @pytest.mark.parametrize("name", [name for name, row in ENGINES.items() if row[2]])
 def test_a_float32_engine_passes_what_its_float64_build_passes(name):
     """The float32 profile changes no verdict: the same cases pass, but those float32 cannot hold."""
-    model, supports, _, _ = ENGINES[name]
-    in_float32 = _run(model, supports, "float32")
-    in_float64 = _run(partial(model, dtype=np.float64), supports, "float64")
+    in_float32, in_float64 = _model_report(name, "own"), _model_report(name, "float64")
     assert set(in_float32.passed) == set(in_float64.passed) - OUTSIDE_FLOAT32
     assert set(in_float32.failed) == set(in_float64.failed) - OUTSIDE_FLOAT32
     assert set(in_float32.not_applicable) >= OUTSIDE_FLOAT32
@@ -291,21 +306,30 @@ def test_each_c_engine_gets_the_same_diagnosis_and_failures_through_the_c_harnes
     from helpers import ROOT
     from test_conformance import _compile_c_harness
 
-    model, supports, in_float32, _ = ENGINES[name]
+    _, supports, in_float32, _ = ENGINES[name]
     declared = ["--ends", ",".join(supports.ends), "--no-match-speed"]
     implementation = f'-DTCB_IMPLEMENTATION="{ROOT / "tests" / "conformance" / "c" / source}"'
     vectors_json = str(files("tcbviz.conformance") / "data" / "vectors.json")
     env = {**os.environ, "TCBVIZ": f"{sys.executable} -m tcbviz"}
-    builds = [("float32", ["-DTCB_FLOAT32"], model)] if in_float32 else []
-    builds.append(("float64", [], partial(model, dtype=np.float64) if in_float32 else model))
-    for precision, defines, python_model in builds:
+    builds = [("float32", ["-DTCB_FLOAT32"], "own")] if in_float32 else []
+    builds.append(("float64", [], "float64"))
+    runs = []  # each build's harness runs (and its diagnosis subprocess) while the model's is computed
+    for precision, defines, _ in builds:
         folder = tmp_path / precision
         folder.mkdir()
         binary = _compile_c_harness(folder, implementation, *defines)
         command = [binary, *declared, "--precision", precision, vectors_json]
-        done = subprocess.run(command, capture_output=True, text=True, env=env, timeout=180)
-        python = _run(python_model, supports, precision)
-        lines = done.stdout.splitlines()
-        assert done.returncode == 1 and lines[0] == python.diagnosis(), (precision, lines[0])
-        failing = {line[5:].split(": ", 1)[0] for line in lines if line.startswith("FAIL ")}
-        assert failing == set(python.failed)
+        pipes = {"stdout": subprocess.PIPE, "stderr": subprocess.PIPE}
+        runs.append(subprocess.Popen(command, **pipes, text=True, env=env))
+    try:
+        for (precision, _, build), run in zip(builds, runs):
+            python, first = _model_report(name, build), _model_summary(name, build)[0]
+            stdout, _ = run.communicate(timeout=180)
+            lines = stdout.splitlines()
+            assert run.returncode == 1 and lines[0] == first, (precision, lines[0])
+            failing = {line[5:].split(": ", 1)[0] for line in lines if line.startswith("FAIL ")}
+            assert failing == set(python.failed)
+    finally:
+        for run in runs:
+            run.kill()
+            run.communicate()
