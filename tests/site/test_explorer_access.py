@@ -61,12 +61,26 @@ MODES = {
 }
 
 
-@pytest.mark.parametrize("width", [360, 768, 1280])
-@pytest.mark.parametrize("scheme", ["light", "dark"])
-def test_axe_finds_no_violation_in_any_mode(browser, site, width, scheme):
+WIDTHS = (360, 768, 1280)
+
+
+def _schemes(width: int) -> list[str]:
+    """The colour scheme each mode is scanned in at ``width``, light and dark in turn.
+
+    Every pair of mode and width, mode and scheme, and width and scheme is scanned (a
+    pairwise cover of the 42 combinations in 21): the explorer's CSS has one width query
+    (the canvas's height) and one scheme query (its colours), neither inside the other, so
+    what a width changes (layout, overflow, targets) and what a scheme changes (contrast)
+    are each seen in every mode."""
+    start = WIDTHS.index(width)
+    return [("light", "dark")[(start + i) % 2] for i in range(len(MODES))]
+
+
+@pytest.mark.parametrize("width", WIDTHS)
+def test_axe_finds_no_violation_in_any_mode(browser, site, width):
     shots = site.parent / "screenshots"
     shots.mkdir(exist_ok=True)
-    for mode, setup in MODES.items():
+    for (mode, setup), scheme in zip(MODES.items(), _schemes(width)):
         ctx, page, problems = open_page(
             browser,
             (site / "index.html").as_uri(),
