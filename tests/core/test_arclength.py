@@ -49,14 +49,18 @@ def _mp_segment(a, b, c, d, u_end):
     return unit * mpmath.quad(speed, points)
 
 
-def mp_arc_length(spline: TCBSpline, t: float):
-    """The oracle: arc length from the start to time t, 50 digits."""
+def mp_arc_length(spline: TCBSpline, t: float, whole: dict | None = None):
+    """The oracle: arc length from the start to time t, 50 digits. ``whole`` keeps each
+    whole segment's length once computed (pass one dict per spline)."""
+    whole = {} if whole is None else whole
     times = spline.times
     i = min(int(np.searchsorted(times, t, side="right")) - 1, len(times) - 2)
     total = mpmath.mpf(0)
     a, b, c, d = spline.coefficients
     for k in range(i):
-        total += _mp_segment(a[k], b[k], c[k], d[k], 1.0)
+        if k not in whole:
+            whole[k] = _mp_segment(a[k], b[k], c[k], d[k], 1.0)
+        total += whole[k]
     u = (t - times[i]) / (times[i + 1] - times[i])
     if u > 0:
         total += _mp_segment(a[i], b[i], c[i], d[i], u)
@@ -103,8 +107,9 @@ def test_arc_length_equals_a_50_digit_quadrature(case):
     spline, rng = case
     t = np.concatenate([spline.times, rng.uniform(spline.times[0], spline.times[-1], 4)])
     ours = spline.arc_length(t)
+    whole: dict = {}
     for value, time in zip(ours, t):
-        expected = mp_arc_length(spline, float(time))
+        expected = mp_arc_length(spline, float(time), whole)
         if expected == 0:
             assert value == 0.0
             continue
