@@ -62,6 +62,9 @@ def test_an_environment_that_changes_start_up_gets_a_new_interpreter(probe, monk
     monkeypatch.setenv("MPLBACKEND", "svg")
     assert _report(warm.run("probe", "0", cwd=probe))["parent"] == os.getpid()
     monkeypatch.delenv("MPLBACKEND")
+    monkeypatch.setenv("PYVISTA_OFF_SCREEN", "true")  # pyvista, preloaded, reads it on import
+    assert _report(warm.run("probe", "0", cwd=probe))["parent"] == os.getpid()
+    monkeypatch.delenv("PYVISTA_OFF_SCREEN")
     (probe / "matplotlibrc").write_text("lines.linewidth: 3\n")  # read when matplotlib starts
     assert _report(warm.run("probe", "0", cwd=probe))["parent"] == os.getpid()
 

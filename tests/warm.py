@@ -10,9 +10,10 @@ streams, and no module of tcbviz or of the project imported yet; its changes (a 
 patched module, an rcParam) die with it.
 
 What a fork cannot give is run as a real subprocess instead, so that no test depends on
-where it runs: an environment that changes how the interpreter or matplotlib starts
-(``PYTHON*`` but ``PYTHONPATH``, ``MPL*``), a working folder with its own ``matplotlibrc``,
-or a library on ``PYTHONPATH`` that shadows one the helper has imported.
+where it runs: an environment that changes how the interpreter, matplotlib or pyvista
+starts (``PYTHON*`` but ``PYTHONPATH``, ``MPL*``, ``PYVISTA*``), a working folder with its
+own ``matplotlibrc``, or a library on ``PYTHONPATH`` that shadows one the helper has
+imported.
 
 The helper reads one JSON request per line on its standard input and answers with two
 lines: the child's pid when it starts, and its exit status when it ends.
@@ -51,7 +52,7 @@ PRELOAD = (
     "docutils.parsers.rst",
 )
 #: Environment variables that act while the interpreter or a preloaded library starts.
-_STARTUP = ("PYTHON", "MPL")
+_STARTUP = ("PYTHON", "MPL", "PYVISTA")  # pyvista reads PYVISTA_OFF_SCREEN & co. on import
 
 
 def _serve() -> None:  # pragma: no cover - runs in the helper process
