@@ -32,6 +32,8 @@ def _frozen(array: FloatArray) -> FloatArray:
 #: power coefficient (D/Δ³ with Δ up to 1e300 underflowed to 0, and gave NaN) leaves float64.
 _POINT_LIMIT = 256
 _STEP_LIMIT = 64
+#: The largest finite float64: what an infinite derivative bound counts as (``np.nan_to_num``).
+_LARGEST = float(np.finfo(np.float64).max)
 
 
 def _ppoly_class() -> Any:
@@ -84,7 +86,10 @@ def _derivative_bounds(power: FloatArray, delta: FloatArray) -> FloatArray:
             2 * c2 + h * 6 * c3,
             6 * c3,
         ]
-    return np.array([np.nan_to_num(b, nan=np.inf).max() for b in bounds])
+    # Each order's largest bound, as np.nan_to_num(bound, nan=inf).max() gives it (an inf
+    # bound counts as the largest finite float, a NaN as inf), in one reduction for all four.
+    largest = np.stack(bounds).reshape(4, -1).max(axis=1)
+    return np.where(np.isnan(largest), np.inf, np.where(np.isinf(largest), _LARGEST, largest))
 
 
 class HermiteKeys(NamedTuple):

@@ -132,3 +132,27 @@ def test_scaling_the_times_by_a_power_of_two_scales_time_exactly(rule, exponent)
         got = scaled.derivative(T * scale, order)
         expected = ref.derivative(T, order)
         np.testing.assert_allclose(np.ldexp(got, order * exponent), expected, rtol=1e-12, atol=1e-12)
+
+
+@given(
+    st.lists(st.sampled_from([0.0, 1.0, 3.5, 1e150, 1e300, np.inf, np.nan]), min_size=8 * 3, max_size=8 * 3),
+    st.lists(st.sampled_from([1e-300, 0.5, 1.0, 1e150]), min_size=2, max_size=2),
+)
+def test_derivative_bounds_count_inf_as_the_largest_float_and_nan_as_inf(magnitudes, steps):
+    """Oracle: each order's bound as numpy's nan_to_num(bound, nan=inf).max() gives it, with
+    the four Horner sums written out by hand; overflowing sums included."""
+    from tcbviz.core._hermite_spline import _derivative_bounds
+
+    power = np.array(magnitudes).reshape(4, 2, 3)
+    delta = np.array(steps)
+    c3, c2, c1, c0 = np.abs(power)
+    h = delta[:, None]
+    with np.errstate(over="ignore", invalid="ignore"):
+        sums = [
+            c0 + h * (c1 + h * (c2 + h * c3)),
+            c1 + h * (2 * c2 + h * 3 * c3),
+            2 * c2 + h * 6 * c3,
+            6 * c3,
+        ]
+    expected = [np.nan_to_num(b, nan=np.inf).max() for b in sums]
+    np.testing.assert_array_equal(_derivative_bounds(power, delta), expected)
