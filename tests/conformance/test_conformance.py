@@ -461,9 +461,14 @@ class _WrongStart:
         return self.built.evaluate(segment, t, order)
 
 
-def test_every_failure_is_kept_and_grouped_by_what_it_is():
+def test_every_failure_is_kept_and_grouped_by_what_it_is(monkeypatch):
     """One fault, one big count: the only failing quantity is key 0's outgoing tangent, and
-    every case that checks it fails there (oracle: the vectors' own list of checked keys)."""
+    every case that checks it fails there (oracle: the vectors' own list of checked keys).
+
+    The summary's groups are what is judged here, not its first line: the diagnosis of a
+    tool no variant reproduces (a search of every variant, ~9 s) is the subject of
+    test_where_no_variant_fits_the_nearest_and_its_misses_are_named."""
+    monkeypatch.setattr(harness.Report, "diagnosis", lambda self: "diagnosis: not judged here")
     report = harness.run(lambda inputs: _WrongStart(harness.tcbviz_implementation(inputs)))
     checked = [cid for cid, case in CASES.items() if any(key["index"] == 0 for key in case["keys"])]
     assert sorted(report.failed) == sorted(checked)
