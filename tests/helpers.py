@@ -128,6 +128,23 @@ def build_site(project: Path, pages: dict[str, str], conf: str = "") -> Path:
     return out
 
 
+#: Sites already built in this test run, by their pages and configuration (see shared_site).
+_SITES: dict[tuple, Path] = {}
+#: The page most site tests open: one explorer, alone.
+EXPLORER_PAGE = {"index.rst": "Explore\n=======\n\n.. tcbviz-explorer::\n"}
+
+
+def shared_site(tmp_path_factory: Any, pages: dict[str, str], conf: str = "") -> Path:
+    """:func:`build_site`, built once per test run (per worker under xdist) for each set of
+    ``pages`` and ``conf``: the test modules that open the same page read one build. Nothing
+    writes into a built site; a module that writes beside it (screenshots) uses names of its
+    own."""
+    key = (tuple(sorted(pages.items())), conf)
+    if key not in _SITES:
+        _SITES[key] = build_site(tmp_path_factory.mktemp("site"), pages, conf)
+    return _SITES[key]
+
+
 # ---- a local web server ----------------------------------------------------------------------
 
 

@@ -8,13 +8,12 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from helpers import build_site, open_page
+from helpers import EXPLORER_PAGE, open_page, shared_site
 
 
 @pytest.fixture(scope="module")
 def site(tmp_path_factory) -> Path:
-    pages = {"index.rst": "Explore\n=======\n\n.. tcbviz-explorer::\n"}
-    return build_site(tmp_path_factory.mktemp("explorer"), pages, conf='html_theme = "furo"\n')
+    return shared_site(tmp_path_factory, EXPLORER_PAGE, conf='html_theme = "furo"\n')
 
 
 @pytest.fixture

@@ -16,7 +16,18 @@ from pathlib import Path
 import numpy as np
 import pytest
 import warm
-from helpers import NOTE_KEYS, ROOT, build_site, key_file, open_page, page_state, screen_of, serve
+from helpers import (
+    EXPLORER_PAGE,
+    NOTE_KEYS,
+    ROOT,
+    build_site,
+    key_file,
+    open_page,
+    page_state,
+    screen_of,
+    serve,
+    shared_site,
+)
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -25,8 +36,7 @@ from tcbviz import RULES, TCBSpline
 
 @pytest.fixture(scope="module")
 def site(tmp_path_factory) -> Path:
-    pages = {"index.rst": "Explore\n=======\n\n.. tcbviz-explorer::\n"}
-    return build_site(tmp_path_factory.mktemp("explorer"), pages, conf='html_theme = "furo"\n')
+    return shared_site(tmp_path_factory, EXPLORER_PAGE, conf='html_theme = "furo"\n')
 
 
 @pytest.fixture(scope="module")

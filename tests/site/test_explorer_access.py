@@ -15,7 +15,17 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers import NOTE_KEYS, ROOT, build_site, open_page, page_state, require, screen_of, spline_of
+from helpers import (
+    EXPLORER_PAGE,
+    NOTE_KEYS,
+    ROOT,
+    open_page,
+    page_state,
+    require,
+    screen_of,
+    shared_site,
+    spline_of,
+)
 
 from tcbviz import TCBSpline
 
@@ -25,8 +35,7 @@ TAGS = ["wcag2a", "wcag2aa", "wcag21a", "wcag21aa", "wcag22aa", "best-practice"]
 
 @pytest.fixture(scope="module")
 def site(tmp_path_factory) -> Path:
-    pages = {"index.rst": "Explore\n=======\n\n.. tcbviz-explorer::\n"}
-    return build_site(tmp_path_factory.mktemp("access"), pages, conf='html_theme = "furo"\n')
+    return shared_site(tmp_path_factory, EXPLORER_PAGE, conf='html_theme = "furo"\n')
 
 
 def _axe(page) -> list[dict]:

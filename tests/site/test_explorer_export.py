@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import warm
-from helpers import build_site, open_page
+from helpers import EXPLORER_PAGE, open_page, shared_site
 
 import tcbviz
 from tcbviz import TCBSpline
@@ -96,8 +96,7 @@ def test_export_js_writes_pythons_bytes():
 
 @pytest.fixture(scope="module")
 def site(tmp_path_factory):
-    pages = {"index.rst": "Explore\n=======\n\n.. tcbviz-explorer::\n"}
-    return build_site(tmp_path_factory.mktemp("explorer-export"), pages)
+    return shared_site(tmp_path_factory, EXPLORER_PAGE)
 
 
 @pytest.mark.parametrize(

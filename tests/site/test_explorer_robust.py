@@ -14,7 +14,18 @@ import urllib.parse
 from pathlib import Path
 
 import pytest
-from helpers import NOTE_KEYS, TESTS, build_site, key_file, open_page, page_state, screen_of, sphinx
+from helpers import (
+    EXPLORER_PAGE,
+    NOTE_KEYS,
+    TESTS,
+    build_site,
+    key_file,
+    open_page,
+    page_state,
+    screen_of,
+    shared_site,
+    sphinx,
+)
 
 from tcbviz.cli import main
 from tcbviz.keyfile import KeyFileError, read_keys
@@ -24,8 +35,7 @@ CASES = json.loads((TESTS / "data" / "keyfile_cases.json").read_text(encoding="u
 
 @pytest.fixture(scope="module")
 def site(tmp_path_factory) -> Path:
-    pages = {"index.rst": "Explore\n=======\n\n.. tcbviz-explorer::\n"}
-    return build_site(tmp_path_factory.mktemp("explorer"), pages)
+    return shared_site(tmp_path_factory, EXPLORER_PAGE)
 
 
 def _keys_drawn(page) -> int:
