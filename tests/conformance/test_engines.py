@@ -10,9 +10,8 @@ spline it is, the other as nothing known.
 
 from __future__ import annotations
 
-import functools
 import warnings
-from functools import partial
+from functools import cache, partial
 
 import engines
 import numpy as np
@@ -68,7 +67,7 @@ def _run(model, supports, precision):
         return harness.run(model, supports=supports, precision=precision)
 
 
-@functools.cache
+@cache
 def _model_report(name: str, build: str):
     """Engine ``name``'s model judged in its own build: ``"own"`` (float32 for the four float
     engines, judged so) or ``"float64"`` (their double build, or Qt's own). One run per test
@@ -79,7 +78,7 @@ def _model_report(name: str, build: str):
     return _run(model, supports, "float32" if build == "own" and in_float32 else "float64")
 
 
-@functools.cache
+@cache
 def _model_summary(name: str, build: str) -> list[str]:
     """The lines of :func:`_model_report`'s summary, its diagnosis first (computed once)."""
     return _model_report(name, build).summary().splitlines()
@@ -329,7 +328,8 @@ def test_each_c_engine_gets_the_same_diagnosis_and_failures_through_the_c_harnes
             assert run.returncode == 1 and lines[0] == first, (precision, lines[0])
             failing = {line[5:].split(": ", 1)[0] for line in lines if line.startswith("FAIL ")}
             assert failing == set(python.failed)
-    finally:
+    finally:  # a build left running by a failed assertion
         for run in runs:
-            run.kill()
-            run.communicate()
+            if run.poll() is None:
+                run.kill()
+                run.communicate()

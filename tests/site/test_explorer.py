@@ -17,7 +17,6 @@ import numpy as np
 import pytest
 import warm
 from helpers import (
-    EXPLORER_PAGE,
     NOTE_KEYS,
     ROOT,
     build_site,
@@ -26,17 +25,11 @@ from helpers import (
     page_state,
     screen_of,
     serve,
-    shared_site,
 )
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from tcbviz import RULES, TCBSpline
-
-
-@pytest.fixture(scope="module")
-def site(tmp_path_factory) -> Path:
-    return shared_site(tmp_path_factory, EXPLORER_PAGE, conf='html_theme = "furo"\n')
 
 
 @pytest.fixture(scope="module")

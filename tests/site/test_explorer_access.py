@@ -11,19 +11,16 @@ Screenshots of every mode land beside the test site, to look at.
 from __future__ import annotations
 
 import re
-from pathlib import Path
 
 import numpy as np
 import pytest
 from helpers import (
-    EXPLORER_PAGE,
     NOTE_KEYS,
     ROOT,
     open_page,
     page_state,
     require,
     screen_of,
-    shared_site,
     spline_of,
 )
 
@@ -31,11 +28,6 @@ from tcbviz import TCBSpline
 
 AXE = ROOT / ".ci" / "node" / "node_modules" / "axe-core" / "axe.min.js"
 TAGS = ["wcag2a", "wcag2aa", "wcag21a", "wcag21aa", "wcag22aa", "best-practice"]
-
-
-@pytest.fixture(scope="module")
-def site(tmp_path_factory) -> Path:
-    return shared_site(tmp_path_factory, EXPLORER_PAGE, conf='html_theme = "furo"\n')
 
 
 def _axe(page) -> list[dict]:
