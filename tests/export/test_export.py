@@ -53,10 +53,10 @@ def test_glb_layout_follows_the_specification():
 
 @pytest.mark.parametrize("closed", [False, True])
 @pytest.mark.parametrize("dim", [1, 2, 3])
-def test_gltf_reads_back_as_the_curve_to_float32(dim, closed):
+def test_gltf_reads_back_as_the_curve_to_float32(tmp_path, dim, closed):
     spline = _spline(dim, closed)
     for to in ("glb", "gltf"):
-        path = f"/tmp/tcbviz-test-{dim}-{closed}.{to}"
+        path = tmp_path / f"curve.{to}"
         with open(path, "wb") as handle:
             handle.write(export(spline, to, linear_samples=4))
         times, values, incoming, outgoing, is_closed = read_gltf(path)
