@@ -246,7 +246,7 @@ def diagnose(report: Report, document: dict[str, Any] | None = None) -> Diagnosi
     """
     from tcbviz.conformance._harness import CaseInputs
 
-    document = _vectors.load() if document is None else document
+    document = _vectors.shipped() if document is None else document
     records = {record["id"]: record for record in document["cases"]}
     failing = [r for r in report.results if r.status == "fail" and r.observed]
     passing = [r for r in report.results if r.status == "pass" and r.observed]

@@ -442,7 +442,7 @@ def run(
     """
     if precision not in PRECISIONS:
         raise ValueError(f"precision must be one of {', '.join(PRECISIONS)}; got {precision!r}")
-    document = _vectors.load() if document is None else document
+    document = _vectors.shipped() if document is None else document
     rtol = {name: _float(pair) for name, pair in document["tolerance"]["rtol"].items()}
     results = [run_case(implementation, record, rtol, supports, precision) for record in document["cases"]]
     return Report(results, precision)

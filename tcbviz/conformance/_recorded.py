@@ -129,7 +129,7 @@ def replay(recording: dict[str, Any], document: dict[str, Any] | None = None) ->
     """The report the Python harness gives for the outputs in ``recording``."""
     from tcbviz.conformance import _vectors
 
-    document = _vectors.load() if document is None else document
+    document = _vectors.shipped() if document is None else document
     version = recording.get("vectors_version", document["version"])
     if version != document["version"]:
         raise RecordingError(

@@ -10,6 +10,7 @@ so the file is the same bytes whoever regenerates it.
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import random
@@ -377,8 +378,15 @@ def shipped_bytes() -> bytes:
 
 
 def load() -> dict[str, Any]:
-    """The vectors that ship in the package."""
+    """The vectors that ship in the package, parsed afresh: a document of the caller's own."""
     return json.loads(shipped_bytes())
+
+
+@functools.cache
+def shipped() -> dict[str, Any]:
+    """The shipped vectors, parsed once per process (0.25 s for 3.8 MB) and shared: what the
+    harness, the replay and the diagnosis read when given no document, and never change."""
+    return load()
 
 
 def schema() -> dict[str, Any]:

@@ -573,6 +573,18 @@ def test_the_diagnosis_names_the_variant_a_tool_implements(tool, sentence):
     assert sentence in report.summary().splitlines()[0]  # the diagnosis comes first
 
 
+def test_runs_replays_and_diagnoses_share_one_parse_of_the_file_and_never_change_it(tmp_path):
+    """Given no document, they read the vectors parsed once per process (``_vectors.shipped``).
+    Oracle: a fresh parse of the shipped file, after a failing run, its diagnosis and a replay."""
+    from tcbviz.conformance._recorded import replay
+
+    assert vectors.shipped() is vectors.shipped() and vectors.load() is not vectors.load()
+    report = harness.run(_variant_tool(convention="flipped continuity"))
+    assert report.failed and "continuity with the opposite sign" in report.diagnosis()
+    replay({"cases": {}})
+    assert vectors.shipped() == json.loads(VECTORS.read_bytes())
+
+
 def test_where_no_variant_fits_the_nearest_and_its_misses_are_named():
     """VTK: the span rule but for its two-key natural ends (test_vtk_passes_exactly_the_span_cases
     names those four cases); they are what the nearest variant does not reproduce."""
