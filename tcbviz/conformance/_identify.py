@@ -253,6 +253,36 @@ def _assumed_number(name: str, value: Any) -> float:
 
 #: A fit this close (over each key's scale) is rounding: the other starts are not tried.
 _GOOD_START = 1e-10
+#: The forward-difference step of the Jacobian below, in dial units (the dials lie in [-1, 1]).
+_STEP = float(np.sqrt(np.finfo(np.float64).eps))
+
+
+def _jacobian_by_key(errors: Any, keys: int, dials: int) -> Any:
+    """The forward-difference Jacobian of ``errors`` for dials solved key by key.
+
+    Key ``k``'s residuals depend on its own dials alone (eqs 6-13 are per key), so the
+    Jacobian is block diagonal: moving dial ``j`` of every key at once gives each key's
+    column for that dial from one evaluation. That is 1 + ``dials`` evaluations where a
+    dense difference takes ``keys`` × ``dials``. A step that would leave [-1, 1] is taken
+    backwards.
+    """
+
+    def jacobian(theta: FloatArray) -> FloatArray:
+        f0 = errors(theta)
+        x = theta.reshape(keys, dials)
+        rows = f0.size // keys
+        J = np.zeros((f0.size, theta.size))
+        blocks = J.reshape(keys, rows, keys, dials)  # J[k rows, k' dials], a view
+        diagonal = np.arange(keys)
+        for j in range(dials):
+            moved = x.copy()
+            moved[:, j] += np.where(x[:, j] + _STEP > 1.0, -_STEP, _STEP)
+            step = moved[:, j] - x[:, j]  # the step as the floats took it
+            change = (errors(moved.ravel()) - f0).reshape(keys, rows)
+            blocks[diagonal, :, diagonal, j] = change / step[:, None]
+        return J
+
+    return jacobian
 
 
 def _fit(
@@ -307,11 +337,15 @@ def _fit(
         def worst(x: FloatArray) -> float:
             return float(np.abs(errors(x)).max())
 
+        # shared dials enter every key's residuals: scipy's dense difference
+        jacobian = "2-point" if shared else _jacobian_by_key(errors, m, len(free))
         theta = np.clip(theta0, -1.0, 1.0)
         least = worst(theta)  # each candidate's error is computed once
         for start_theta in starts:
             inside = np.clip(start_theta, -1 + 1e-12, 1 - 1e-12)  # the solver keeps strictly inside
-            solved = least_squares(errors, inside, bounds=(-1.0, 1.0), xtol=1e-15, ftol=1e-15, gtol=1e-15)
+            solved = least_squares(
+                errors, inside, jac=jacobian, bounds=(-1.0, 1.0), xtol=1e-15, ftol=1e-15, gtol=1e-15
+            )
             # so a dial on the boundary (tau = 1, gamma = -1: the note's Figures 4-6) is reached
             # only by the linear estimate itself, or by a solution with its near-boundary dials snapped
             for candidate in (solved.x, np.where(np.abs(solved.x) > 1 - 1e-6, np.sign(solved.x), solved.x)):

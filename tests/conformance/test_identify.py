@@ -458,3 +458,33 @@ def test_rounded_samples_name_their_rule_or_say_too_noisy(rule, seed, dials, spe
         assert "too noisy to tell" in result.verdict or "too noisy to identify" in result.verdict, (
             result.verdict
         )
+
+
+def test_the_jacobian_by_key_is_each_dials_own_forward_difference():
+    """``_fit``'s Jacobian moves one dial of every key at once. Oracles: the dense forward
+    difference, one dial of one key at a time (computed here), to the bit, which holds only
+    if each key's tangents depend on its own dials alone; and scipy's ``approx_fprime``."""
+    from scipy.optimize import approx_fprime
+
+    from tcbviz.conformance._identify import _STEP, _jacobian_by_key, _predict
+
+    rng = np.random.default_rng(7)
+    m, points = 5, rng.normal(size=(7, 2))
+    steps = rng.uniform(0.5, 2.0, size=6)
+    around = (*(np.diff(points, axis=0)[s] for s in (slice(0, -1), slice(1, None))), steps[:-1], steps[1:])
+
+    def errors(theta):
+        tin, tout = _predict("kochanek-bartels", True, theta.reshape(m, 3), around)
+        return np.concatenate([tin, tout], axis=1).ravel()
+
+    theta = rng.uniform(-0.9, 0.9, size=3 * m)
+    theta[[2, 7]] = 1.0 - _STEP / 2  # a step forward would leave [-1, 1]: taken backwards
+    J = _jacobian_by_key(errors, m, 3)(theta)
+    f0, dense = errors(theta), np.zeros_like(J)
+    for column in range(theta.size):
+        moved = theta.copy()
+        moved[column] += -_STEP if theta[column] + _STEP > 1.0 else _STEP
+        dense[:, column] = (errors(moved) - f0) / (moved[column] - theta[column])
+    assert np.array_equal(J, dense)
+    assert np.count_nonzero(J) <= m * 4 * 3  # block diagonal: 4 residuals by 3 dials per key
+    assert np.allclose(J, approx_fprime(theta, errors), atol=1e-5)
