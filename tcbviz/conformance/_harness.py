@@ -14,6 +14,7 @@ evaluate one segment's cubic at a time and derivative order. It raises
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Protocol
@@ -308,10 +309,18 @@ def _compare_values(got: Any, want: FloatArray, scale: float, rtol: float, what:
     limit = rtol * scale
     if limit == 0.0:  # a zero scale: only the exact value passes
         ratio = 0.0 if np.array_equal(got, want) else np.inf
-    else:
-        with np.errstate(invalid="ignore", over="ignore"):
+    elif 0.0 < limit < math.inf:
+        # A key's or a sample's few coordinates, in Python floats: the same IEEE subtraction
+        # and division as numpy's, a non-finite error counting as infinitely many tolerances,
+        # at a fifth of the cost of the array operations (the diagnosis makes ~10^5 of these).
+        ratio = max(
+            error / limit if (error := abs(a - b)) < math.inf else math.inf
+            for a, b in zip(got.tolist(), want.tolist())
+        )
+    else:  # a tolerance that is not a positive finite number: without numpy's warnings
+        with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
             error = np.abs(got - want)
-        ratio = float(np.max(np.where(np.isfinite(error), error / limit, np.inf)))
+            ratio = float(np.max(np.where(np.isfinite(error), error / limit, np.inf)))
     if ratio > 1.0:
         return ratio, f"{what}: got {got.tolist()}, expected {want.tolist()} (error {ratio:.3g} × tolerance)"
     return ratio, ""

@@ -19,7 +19,10 @@ from importlib.resources import files
 from pathlib import Path
 
 import jsonschema
+import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from tcbviz.cli import main
 from tcbviz.conformance import _harness as harness
@@ -140,6 +143,30 @@ def test_tcbviz_passes_every_case_well_inside_the_tolerance():
     worst = max(r.worst for r in report.results)
     # measured 0.0032 of the tolerance (about 28 roundings of the scale)
     assert worst < 0.05, worst
+
+
+_VALUES = st.sampled_from([0.0, -0.0, 1.0, 1.0 + 2**-52, -3.5, 1e-310, 1e300, -1e300, np.inf, np.nan])
+
+
+@given(
+    st.lists(st.tuples(_VALUES, _VALUES), min_size=1, max_size=4),
+    st.sampled_from([1e-12, 1e-6, 1.0]),
+    st.sampled_from([0.0, 1e-300, 1e-5, 1.0, 1e300, -1.0, np.inf, np.nan]),
+)
+def test_the_error_over_the_tolerance_is_numpys_to_the_bit(pairs, rtol, scale):
+    """Oracle: the ratio written with numpy's array operations (a non-finite error counts as
+    infinitely many tolerances, a zero tolerance passes only the exact value), which the
+    checker computed until it took Python floats for a key's few coordinates."""
+    got, want = (np.array(side) for side in zip(*pairs))
+    limit = rtol * scale
+    with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+        error = np.abs(got - want)
+        expected = float(np.max(np.where(np.isfinite(error), error / limit, np.inf)))
+    if limit == 0.0:
+        expected = 0.0 if np.array_equal(got, want) else np.inf
+    ratio, message = harness._compare_values(got, want, scale, rtol, "x")
+    assert ratio == expected or (np.isnan(ratio) and np.isnan(expected))
+    assert bool(message) == (ratio > 1.0)
 
 
 def test_the_checker_fails_a_value_just_outside_the_tolerance():
