@@ -141,9 +141,25 @@ class Diagnosis:
         )
 
 
+class _TangentsFirst:
+    """A TCB reading's tangents, and its spline built only once a sample is checked: most
+    variants are refuted at a tangent, and the tangents cost half of building the spline."""
+
+    def __init__(self, incoming: Any, outgoing: Any, build: Any) -> None:
+        self.incoming, self.outgoing, self._build = incoming, outgoing, build
+
+    def spline(self) -> Any:
+        """The spline, or None where its segments overflow float64."""
+        try:
+            return self._build()
+        except ValueError:
+            return None
+
+
 def _read(inputs: CaseInputs, variant: Variant) -> Any:
-    """tcbviz's spline for ``inputs`` read as ``variant`` says (None: the variant cannot apply)."""
-    from tcbviz import TCBSpline
+    """tcbviz's curve for ``inputs`` read as ``variant`` says: a spline, a
+    :class:`_TangentsFirst`, or None where the variant cannot apply."""
+    from tcbviz.core._spline import tangents_first
 
     ends = inputs.ends
     if variant.ends is not None and ends not in ("closed", "tangents"):
@@ -157,36 +173,48 @@ def _read(inputs: CaseInputs, variant: Variant) -> Any:
         except ValueError:
             return None
     try:
-        return TCBSpline(
-            inputs.points,
-            inputs.times,
-            tension=tension,
-            continuity=continuity,
-            bias=bias,
-            rule=rule,
-            match_speed=matched,
-            ends=inputs.end_tangents if ends == "tangents" else ends,
+        return _TangentsFirst(
+            *tangents_first(
+                inputs.points,
+                inputs.times,
+                tension=tension,
+                continuity=continuity,
+                bias=bias,
+                rule=rule,
+                match_speed=matched,
+                ends=inputs.end_tangents if ends == "tangents" else ends,
+            )
         )
     except ValueError:
         return None
 
 
-def _differences(spline: Any, checks: list[tuple], every: bool = False) -> list[tuple]:
-    """The checks at which ``spline`` does not give what the tool gave: the first only, or
-    ``every`` one."""
+#: The difference of a reading that cannot be built (the variant does not apply, or overflows).
+_BUILD = ("build", -1, 0, None, None, 0.0, 0.0, "the build")
+
+
+def _differences(reading: Any, checks: list[tuple], every: bool = False) -> list[tuple]:
+    """The checks at which ``reading`` (:func:`_read`) does not give what the tool gave: the
+    first only, or ``every`` one. Tangents are checked before the spline is built, so a
+    reading whose segments overflow float64 breaks at its first tangent that differs, if
+    any, else at the build."""
     from tcbviz.conformance._harness import _compare_values, _TCBvizBuilt
 
-    if spline is None:
-        return [("build", -1, 0, None, None, 0.0, 0.0, "the build")]
-    built = _TCBvizBuilt(spline)
+    if reading is None:
+        return [_BUILD]
+    built = None
     found = []
     for check in checks:
         kind, index, order, t, got, scale, tolerance, place = check
-        mine = (
-            (spline.incoming, spline.outgoing)[order][index]
-            if kind == "tangent"
-            else built.evaluate(index, t, order)
-        )
+        if kind == "tangent":
+            mine = (reading.incoming, reading.outgoing)[order][index]
+        else:
+            if built is None:
+                spline = reading.spline() if isinstance(reading, _TangentsFirst) else reading
+                if spline is None:
+                    return [*found, _BUILD]
+                built = _TCBvizBuilt(spline)
+            mine = built.evaluate(index, t, order)
         ratio, _ = _compare_values(
             got, np.asarray(mine, dtype=np.float64).reshape(-1), scale, tolerance, place
         )
@@ -197,9 +225,9 @@ def _differences(spline: Any, checks: list[tuple], every: bool = False) -> list[
     return found
 
 
-def _reproduces(spline: Any, checks: list[tuple]) -> str:
-    """Empty when ``spline`` gives what the tool gave at every check; else where it first does not."""
-    found = _differences(spline, checks)
+def _reproduces(reading: Any, checks: list[tuple]) -> str:
+    """Empty when ``reading`` gives what the tool gave at every check; else where it first does not."""
+    found = _differences(reading, checks)
     return found[0][-1] if found else ""
 
 

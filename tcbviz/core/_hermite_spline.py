@@ -92,6 +92,14 @@ def _derivative_bounds(power: FloatArray, delta: FloatArray) -> FloatArray:
     return np.where(np.isnan(largest), np.inf, np.where(np.isinf(largest), _LARGEST, largest))
 
 
+def _overflow(what: str, points: FloatArray, delta: FloatArray) -> ValueError:
+    """The error for tangents or segment coefficients that overflow float64."""
+    return ValueError(
+        f"the {what} overflow float64: points up to {np.abs(points).max():.3g} over "
+        f"time steps from {delta.min():.3g} to {delta.max():.3g}; rescale the points or the times"
+    )
+
+
 class HermiteKeys(NamedTuple):
     """A curve as a key table: one row per key, as glTF, Unity and Unreal store it.
 
@@ -216,11 +224,7 @@ class HermiteSpline(AlongTheCurve):
             ("segment coefficients", np.concatenate([coefficients.ravel(), power.ravel()])),
         ):
             if not np.isfinite(values).all():  # finite input can still overflow float64
-                raise ValueError(
-                    f"the {what} overflow float64: points up to {np.abs(points).max():.3g} over "
-                    f"time steps from {delta.min():.3g} to {delta.max():.3g}; rescale the points "
-                    "or the times"
-                )
+                raise _overflow(what, points, delta)
         self.points = _frozen(points)
         self.times = _frozen(times)
         self.incoming = _frozen(incoming)

@@ -2,12 +2,14 @@ r"""The Kochanek–Bartels (TCB) spline: validation, tangents, Hermite segments,
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from tcbviz.core import _validate
 from tcbviz.core._ends import END_CONDITIONS, apply_end_condition, neighbours
-from tcbviz.core._hermite_spline import HermiteSpline, _frozen
+from tcbviz.core._hermite_spline import HermiteSpline, _frozen, _overflow
 from tcbviz.core._tangents import RULES, match_speed, tcb_weights
 
 FloatArray = NDArray[np.float64]
@@ -104,6 +106,21 @@ class TCBSpline(HermiteSpline):
         match_speed: bool = False,
         ends: Ends = "natural",
     ) -> None:
+        self._assemble(*self._keys(points, times, tension, continuity, bias, rule, match_speed, ends))
+
+    def _keys(
+        self,
+        points: ArrayLike,
+        times: ArrayLike | None,
+        tension: ArrayLike,
+        continuity: ArrayLike,
+        bias: ArrayLike,
+        rule: str,
+        match_speed: bool,
+        ends: Ends,
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+        """Validate the keys and dials, choose the scales and compute the tangents: the
+        arguments of :meth:`_assemble`, which builds eq (1)'s segments from them."""
         self.rule = _validate.as_choice(rule, "rule", tuple(RULES))
         self.match_speed = _validate.as_flag(match_speed, "match_speed")
         points_ = _validate.as_points(points)
@@ -122,7 +139,7 @@ class TCBSpline(HermiteSpline):
         unit = self._prepare(points_, times_, end_tangents)
         with np.errstate(over="ignore", invalid="ignore", divide="ignore", under="ignore"):
             incoming, outgoing = self._tangents(unit, times_, end_tangents, self._exponent)
-        self._assemble(points_, times_, unit, incoming, outgoing)
+        return points_, times_, unit, incoming, outgoing
 
     def _tangents(
         self,
@@ -150,3 +167,35 @@ class TCBSpline(HermiteSpline):
             f"TCBSpline(<{n} keys in {d}-D over [{self.times[0]:g}, {self.times[-1]:g}]>, "
             f"rule={self.rule!r}, ends={self.ends!r}, match_speed={self.match_speed})"
         )
+
+
+def tangents_first(
+    points: ArrayLike,
+    times: ArrayLike | None = None,
+    *,
+    tension: ArrayLike = 0.0,
+    continuity: ArrayLike = 0.0,
+    bias: ArrayLike = 0.0,
+    rule: str = "eberly",
+    match_speed: bool = False,
+    ends: Ends = "natural",
+) -> tuple[FloatArray, FloatArray, Callable[[], TCBSpline]]:
+    """:class:`TCBSpline` in two steps, for a caller that may need only the tangents:
+    ``(incoming, outgoing, build)``, the spline's tangents to the bit, and a function that
+    builds the spline itself (eq 1's segments) when called. The arguments are TCBSpline's.
+
+    Raises ValueError where the spline would for its keys or dials, or tangents that
+    overflow float64; ``build()`` raises it where the segments overflow.
+    """
+    spline = TCBSpline.__new__(TCBSpline)
+    keys = spline._keys(points, times, tension, continuity, bias, rule, match_speed, ends)
+    with np.errstate(over="ignore"):  # scaled back as _assemble scales them
+        incoming, outgoing = (np.ldexp(x, spline._exponent) for x in keys[3:])
+    if not (np.isfinite(incoming).all() and np.isfinite(outgoing).all()):
+        raise _overflow("tangents", keys[0], np.diff(keys[1]))
+
+    def build() -> TCBSpline:
+        spline._assemble(*keys)
+        return spline
+
+    return incoming, outgoing, build

@@ -156,3 +156,51 @@ def test_derivative_bounds_count_inf_as_the_largest_float_and_nan_as_inf(magnitu
         ]
     expected = [np.nan_to_num(b, nan=np.inf).max() for b in sums]
     np.testing.assert_array_equal(_derivative_bounds(power, delta), expected)
+
+
+def _outcome(make, *args, **options):
+    """What ``make(*args, **options)`` gives, or the message of the ValueError it raises."""
+    try:
+        return make(*args, **options)
+    except ValueError as error:
+        return str(error)
+
+
+def test_tangents_first_gives_the_splines_tangents_and_errors_to_the_bit():
+    """Oracle: TCBSpline itself, built in one step. The diagnosis reads a variant's tangents
+    before its segments; both halves must be the spline's, overflow errors included (points
+    near the float limit over long steps have finite tangents but segments that overflow)."""
+    import itertools
+
+    from tcbviz.core._spline import tangents_first
+
+    seen = set()
+    for size, step, ends, rule, matched in itertools.product(
+        [1.0, 1e-300, 1e300, 4e307],
+        [1.0, 1e-200, 4.0, 1e200],
+        ["natural", "reflect", "closed"],
+        RULES,
+        [0, 1],
+    ):
+        points = POINTS * size * np.array([1.0, -1.0])
+        times = np.append(TIMES, 9.0) * step if ends == "closed" else np.asarray(TIMES) * step
+        options = dict(
+            tension=0.3, continuity=-0.4, bias=0.2, rule=rule, match_speed=bool(matched), ends=ends
+        )
+        whole = _outcome(TCBSpline, points, times, **options)
+        first = _outcome(tangents_first, points, times, **options)
+        if isinstance(first, str):
+            assert whole == first
+            seen.add("tangents overflow")
+            continue
+        incoming, outgoing, build = first
+        built = _outcome(build)
+        if isinstance(whole, str):
+            assert built == whole
+            seen.add("segments overflow")
+            continue
+        assert np.array_equal(incoming, whole.incoming) and np.array_equal(outgoing, whole.outgoing)
+        assert np.array_equal(built.coefficients, whole.coefficients)
+        assert np.array_equal(built(T * step), whole(T * step))
+        seen.add("built")
+    assert seen == {"tangents overflow", "segments overflow", "built"}
