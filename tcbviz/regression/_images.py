@@ -105,6 +105,18 @@ def _neighbourhood_range(
     return low, high  # type: ignore[return-value]
 
 
+def _rgb(source: bytes | str | Path | np.ndarray, what: str) -> np.ndarray:
+    """``source`` as an ``(h, w, 3)`` uint8 array: decoded, or checked when already one."""
+    if not isinstance(source, np.ndarray):
+        return load_image(source, what)
+    if source.dtype != np.uint8 or source.ndim != 3 or source.shape[2] != 3:
+        raise TypeError(
+            f"{what} must be PNG bytes, a path or an (h, w, 3) uint8 array; got a {source.dtype} "
+            f"array of shape {source.shape}"
+        )
+    return source
+
+
 def compare_images(
     expected: bytes | str | Path | np.ndarray,
     actual: bytes | str | Path | np.ndarray,
@@ -127,33 +139,42 @@ def compare_images(
     ------
     ImageComparisonError
         If an image is missing or unreadable, or the sizes differ.
+    TypeError
+        If an array is not ``(h, w, 3)`` uint8.
     """
-    a = expected if isinstance(expected, np.ndarray) else load_image(expected, "expected image")
-    b = actual if isinstance(actual, np.ndarray) else load_image(actual, "actual image")
+    a, b = _rgb(expected, "expected image"), _rgb(actual, "actual image")
     if a.shape != b.shape:
         raise ImageComparisonError(
             f"images differ in size: expected {a.shape[1]}×{a.shape[0]}, got {b.shape[1]}×{b.shape[0]}"
         )
-    # int16 before any arithmetic: uint8 would wrap (0 - 2 = 254)
-    a16, b16 = a.astype(np.int16), b.astype(np.int16)
-    difference = np.abs(a16 - b16)
-    differing = difference.max(axis=2) > channel
+    size = (a.shape[1], a.shape[0])
+    difference = np.maximum(a, b) - np.minimum(a, b)  # |a - b| in uint8: the larger minus the smaller
+    largest = np.maximum(np.maximum(difference[..., 0], difference[..., 1]), difference[..., 2])
+    changed = int(np.count_nonzero(largest))
+    if changed == 0:
+        return ImageDiff(size=size, rms=0.0, max_difference=0, differing=0, unexplained=0, changed=0)
+    differing = largest > channel
     unexplained = 0
     if differing.any():
         rows, cols = np.nonzero(differing)
-        low_a, high_a = _neighbourhood_range(a16, rows, cols)
-        low_b, high_b = _neighbourhood_range(b16, rows, cols)
-        a_px, b_px = a16[rows, cols], b16[rows, cols]
+        # int16 before any arithmetic with the tolerance: uint8 would wrap (0 - 2 = 254)
+        low_a, high_a, low_b, high_b = (
+            x.astype(np.int16)
+            for x in (*_neighbourhood_range(a, rows, cols), *_neighbourhood_range(b, rows, cols))
+        )
+        a_px, b_px = a[rows, cols].astype(np.int16), b[rows, cols].astype(np.int16)
         b_in_a = ((b_px >= low_a - channel) & (b_px <= high_a + channel)).all(axis=1)
         a_in_b = ((a_px >= low_b - channel) & (a_px <= high_b + channel)).all(axis=1)
         unexplained = int((~(b_in_a & a_in_b)).sum())
+    # the sum of squares is an integer below 2**53 for any image: exact in float64, in any order
+    flat = difference.reshape(-1).astype(np.float64)
     return ImageDiff(
-        size=(a.shape[1], a.shape[0]),
-        rms=float(np.sqrt(np.mean(difference.astype(np.float64) ** 2))),
-        max_difference=int(difference.max()),
-        differing=int(differing.sum()),
+        size=size,
+        rms=float(np.sqrt(np.dot(flat, flat) / flat.size)),
+        max_difference=int(largest.max()),
+        differing=int(np.count_nonzero(differing)),
         unexplained=unexplained,
-        changed=int((difference.max(axis=2) > 0).sum()),
+        changed=changed,
     )
 
 

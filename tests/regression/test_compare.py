@@ -7,6 +7,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from PIL import Image
 
 from tcbviz.regression._compare import FigureMismatch
@@ -90,6 +92,63 @@ def test_errors_name_the_problem(tmp_path):
         compare_images(png(WHITE), png(np.full((10, 12, 3), 255)))
     with pytest.raises(ImageComparisonError, match="not a readable image"):
         load_image(b"\x89PNG broken")
+
+
+def test_an_array_that_is_not_rgb_uint8_is_a_type_error():
+    with pytest.raises(
+        TypeError, match=r"actual image must be .* uint8 array; got a float64 array of shape \(10, 10, 3\)"
+    ):
+        compare_images(WHITE, WHITE / 255.0)
+    with pytest.raises(TypeError, match=r"expected image .*got a uint8 array of shape \(10, 10\)"):
+        compare_images(WHITE[..., 0], WHITE)
+
+
+def _by_the_formula(a, b, channel):
+    """The counts written out in int16 arithmetic over whole images, as the definitions of
+    ImageDiff's fields read (the 3×3 neighbourhood by padding with the border pixel)."""
+    a16, b16 = a.astype(np.int16), b.astype(np.int16)
+    difference = np.abs(a16 - b16)
+    largest = difference.max(axis=2)
+    h, w = largest.shape
+
+    def neighbourhood(image):
+        padded = np.pad(image, ((1, 1), (1, 1), (0, 0)), mode="edge")
+        windows = [padded[1 + dy : 1 + dy + h, 1 + dx : 1 + dx + w] for dy in (-1, 0, 1) for dx in (-1, 0, 1)]
+        return np.min(windows, axis=0), np.max(windows, axis=0)
+
+    (low_a, high_a), (low_b, high_b) = neighbourhood(a16), neighbourhood(b16)
+    b_in_a = ((b16 >= low_a - channel) & (b16 <= high_a + channel)).all(axis=2)
+    a_in_b = ((a16 >= low_b - channel) & (a16 <= high_b + channel)).all(axis=2)
+    differing = largest > channel
+    return dict(
+        size=(w, h),
+        rms=float(np.sqrt(np.mean(difference.astype(np.float64) ** 2))),
+        max_difference=int(difference.max()),
+        differing=int(differing.sum()),
+        unexplained=int((differing & ~(b_in_a & a_in_b)).sum()),
+        changed=int((largest > 0).sum()),
+    )
+
+
+@settings(max_examples=60)
+@given(
+    st.integers(1, 12),
+    st.integers(1, 12),
+    st.integers(0, 2**32 - 1),
+    st.sampled_from([0, 2, 40]),
+    st.sampled_from([0.0, 0.02, 0.5, 1.0]),
+)
+def test_image_counts_are_the_formulas_to_the_bit(height, width, seed, channel, share):
+    """Oracle: ImageDiff's fields computed from their definitions, in int16 over the whole
+    image (compare_images works in uint8 and visits only the pixels that differ)."""
+    rng = np.random.default_rng(seed)
+    a = rng.integers(0, 256, size=(height, width, 3), dtype=np.uint8)
+    b = a.copy()
+    moved = rng.random((height, width)) < share
+    b[moved] = rng.integers(0, 256, size=(int(moved.sum()), 3), dtype=np.uint8)
+    b[rng.random((height, width)) < share] += np.uint8(1)  # near misses, wrapping at 255
+    diff = compare_images(a, b, channel)
+    assert vars(diff) == _by_the_formula(a, b, channel)
 
 
 def test_diff_image_marks_the_changed_pixel():
