@@ -47,9 +47,11 @@ def test_site_has_every_page_and_figure(site):
         assert option in cli, option
 
 
-def test_code_examples_run(tmp_path):
-    """Every example in the pages and in the API docstrings runs (Sphinx's doctest builder)."""
-    done = sphinx("-q", "-b", "doctest", str(DOCS), str(tmp_path / "doctest"))
+def test_code_examples_run(site, tmp_path):
+    """Every example in the pages and in the API docstrings runs (Sphinx's doctest builder),
+    from the pages the html build read (its doctrees, shared as Sphinx's Makefile shares them)."""
+    doctrees = str(site / ".doctrees")
+    done = sphinx("-q", "-b", "doctest", "-d", doctrees, str(DOCS), str(tmp_path / "doctest"))
     report = (tmp_path / "doctest" / "output.txt").read_text()
     assert done.returncode == 0, report[-4000:] + done.stderr[-2000:]
     tests = int(re.findall(r"(\d+) tests", report)[-1])  # the last count is the total
