@@ -96,11 +96,8 @@ def _without_pytest_pyvista(pytester, *args):
     """A run in which pytest-pyvista cannot be imported and its plugin is not loaded (a plugin
     loaded first puts a finder that refuses it ahead of every other)."""
     pytester.makepyfile(gone=unimportable("pytest_pyvista"))
-    code = (
-        "import sys, pytest; sys.exit(pytest.main(['-p', 'gone', '-p', 'no:pyvista', '-p', "
-        f"'no:cacheprovider', '-W', 'error', *{list(args)!r}]))"
-    )
-    return pytester.run(sys.executable, "-c", code)
+    options = ("-p", "gone", "-p", "no:pyvista", "-p", "no:cacheprovider", "-W", "error")
+    return pytester.runpytest_subprocess(*options, *args)
 
 
 def test_a_pytest_pyvista_suite_runs_unchanged_approves_once_and_reruns_clean(pytester):
