@@ -213,7 +213,7 @@ class _Lease:
     def close(self) -> None:
         for event, listener in self._listeners:
             self._page.remove_listener(event, listener)
-        if self._kept and not self._page.is_closed():
+        if self._kept and not self._page.is_closed() and self._key not in _POOL:
             for key in ("Shift", "Control", "Alt", "Meta"):
                 self._page.keyboard.up(key)
             self._page.mouse.up()
