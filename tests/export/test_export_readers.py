@@ -158,25 +158,27 @@ def test_three_js_plays_the_linear_samples_as_a_polyline_of_the_curve(tmp_path):
     assert np.abs(got - spline(np.clip(t, *spline.domain))).max() < 1e-2 * size  # chords of 1/64 segment
 
 
-BLENDER_RUN = r"""
-import json, runpy, sys
+BLENDER_SERVE = r"""
+import json, runpy, sys, traceback
 import bpy
-job = json.loads(sys.stdin.read())
-out = {}
-if job["kind"] == "script":
-    ns = runpy.run_path(job["path"])
-    try:
-        obj = ns["build"](fps=job["fps"])
-    except ValueError as exc:
-        print(json.dumps({"refused": str(exc)}))
-        sys.exit(0)
-    out["frames"] = [bpy.context.scene.frame_start, bpy.context.scene.frame_end]
-    action = obj.animation_data.action
-    curves = [action.fcurve_ensure_for_datablock(obj, "location", index=i) for i in range(ns["DIMENSION"])]
-    out["values"] = [[fc.evaluate(t * job["fps"]) for fc in curves] for t in job["times"]]
-    out["handles"] = sorted({p.handle_left_type for fc in curves for p in fc.keyframe_points})
-else:  # Blender's own glTF importer
-    bpy.ops.wm.read_factory_settings(use_empty=True)
+
+
+def run(job):
+    out = {}
+    if job["kind"] == "script":
+        ns = runpy.run_path(job["path"])
+        try:
+            obj = ns["build"](fps=job["fps"])
+        except ValueError as exc:
+            return {"refused": str(exc)}
+        out["frames"] = [bpy.context.scene.frame_start, bpy.context.scene.frame_end]
+        action = obj.animation_data.action
+        ensure = action.fcurve_ensure_for_datablock
+        curves = [ensure(obj, "location", index=i) for i in range(ns["DIMENSION"])]
+        out["values"] = [[fc.evaluate(t * job["fps"]) for fc in curves] for t in job["times"]]
+        out["handles"] = sorted({p.handle_left_type for fc in curves for p in fc.keyframe_points})
+        return out
+    # Blender's own glTF importer
     bpy.ops.import_scene.gltf(filepath=job["path"])
     obj = bpy.data.objects["TCB curve"]
     fps = bpy.context.scene.render.fps / bpy.context.scene.render.fps_base
@@ -189,32 +191,77 @@ else:  # Blender's own glTF importer
     from bpy_extras import anim_utils
     bag = anim_utils.action_get_channelbag_for_slot(action, obj.animation_data.action_slot)
     out["handles"] = sorted({p.handle_left_type for fc in bag.fcurves for p in fc.keyframe_points})
-print(json.dumps(out))
+    return out
+
+
+for line in sys.stdin:
+    job = json.loads(line)
+    # each job meets Blender as a fresh `import bpy` does (the factory scene), the importer an empty one
+    bpy.ops.wm.read_factory_settings(use_empty=job["kind"] == "import")
+    try:
+        out = run(job)
+    except Exception:
+        out = {"error": traceback.format_exc()}
+    sys.stdout.write("\nTCBVIZ-RESULT " + json.dumps(out) + "\n")
+    sys.stdout.flush()
 """
 
 
-def _blender(job: dict) -> dict:
-    require(BLENDER_PYTHON.exists(), "Blender's bpy (.venv-blender)")
-    done = subprocess.run(
-        [str(BLENDER_PYTHON), "-c", BLENDER_RUN],
-        input=json.dumps(job),
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
-    assert done.returncode == 0, done.stderr[-3000:]
-    return json.loads(done.stdout.strip().splitlines()[-1])
+class _Blender:
+    """One Blender (bpy) for the module's jobs, each run in a freshly reset scene: starting
+    Blender costs a second, a reset nothing measurable. What Blender itself prints to its
+    standard output is passed over; stderr goes to a file, shown when a job fails."""
+
+    def __init__(self, folder: Path) -> None:
+        require(BLENDER_PYTHON.exists(), "Blender's bpy (.venv-blender)")
+        self.log = folder / "blender-stderr.txt"
+        with open(self.log, "w") as errors:
+            self.process = subprocess.Popen(
+                [str(BLENDER_PYTHON), "-c", BLENDER_SERVE],
+                stdin=subprocess.PIPE,
+                stdout=subprocess.PIPE,
+                stderr=errors,
+                text=True,
+            )
+
+    def __call__(self, job: dict) -> dict:
+        assert self.process.stdin is not None and self.process.stdout is not None
+        self.process.stdin.write(json.dumps(job) + "\n")
+        self.process.stdin.flush()
+        for line in self.process.stdout:
+            if line.startswith("TCBVIZ-RESULT "):
+                out = json.loads(line.removeprefix("TCBVIZ-RESULT "))
+                assert "error" not in out, out["error"] + self.log.read_text()[-3000:]
+                return out
+        raise AssertionError("Blender exited: " + self.log.read_text()[-3000:])
+
+    def close(self) -> None:
+        assert self.process.stdin is not None and self.process.stdout is not None
+        self.process.stdin.close()  # its loop ends, and Blender with it
+        try:
+            self.process.wait(timeout=60)
+        except subprocess.TimeoutExpired:
+            self.process.kill()
+            self.process.wait()
+        self.process.stdout.close()
+
+
+@pytest.fixture(scope="module")
+def blender(tmp_path_factory):
+    server = _Blender(tmp_path_factory.mktemp("blender"))
+    yield server
+    server.close()
 
 
 @pytest.mark.parametrize("case", [0, 7, 13, 22, 30, 38], ids=lambda k: MATRIX[k][0])
-def test_blender_evaluates_the_exported_f_curves_as_the_tcb_curve(tmp_path, case):
+def test_blender_evaluates_the_exported_f_curves_as_the_tcb_curve(blender, tmp_path, case):
     """bpy 5.2.3: fcurve.evaluate at 241 frames equals TCBSpline to 1e-5 of the size
     (Blender's F-curves are float32; measured about 2e-7)."""
     name, spline = MATRIX[case]
     path = tmp_path / "curve.py"
     path.write_bytes(export(spline, "blender-py"))
     t = np.linspace(*spline.domain, 241)
-    result = _blender({"kind": "script", "path": str(path), "fps": 24, "times": t.tolist()})
+    result = blender({"kind": "script", "path": str(path), "fps": 24, "times": t.tolist()})
     assert result["handles"] == ["FREE"]
     size = np.abs(spline.points).max()
     error = np.abs(np.array(result["values"]) - spline(t)).max() / size
@@ -224,7 +271,7 @@ def test_blender_evaluates_the_exported_f_curves_as_the_tcb_curve(tmp_path, case
 IMPORTER = "io_scene_gltf2/blender/imp/animation_node.py"
 
 
-def test_blenders_gltf_importer_drops_the_tangents(tmp_path):
+def test_blenders_gltf_importer_drops_the_tangents(blender, tmp_path):
     """Blender 5.2's glTF importer keeps a CUBICSPLINE sampler's values only (the source lines
     below) and lets Blender invent AUTO handles: the imported motion is another curve. This
     test measures that, so that the docs' warning stays true; it fails if Blender fixes it."""
@@ -238,7 +285,7 @@ def test_blenders_gltf_importer_drops_the_tangents(tmp_path):
     path = tmp_path / "curve.glb"
     path.write_bytes(export(spline, "glb"))
     t = np.linspace(0, 10, 201)
-    result = _blender({"kind": "import", "path": str(path), "times": t.tolist()})
+    result = blender({"kind": "import", "path": str(path), "times": t.tolist()})
     assert result["handles"] == ["AUTO"]
     imported = np.array(result["values"])
     x, y, z = imported.T
@@ -311,14 +358,16 @@ def test_the_glb_round_trips_through_tcbviz_plot_and_identify(tmp_path, capsys):
     capsys.readouterr()
 
 
-def _blender_script(tmp_path: Path, spline: TCBSpline, t: np.ndarray, fps: float = 24) -> dict:
+def _blender_script(
+    blender: _Blender, tmp_path: Path, spline: TCBSpline, t: np.ndarray, fps: float = 24
+) -> dict:
     path = tmp_path / "curve.py"
     path.write_bytes(export(spline, "blender-py"))
-    return _blender({"kind": "script", "path": str(path), "fps": fps, "times": t.tolist()})
+    return blender({"kind": "script", "path": str(path), "fps": fps, "times": t.tolist()})
 
 
 @pytest.mark.parametrize("scale", [1e-8, 1.0])
-def test_blender_turns_a_tiny_curve_into_steps_as_the_export_warns(tmp_path, scale):
+def test_blender_turns_a_tiny_curve_into_steps_as_the_export_warns(blender, tmp_path, scale):
     """Oracle: Blender itself. At a size of 1e-8 every segment is below FLT_EPSILON and Blender
     holds the key's value across it; the export's warning says exactly that, and says nothing
     for a curve of size 1."""
@@ -326,26 +375,29 @@ def test_blender_turns_a_tiny_curve_into_steps_as_the_export_warns(tmp_path, sca
 
     spline = TCBSpline(np.array([[0.0, 0.0], [1.0, 2.0], [3.0, -1.0], [4.0, 1.0]]) * scale)
     middles = np.array([0.5, 1.5, 2.5])
-    result = _blender_script(tmp_path, spline, middles)
+    result = _blender_script(blender, tmp_path, spline, middles)
     held = np.allclose(np.array(result["values"]), spline.points[:3], rtol=0, atol=1e-6 * scale)
     warned = any("as constant" in line for line in limits(spline))
     assert held == warned == (scale < 1e-7)
 
 
-def test_blender_keeps_a_motion_before_zero_and_starts_the_scene_at_zero(tmp_path):
+def test_blender_keeps_a_motion_before_zero_and_starts_the_scene_at_zero(blender, tmp_path):
     spline = TCBSpline([[0.0, 0.0], [1.0, 2.0], [3.0, -1.0]], [-0.51, 1.0, 2.0])
     t = np.linspace(-0.51, 2.0, 11)
-    result = _blender_script(tmp_path, spline, t)
+    result = _blender_script(blender, tmp_path, spline, t)
     assert result["frames"] == [0, 48]  # not int(-12.24) = -12 below the scene's minimum
     size = np.abs(spline.points).max()
     assert np.abs(np.array(result["values"]) - spline(t)).max() < 1e-5 * size  # frames < 0 kept
 
 
-def test_blender_refuses_a_motion_past_its_last_frame(tmp_path):
+def test_blender_refuses_a_motion_past_its_last_frame(blender, tmp_path):
     spline = TCBSpline([[0.0], [1.0], [0.5]], [0.0, 30000.0, 50000.0])
-    result = _blender_script(tmp_path, spline, np.array([0.0]))
+    result = _blender_script(blender, tmp_path, spline, np.array([0.0]))
     assert "past Blender's range of -1048574 to 1048574" in result["refused"]
-    assert _blender_script(tmp_path, spline, np.array([0.0, 50000.0]), fps=20)["frames"] == [0, 1000000]
+    assert _blender_script(blender, tmp_path, spline, np.array([0.0, 50000.0]), fps=20)["frames"] == [
+        0,
+        1000000,
+    ]
 
 
 def test_the_validator_accepts_curves_that_start_before_zero(tmp_path):
