@@ -112,30 +112,42 @@ def test_the_validator_over_random_curves(tmp_path_factory, data):
     assert (report["errors"], report["warnings"]) == (0, 0), report
 
 
-def _three(path: Path, times: np.ndarray, animation: int = 0) -> dict:
+def _three_all(jobs: list[tuple[Path, np.ndarray, int]]) -> list[dict]:
+    """What three.js plays for each (file, times, animation): one node for them all."""
     _node_modules()
-    times_file = path.with_suffix(".times.json")
-    times_file.write_text(json.dumps(times.tolist()))
+    folder = jobs[0][0].parent
+    listing = folder / "three-jobs.json"
+    listing.write_text(
+        json.dumps([{"file": str(p), "times": t.tolist(), "animation": a} for p, t, a in jobs])
+    )
     done = subprocess.run(
-        ["node", str(NODE_DIR / "play.mjs"), str(path), str(times_file), str(animation)],
+        ["node", str(NODE_DIR / "play.mjs"), "--jobs", str(listing)],
         capture_output=True,
         text=True,
-        timeout=120,
+        timeout=300,
     )
     assert done.returncode == 0, done.stderr
-    return json.loads(done.stdout)
+    return [json.loads(line) for line in done.stdout.splitlines()]
+
+
+def _three(path: Path, times: np.ndarray, animation: int = 0) -> dict:
+    (played,) = _three_all([(path, times, animation)])
+    return played
 
 
 def test_three_js_plays_every_export_as_the_tcb_curve(tmp_path):
     """three.js r187 GLTFLoader + AnimationMixer: the node's position at 1,001 float32 times
     equals TCBSpline there to 1e-6 of the curve's size (measured: below 2e-7)."""
     worst = 0.0
-    for k, (name, spline) in enumerate(MATRIX):
+    jobs = []
+    for k, (_name, spline) in enumerate(MATRIX):
         path = tmp_path / f"{k}.glb"
         path.write_bytes(export(spline, "glb"))
         t = np.linspace(*spline.domain, 1001).astype(np.float32).astype(np.float64)
-        t = np.clip(t, *spline.domain)
-        played = _three(path, t)
+        jobs.append((path, np.clip(t, *spline.domain), 0))
+    everything = _three_all(jobs)
+    assert len(everything) == len(MATRIX)
+    for (name, spline), (_path, t, _), played in zip(MATRIX, jobs, everything):
         assert played["interpolant"].endswith("GLTFCubicSpline"), played["interpolant"]
         got = np.array(played["positions"])[:, : spline.dim]
         size = np.abs(spline.points).max()
