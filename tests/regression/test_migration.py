@@ -9,6 +9,8 @@ own node ids (a default name is the node id made a file name).
 from __future__ import annotations
 
 import json
+import shutil
+from pathlib import Path
 
 import pytest
 from helpers import run_pytest
@@ -100,19 +102,30 @@ def test_one_name_from_two_tests_is_an_error_naming_both(pytester):
     )
 
 
-def _renamed(pytester):
-    """Accept two figures, then rename one test: its old baseline is stale."""
-    pytester.makepyfile(**TWO_MODULES)
-    _run(pytester, "--tcbviz-accept").assert_outcomes(passed=2)
-    pytester.makepyfile(test_beta=TWO_MODULES["test_beta"].replace("def test_pdf", "def test_svg"))
-    _run(pytester, "--tcbviz-accept").assert_outcomes(passed=2)
+@pytest.fixture(scope="module")
+def renamed(tmp_path_factory):
+    """Where the project of :func:`_renamed` is kept once made: every test starts from a copy."""
+    return tmp_path_factory.mktemp("renamed") / "project"
+
+
+def _renamed(pytester, kept: Path):
+    """Accept two figures, then rename one test: its old baseline is stale. The two runs are
+    made by the module's first test; the others copy the files they left (``kept``)."""
+    if kept.is_dir():
+        shutil.copytree(kept, pytester.path, dirs_exist_ok=True, symlinks=True)
+    else:
+        pytester.makepyfile(**TWO_MODULES)
+        _run(pytester, "--tcbviz-accept").assert_outcomes(passed=2)
+        pytester.makepyfile(test_beta=TWO_MODULES["test_beta"].replace("def test_pdf", "def test_svg"))
+        _run(pytester, "--tcbviz-accept").assert_outcomes(passed=2)
+        shutil.copytree(pytester.path, kept, symlinks=True)
     figures = pytester.path / "figures"
     assert {"test_beta.test_pdf", "test_beta.test_svg"} <= set(_manifest(pytester))
     return figures
 
 
-def test_a_full_run_lists_stale_baselines_with_the_command_that_removes_them(pytester):
-    _renamed(pytester)
+def test_a_full_run_lists_stale_baselines_with_the_command_that_removes_them(pytester, renamed):
+    _renamed(pytester, renamed)
     result = _run(pytester)
     result.assert_outcomes(passed=2)
     result.stdout.fnmatch_lines(
@@ -128,8 +141,8 @@ def test_a_full_run_lists_stale_baselines_with_the_command_that_removes_them(pyt
     assert "stale baselines" not in named.stdout.str()
 
 
-def test_prune_removes_stale_baselines_after_a_full_green_run_only(pytester):
-    figures = _renamed(pytester)
+def test_prune_removes_stale_baselines_after_a_full_green_run_only(pytester, renamed):
+    figures = _renamed(pytester, renamed)
     refused = _run(pytester, "--tcbviz-prune", "-k", "alpha")
     refused.stdout.fnmatch_lines(["*--tcbviz-prune removed nothing: 1 test(s) were deselected*"])
     workers = _run(pytester, "--tcbviz-prune", "-k", "alpha", "-n", "2")  # deselected on the workers
@@ -272,10 +285,10 @@ def _hostile(path, kind, secret):
 @pytest.mark.parametrize(
     "layer", ["test_beta.test_pdf.png", "graphics/test_beta.test_pdf.png", "data/test_beta.test_pdf.json"]
 )
-def test_prune_leaves_what_is_not_a_file_where_a_stale_baseline_was(pytester, tmp_path, kind, layer):
+def test_prune_leaves_what_is_not_a_file_where_a_stale_baseline_was(pytester, renamed, tmp_path, kind, layer):
     """End to end through pytest: nothing hangs on a FIFO or a device, no link is followed
     out of the folder, and what is not a regular file stays as it is."""
-    figures = _renamed(pytester)
+    figures = _renamed(pytester, renamed)
     secret = tmp_path / "secret.txt"
     secret.write_text("outside the folder")
     place = figures / layer
