@@ -12,6 +12,7 @@ from __future__ import annotations
 import base64
 import json
 import os
+import shutil
 import stat
 import subprocess
 from pathlib import Path
@@ -81,17 +82,28 @@ def _leaked(folder: Path) -> list[Path]:
     return found
 
 
+@pytest.fixture(scope="module")
+def accepted_project(tmp_path_factory):
+    """Where the first :func:`project` keeps its files once accepted, for the others to copy."""
+    return tmp_path_factory.mktemp("accepted") / "project"
+
+
 @pytest.fixture
-def project(pytester, tmp_path_factory):
-    """A project with one figure per (layer, kind) and a clean one, its baselines accepted,
-    and a secret outside it that a link could point at."""
+def project(pytester, tmp_path_factory, accepted_project):
+    """A project with one figure per (layer, kind) and a clean one, its baselines accepted
+    (by the module's first test; the others copy what that run left), and a secret outside
+    it that a link could point at."""
+    secret = tmp_path_factory.mktemp("outside") / "secret.env"
+    secret.write_bytes(SECRET)
+    if accepted_project.is_dir():
+        shutil.copytree(accepted_project, pytester.path, dirs_exist_ok=True, symlinks=True)
+        return pytester, pytester.path / "figures", secret
     names = [f"{layer}-{kind}" for layer in LAYERS for kind in KINDS] + ["clean"]
     pytester.makepyfile(test_project=PROJECT.format(names=names))
     pytester.makeini("[pytest]\n")
-    secret = tmp_path_factory.mktemp("outside") / "secret.env"
-    secret.write_bytes(SECRET)
     accepted = pytester.runpytest_subprocess("-p", "no:cacheprovider", "--tcbviz-accept", timeout=120)
     assert accepted.ret == 0, accepted.stdout.str()
+    shutil.copytree(pytester.path, accepted_project, symlinks=True)
     return pytester, pytester.path / "figures", secret
 
 
