@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import RULE_NAMES, key_frames, parameters
 from hypothesis import given
 from hypothesis import strategies as st
+from strategies import RULE_NAMES, key_frames, parameters
 
 from tcbviz import HermiteSpline, TCBSpline
 

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import RULE_NAMES, key_frames, parameters
 from hypothesis import given
 from hypothesis import strategies as st
 from scipy.interpolate import CubicHermiteSpline, PPoly
+from strategies import RULE_NAMES, key_frames, parameters
 
 from tcbviz import TCBSpline
 

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import C1_RULES, RULE_NAMES, key_frames, left_derivative, parameters
 from hypothesis import given
 from hypothesis import strategies as st
+from strategies import C1_RULES, RULE_NAMES, key_frames, left_derivative, parameters
 
 from tcbviz import TCBSpline
 from tcbviz.core._tangents import match_speed

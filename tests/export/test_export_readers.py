@@ -19,10 +19,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import RULE_NAMES
 from helpers import ROOT, require
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from strategies import RULE_NAMES
 
 from tcbviz import HermiteSpline, TCBSpline
 from tcbviz.export import export
