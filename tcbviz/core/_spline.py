@@ -2,7 +2,9 @@ r"""The Kochanek–Bartels (TCB) spline: validation, tangents, Hermite segments,
 
 from __future__ import annotations
 
+import inspect
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -169,17 +171,11 @@ class TCBSpline(HermiteSpline):
         )
 
 
-def tangents_first(
-    points: ArrayLike,
-    times: ArrayLike | None = None,
-    *,
-    tension: ArrayLike = 0.0,
-    continuity: ArrayLike = 0.0,
-    bias: ArrayLike = 0.0,
-    rule: str = "eberly",
-    match_speed: bool = False,
-    ends: Ends = "natural",
-) -> tuple[FloatArray, FloatArray, Callable[[], TCBSpline]]:
+#: TCBSpline's arguments, with their defaults: tangents_first takes the same.
+_ARGUMENTS = inspect.signature(TCBSpline.__init__)
+
+
+def tangents_first(*args: Any, **options: Any) -> tuple[FloatArray, FloatArray, Callable[[], TCBSpline]]:
     """:class:`TCBSpline` in two steps, for a caller that may need only the tangents:
     ``(incoming, outgoing, build)``, the spline's tangents to the bit, and a function that
     builds the spline itself (eq 1's segments) when called. The arguments are TCBSpline's.
@@ -187,8 +183,11 @@ def tangents_first(
     Raises ValueError where the spline would for its keys or dials, or tangents that
     overflow float64; ``build()`` raises it where the segments overflow.
     """
+    bound = _ARGUMENTS.bind(None, *args, **options)  # TypeError for an unknown argument
+    bound.apply_defaults()
+    _, *arguments = bound.arguments.values()  # self, then _keys's parameters in its order
     spline = TCBSpline.__new__(TCBSpline)
-    keys = spline._keys(points, times, tension, continuity, bias, rule, match_speed, ends)
+    keys = spline._keys(*arguments)
     with np.errstate(over="ignore"):  # scaled back as _assemble scales them
         incoming, outgoing = (np.ldexp(x, spline._exponent) for x in keys[3:])
     if not (np.isfinite(incoming).all() and np.isfinite(outgoing).all()):
