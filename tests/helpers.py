@@ -99,6 +99,17 @@ class FigureRun:
         return self.pytester.runpytest_subprocess("-m", "figures", *options, *args)
 
 
+def made_once(pytester: Any, kept: Path, make: Any) -> None:
+    """Fill ``pytester.path`` with ``make(pytester)``'s files the first time (then keep a copy
+    at ``kept``), with that copy every later time: for modules whose tests all start from
+    the same pytest runs of one small project."""
+    if kept.is_dir():
+        shutil.copytree(kept, pytester.path, dirs_exist_ok=True, symlinks=True)
+        return
+    make(pytester)
+    shutil.copytree(pytester.path, kept, symlinks=True)
+
+
 # ---- Sphinx -------------------------------------------------------------------------------
 
 

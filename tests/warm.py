@@ -121,6 +121,19 @@ def _child(request: dict[str, Any]) -> None:  # pragma: no cover - runs in a for
         os._exit(code)
 
 
+def end_server(process: subprocess.Popen, timeout: float) -> None:
+    """End a process that serves requests read from its input, line by line, until it ends:
+    its input closed, it leaves its loop (killed after ``timeout`` seconds if it does not)."""
+    assert process.stdin is not None and process.stdout is not None
+    process.stdin.close()
+    try:
+        process.wait(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        process.wait()
+    process.stdout.close()
+
+
 class _Helper:
     """The warm helper process of this test process (started on first use)."""
 
@@ -140,14 +153,7 @@ class _Helper:
 
     def close(self) -> None:
         """End the helper: its input closed, it leaves its loop (killed if it does not)."""
-        assert self.process.stdin is not None and self.process.stdout is not None
-        self.process.stdin.close()
-        try:
-            self.process.wait(timeout=30)
-        except subprocess.TimeoutExpired:
-            self.process.kill()
-            self.process.wait()
-        self.process.stdout.close()
+        end_server(self.process, timeout=30)
 
     def _line(self, timeout: float | None) -> str | None:
         """The helper's next line, or None when ``timeout`` passes first."""

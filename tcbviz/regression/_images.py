@@ -154,8 +154,9 @@ def compare_images(
     if changed == 0:
         return ImageDiff(size=size, rms=0.0, max_difference=0, differing=0, unexplained=0, changed=0)
     differing = largest > channel
+    count = int(np.count_nonzero(differing))
     unexplained = 0
-    if differing.any():
+    if count:
         rows, cols = np.nonzero(differing)
         # int16 before any arithmetic with the tolerance: uint8 would wrap (0 - 2 = 254)
         low_a, high_a, low_b, high_b = (
@@ -172,7 +173,7 @@ def compare_images(
         size=size,
         rms=float(np.sqrt(np.dot(flat, flat) / flat.size)),
         max_difference=int(largest.max()),
-        differing=int(np.count_nonzero(differing)),
+        differing=count,
         unexplained=unexplained,
         changed=changed,
     )

@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import warm
 from helpers import ROOT, require
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -248,14 +249,7 @@ class _Blender:
         raise AssertionError("Blender exited: " + self.log.read_text()[-3000:])
 
     def close(self) -> None:
-        assert self.process.stdin is not None and self.process.stdout is not None
-        self.process.stdin.close()  # its loop ends, and Blender with it
-        try:
-            self.process.wait(timeout=60)
-        except subprocess.TimeoutExpired:
-            self.process.kill()
-            self.process.wait()
-        self.process.stdout.close()
+        warm.end_server(self.process, timeout=60)
 
 
 @pytest.fixture(scope="module")

@@ -12,14 +12,13 @@ from __future__ import annotations
 import base64
 import json
 import os
-import shutil
 import stat
 import subprocess
 from pathlib import Path
 
 import pytest
 import warm
-from helpers import copy_figures
+from helpers import copy_figures, made_once
 
 SECRET = b"hunter2-secret-of-the-runner\n"
 PROJECT = """
@@ -95,15 +94,15 @@ def project(pytester, tmp_path_factory, accepted_project):
     it that a link could point at."""
     secret = tmp_path_factory.mktemp("outside") / "secret.env"
     secret.write_bytes(SECRET)
-    if accepted_project.is_dir():
-        shutil.copytree(accepted_project, pytester.path, dirs_exist_ok=True, symlinks=True)
-        return pytester, pytester.path / "figures", secret
-    names = [f"{layer}-{kind}" for layer in LAYERS for kind in KINDS] + ["clean"]
-    pytester.makepyfile(test_project=PROJECT.format(names=names))
-    pytester.makeini("[pytest]\n")
-    accepted = pytester.runpytest_subprocess("-p", "no:cacheprovider", "--tcbviz-accept", timeout=120)
-    assert accepted.ret == 0, accepted.stdout.str()
-    shutil.copytree(pytester.path, accepted_project, symlinks=True)
+
+    def make(pytester):
+        names = [f"{layer}-{kind}" for layer in LAYERS for kind in KINDS] + ["clean"]
+        pytester.makepyfile(test_project=PROJECT.format(names=names))
+        pytester.makeini("[pytest]\n")
+        accepted = pytester.runpytest_subprocess("-p", "no:cacheprovider", "--tcbviz-accept", timeout=120)
+        assert accepted.ret == 0, accepted.stdout.str()
+
+    made_once(pytester, accepted_project, make)
     return pytester, pytester.path / "figures", secret
 
 

@@ -9,11 +9,10 @@ own node ids (a default name is the node id made a file name).
 from __future__ import annotations
 
 import json
-import shutil
 from pathlib import Path
 
 import pytest
-from helpers import run_pytest
+from helpers import made_once, run_pytest
 
 from tcbviz.regression._plugin import default_name
 
@@ -111,14 +110,14 @@ def renamed(tmp_path_factory):
 def _renamed(pytester, kept: Path):
     """Accept two figures, then rename one test: its old baseline is stale. The two runs are
     made by the module's first test; the others copy the files they left (``kept``)."""
-    if kept.is_dir():
-        shutil.copytree(kept, pytester.path, dirs_exist_ok=True, symlinks=True)
-    else:
+
+    def make(pytester):
         pytester.makepyfile(**TWO_MODULES)
         _run(pytester, "--tcbviz-accept").assert_outcomes(passed=2)
         pytester.makepyfile(test_beta=TWO_MODULES["test_beta"].replace("def test_pdf", "def test_svg"))
         _run(pytester, "--tcbviz-accept").assert_outcomes(passed=2)
-        shutil.copytree(pytester.path, kept, symlinks=True)
+
+    made_once(pytester, kept, make)
     figures = pytester.path / "figures"
     assert {"test_beta.test_pdf", "test_beta.test_svg"} <= set(_manifest(pytester))
     return figures
