@@ -111,6 +111,9 @@ class ExactSpline:
         if not closed:  # the unused sides of the end keys: no value, by definition
             incoming[0] = outgoing[-1] = None
         self._P, self._t, self.incoming, self.outgoing = P, t, incoming, outgoing
+        self._cubics: dict[int, tuple] = {}
+        self._values: dict[tuple[int, float], tuple[Vector, Vector, Vector]] = {}
+        self._scales: dict[int, mpmath.mpf] = {}
 
     def _neighbours(self, P, t, i, closed):
         """The previous and next point and step of key ``i`` (ends.neighbours)."""
@@ -172,9 +175,27 @@ class ExactSpline:
         """Position, velocity and acceleration of ``segment``'s cubic, eq (1), at ``time``.
 
         ``time`` may be either end of the segment: at ``t[i+1]`` this is the limit from the
-        left, the one-sided value a half-open evaluator never returns.
+        left, the one-sided value a half-open evaluator never returns. The vectors' generator
+        asks for the same values several times (to round them, and to compare the rules and
+        the float32 inputs with them): each is computed once, and the same lists are returned
+        again (treat them as read-only).
         """
-        with mpmath.workprec(PRECISION):
+        if (segment, time) not in self._values:
+            with mpmath.workprec(PRECISION):
+                p0, t0, delta, B, C, D = self._cubic(segment)
+                s = (mpmath.mpf(time) - t0) / delta
+                position = [p + s * (b + s * (c + s * e)) for p, b, c, e in zip(p0, B, C, D)]
+                velocity = [(b + s * (2 * c + 3 * s * e)) / delta for b, c, e in zip(B, C, D)]
+                acceleration = [(2 * c + 6 * s * e) / delta**2 for c, e in zip(C, D)]
+            self._values[segment, time] = position, velocity, acceleration
+        return self._values[segment, time]
+
+    def _cubic(self, segment: int) -> tuple:
+        """Eq (1)'s coefficients on ``segment`` in the local parameter ``s``: its start point
+        and time, its step, and B, C, D of ``P0 + s B + s² C + s³ D``. Computed once per
+        segment (a case is evaluated at many times on each), by the same operations at the
+        same precision whenever they are computed, so keeping them changes no bit."""
+        if segment not in self._cubics:
             n = len(self._P)
             p0, p1 = self._P[segment], self._P[(segment + 1) % n]
             t0, t1 = self._t[segment], self._t[segment + 1]
@@ -184,11 +205,8 @@ class ExactSpline:
             B = _scale(delta, tout)
             C = _sub(_scale(3, chord), _scale(delta, _add(_scale(2, tout), tin)))
             D = _add(_scale(-2, chord), _scale(delta, _add(tout, tin)))
-            s = (mpmath.mpf(time) - t0) / delta
-            position = [p + s * (b + s * (c + s * e)) for p, b, c, e in zip(p0, B, C, D)]
-            velocity = [(b + s * (2 * c + 3 * s * e)) / delta for b, c, e in zip(B, C, D)]
-            acceleration = [(2 * c + 6 * s * e) / delta**2 for c, e in zip(C, D)]
-            return position, velocity, acceleration
+            self._cubics[segment] = (p0, t0, delta, B, C, D)
+        return self._cubics[segment]
 
     def segment_scale(self, segment: int) -> mpmath.mpf:
         """The magnitude against which float64 evaluation error is measured (see the docs).
@@ -196,8 +214,10 @@ class ExactSpline:
         ``max(|P_i|, |P_{i+1}|, Δ|T^O_i|, Δ|T^I_{i+1}|)`` (largest component): every term of
         eq (1) on the segment is at most a few times this.
         """
-        with mpmath.workprec(PRECISION):
-            return self._segment_scale(segment)
+        if segment not in self._scales:
+            with mpmath.workprec(PRECISION):
+                self._scales[segment] = self._segment_scale(segment)
+        return self._scales[segment]
 
     def _segment_scale(self, segment: int) -> mpmath.mpf:
         n = len(self._P)

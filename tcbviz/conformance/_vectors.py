@@ -119,11 +119,19 @@ def _largest_difference(case: Case, reference: Any, other: Any) -> float:
             if u is not None:
                 worst = max(worst, *(abs(x - y) / scale for x, y in zip(u, v)))
     for (segment, _, _, a), (_, _, _, b) in zip(samples_a, samples_b):
-        delta = mpmath.mpf(case.times[segment + 1]) - case.times[segment]
-        scale = reference.segment_scale(segment)
-        for order, (u, v) in enumerate(zip(a, b)):
-            worst = max(worst, *(abs(x - y) * delta**order / scale for x, y in zip(u, v)))
+        powers, scale = _segment_measure(case, reference, segment)
+        for power, u, v in zip(powers, a, b):
+            worst = max(worst, *(abs(x - y) * power / scale for x, y in zip(u, v)))
     return float(worst)
+
+
+def _segment_measure(case: Case, reference: Any, segment: int) -> tuple[list[Any], Any]:
+    """``[1, Δ, Δ²]`` (what makes a value, its derivative and its second derivative alike in
+    size) and the scale of ``segment``, in the working precision."""
+    import mpmath
+
+    delta = mpmath.mpf(case.times[segment + 1]) - case.times[segment]
+    return [delta**order for order in range(3)], reference.segment_scale(segment)
 
 
 def _to_float32(x: float) -> float:
@@ -177,12 +185,11 @@ def _input_rounding(case: Case, reference: Any) -> float:
                 if u is not None:
                     worst = max(worst, *(abs(x - y) / scale for x, y in zip(u, v)))
         for segment in range(reference.segments):
-            delta = mpmath.mpf(case.times[segment + 1]) - case.times[segment]
-            scale = reference.segment_scale(segment)
+            powers, scale = _segment_measure(case, reference, segment)
             for _, t in _sample_times(case, segment):
                 exact, moved = reference.evaluate(segment, t), rounded.evaluate(segment, _to_float32(t))
-                for order, (u, v) in enumerate(zip(exact, moved)):
-                    worst = max(worst, *(abs(x - y) * delta**order / scale for x, y in zip(u, v)))
+                for power, u, v in zip(powers, exact, moved):
+                    worst = max(worst, *(abs(x - y) * power / scale for x, y in zip(u, v)))
         return float(worst)
 
 
