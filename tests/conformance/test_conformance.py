@@ -3,8 +3,9 @@
 Oracles: the note's equations in 200-bit arithmetic (``tcbviz.conformance._exact``, a second
 implementation written from the equations), against which tcbviz's float64 evaluator, the
 browser port ``tcb.js`` and the C reference harness are each held; VTK's vtkKochanekSpline
-and the ``splines`` package, which must pass exactly the cases of their own rule; and
-``jsonschema`` for the file's form.
+and the ``splines`` package, which must pass exactly the cases of their own rule; and two
+validators for the file's form: ``jsonschema`` that the schema is a Draft 2020-12 schema and
+that it refuses a malformed case, ``jsonschema-rs`` that the whole file meets it.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from importlib.resources import files
 from pathlib import Path
 
 import jsonschema
+import jsonschema_rs
 import numpy as np
 import pytest
 from hypothesis import given
@@ -37,17 +39,23 @@ CASES = {case["id"]: case for case in DOC["cases"]}
 
 
 def test_the_file_validates_against_its_schema():
+    """The whole 3.8 MB file through jsonschema-rs, in 0.03 s where jsonschema takes 4 s; both
+    refuse the same malformed case (the next test)."""
     jsonschema.Draft202012Validator.check_schema(vectors.schema())
-    jsonschema.validate(DOC, vectors.schema(), cls=jsonschema.Draft202012Validator)
+    jsonschema_rs.Draft202012Validator(vectors.schema()).validate(DOC)
 
 
 def test_the_schema_refuses_a_malformed_file():
     """The schema can fail: a number that is not a [decimal, hex] pair is refused."""
     broken = {**DOC, "cases": [copy.deepcopy(DOC["cases"][0])]}
+    fast = jsonschema_rs.Draft202012Validator(vectors.schema())
     jsonschema.validate(broken, vectors.schema(), cls=jsonschema.Draft202012Validator)
+    fast.validate(broken)
     broken["cases"][0]["times"][0] = 0.0
     with pytest.raises(jsonschema.ValidationError):
         jsonschema.validate(broken, vectors.schema(), cls=jsonschema.Draft202012Validator)
+    with pytest.raises(jsonschema_rs.ValidationError, match=r"is not of type"):
+        fast.validate(broken)
 
 
 def test_regenerating_gives_the_shipped_bytes():
