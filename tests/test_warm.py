@@ -75,3 +75,29 @@ def test_a_run_past_its_timeout_is_killed(tmp_path):
         warm.run("sleeper", cwd=tmp_path, timeout=1)
     (tmp_path / "quick.py").write_text("print('after')\n")
     assert warm.run("quick", cwd=tmp_path, text=True).stdout == "after\n"  # the helper still serves
+
+
+def test_a_started_run_polls_takes_a_signal_and_keeps_its_output(tmp_path):
+    """Oracle: a Popen of the same module. poll() is None while the run goes on and its exit
+    status once it has ended; a signal ends it as it ends a new interpreter (-15: SIGTERM)."""
+    import signal
+    import time
+
+    (tmp_path / "sleeper.py").write_text("import time\nprint('up', flush=True)\ntime.sleep(60)\n")
+    output = tmp_path / "output"
+    run = warm.popen("sleeper", cwd=tmp_path, output=output)
+    assert isinstance(run, warm.WarmRun), "the helper forks this run"
+    reference = subprocess.Popen([sys.executable, "-m", "sleeper"], cwd=tmp_path, stdout=subprocess.PIPE)
+    deadline = time.monotonic() + 60
+    while output.read_text() != "up\n" and time.monotonic() < deadline:
+        time.sleep(0.01)
+    assert reference.stdout.readline() == b"up\n"
+    assert run.poll() is None and reference.poll() is None
+    for process in (run, reference):
+        process.send_signal(signal.SIGTERM)
+    assert run.wait(timeout=60) == reference.wait(timeout=60) == -signal.SIGTERM
+    assert run.poll() == -signal.SIGTERM
+    assert output.read_text() == "up\n"
+    reference.stdout.close()
+    (tmp_path / "quick.py").write_text("print('after')\n")
+    assert warm.run("quick", cwd=tmp_path, text=True).stdout == "after\n"  # the helper still serves

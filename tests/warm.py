@@ -209,12 +209,18 @@ class WarmRun:
         return self.returncode
 
     def poll(self) -> int | None:
+        """The exit status if the run has ended (the helper has said so), else None."""
+        with contextlib.suppress(subprocess.TimeoutExpired):
+            self.wait(timeout=0)
         return self.returncode
 
-    def kill(self) -> None:
+    def send_signal(self, sig: int) -> None:
         if self.returncode is None:
             with contextlib.suppress(ProcessLookupError):
-                os.kill(self.pid, signal.SIGKILL)
+                os.kill(self.pid, sig)
+
+    def kill(self) -> None:
+        self.send_signal(signal.SIGKILL)
 
 
 def start(
@@ -235,6 +241,22 @@ def start(
         "stdin": str(stdin),
     }
     return WarmRun(helper, helper.start(request))
+
+
+def popen(module: str, *args: str, cwd: Path, output: Path) -> WarmRun | subprocess.Popen:
+    """``python -m module args`` started in ``cwd`` with this process's environment, forked from
+    the warm helper where that is the same run, its output (both streams) kept in ``output``;
+    returns a handle with :class:`subprocess.Popen`'s ``poll``, ``wait``, ``send_signal``."""
+    env = dict(os.environ)
+    stdin = output.with_name(output.name + ".stdin")
+    for path in (stdin, output):
+        path.write_bytes(b"")
+    started = start(module, list(args), cwd=cwd, env=env, stdout=output, stderr=output, stdin=stdin)
+    if started is not None:
+        return started
+    with output.open("wb") as sink:  # the child holds its own copy of the descriptor
+        command = [sys.executable, "-m", module, *args]
+        return subprocess.Popen(command, cwd=cwd, env=env, stdout=sink, stderr=sink)
 
 
 def run(

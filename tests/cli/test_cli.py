@@ -10,6 +10,7 @@ import sys
 import time
 
 import pytest
+import warm
 from PIL import Image
 
 from tcbviz.cli import main
@@ -119,7 +120,7 @@ _KILLED_2D = [
 ]  # fmt: skip
 
 
-def test_killed_run_leaves_every_existing_file_whole(tmp_path):
+def test_killed_run_leaves_every_existing_file_whole(tmp_path, tmp_path_factory):
     """Kill `tcbviz figures` mid-run (SIGTERM, then SIGKILL): every file is old or new, whole.
 
     Eight figures of both kinds, the slowest (a 3-D scene) last, so that the run is still
@@ -131,9 +132,11 @@ def test_killed_run_leaves_every_existing_file_whole(tmp_path):
         for victim in originals:
             if victim.suffix == ".png" and victim.parent == tmp_path:
                 victim.write_bytes(b"stale")  # make the run rewrite every figure
-        process = subprocess.Popen(
-            [sys.executable, "-m", "tcbviz", "figures", *names, "--out", str(tmp_path), "-j", "1", "-q"]
-        )
+        # forked from the warm helper (a new interpreter where that would differ): the run
+        # and its signal handling are tcbviz's own either way
+        command = ["figures", *names, "--out", str(tmp_path), "-j", "1", "-q"]
+        output = tmp_path_factory.mktemp("run") / "output"
+        process = warm.popen("tcbviz", *command, cwd=tmp_path, output=output)
         # kill it mid-run: once it has rewritten its first figure (a sleep of a fixed time
         # proved nothing on a slow or loaded machine), and before it has finished
         stale = [p for p in originals if p.suffix == ".png" and p.parent == tmp_path]

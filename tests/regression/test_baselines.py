@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import warm
 from helpers import FIGURES, copy_baselines, copy_figures
 
 from tcbviz.cli import main
@@ -118,11 +119,10 @@ def test_the_folder_lock_serialises_manifest_updates(tmp_path):
     assert sorted(baseline.Baselines(tmp_path).read_manifest()["figures"]) == sorted([NAME, "note-4-tension"])
 
 
-def test_a_killed_run_leaves_a_manifest_that_describes_the_files(tmp_path):
+def test_a_killed_run_leaves_a_manifest_that_describes_the_files(tmp_path, tmp_path_factory):
     """SIGKILL as soon as the first figure is recorded: every entry matches its files."""
-    process = subprocess.Popen(
-        [sys.executable, "-m", "tcbviz", "figures", "--out", str(tmp_path), "-j", "1", "-q"]
-    )
+    command = ["figures", "--out", str(tmp_path), "-j", "1", "-q"]
+    process = warm.popen("tcbviz", *command, cwd=tmp_path, output=tmp_path_factory.mktemp("run") / "output")
     deadline = time.monotonic() + 60
     while not baseline.Baselines(tmp_path).read_manifest()["figures"] and time.monotonic() < deadline:
         time.sleep(0.005)
