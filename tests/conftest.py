@@ -51,6 +51,27 @@ CHROMIUM_FLAGS = [
 
 
 @pytest.fixture(scope="session")
+def fresh_renders() -> list[subprocess.CompletedProcess]:
+    """Two new interpreters side by side (the machine has two cores), run once for the tests
+    that need one: each checks half the figures against figures/, then hashes
+    ``helpers.FRESH_NAMES`` in every format, each having drawn other figures before."""
+    from helpers import FRESH_NAMES, FRESH_RENDER, ROOT
+
+    processes = [
+        subprocess.Popen(
+            [sys.executable, "-c", FRESH_RENDER, share, *FRESH_NAMES],
+            cwd=ROOT,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        for share in ("0", "1")
+    ]
+    outputs = [p.communicate(timeout=300) for p in processes]
+    return [subprocess.CompletedProcess(p.args, p.returncode, *out) for p, out in zip(processes, outputs)]
+
+
+@pytest.fixture(scope="session")
 def browser():
     """Headless Chromium, launched once per test run (per worker under xdist)."""
     from helpers import require

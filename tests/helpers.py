@@ -200,6 +200,28 @@ def run_pytest(pytester: Any, *args: str, **env: str) -> Any:
         return pytester.runpytest_subprocess("-p", "no:cacheprovider", *args)
 
 
+# ---- figures drawn by a new interpreter (conftest.py's fresh_renders) -----------------------
+
+#: What a new interpreter renders for the fresh-process tests, given ``k`` and names: every
+#: other figure of the registry from the k-th on, checked against ``figures/`` (a line
+#: ``FAILED [names]``), then a SHA-256 of each named figure in every format and of its
+#: text-free layer (a line ``name format digest`` each).
+FRESH_RENDER = """
+import hashlib, sys
+from tcbviz.figures import REGISTRY, render
+from tcbviz.regression._compare import check_figure
+share = list(REGISTRY.items())[int(sys.argv[1])::2]
+print("FAILED", [n for n, s in share if not check_figure("figures", render(s, graphics=False)).passed])
+for name in sys.argv[2:]:
+    r = render(REGISTRY[name], ("png", "svg", "pdf"))
+    for fmt, blob in sorted(r.files.items()):
+        print(name, fmt, hashlib.sha256(blob).hexdigest())
+    print(name, "graphics", hashlib.sha256(r.graphics).hexdigest())
+"""
+#: A figure of each family the hashes cover: a 2-D curve, a 2-D comparison and a 3-D sweep.
+FRESH_NAMES = ("note-4-tension", "nonuniform-rules", "sweep-bias")
+
+
 # ---- the explorer in headless Chromium -----------------------------------------------------
 
 #: The note's six keys (Geometric Tools' unit test), the explorer's default curve.

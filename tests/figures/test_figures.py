@@ -9,6 +9,7 @@ import sys
 
 import numpy as np
 import pytest
+from helpers import FRESH_NAMES
 from PIL import Image
 
 from tcbviz.figures import REGISTRY, UnknownFigureError, get, render, select
@@ -57,35 +58,15 @@ def test_unknown_name_suggests_the_closest():
         select(["zzzz"])
 
 
-RENDER_SCRIPT = """
-import hashlib, sys
-from tcbviz.figures import REGISTRY, render
-for name in sys.argv[1:]:
-    r = render(REGISTRY[name], ("png", "svg", "pdf"))
-    for fmt, blob in sorted(r.files.items()):
-        print(name, fmt, hashlib.sha256(blob).hexdigest())
-    print(name, "graphics", hashlib.sha256(r.graphics).hexdigest())
-"""
-
-
-def test_fresh_processes_give_identical_bytes_in_every_format():
-    """Reproducible: PNG, SVG and PDF are the same bytes from two separate processes."""
-    names = ["note-4-tension", "nonuniform-rules", "sweep-bias"]
-    # two processes side by side (they are independent; the machine has two cores)
-    processes = [
-        subprocess.Popen(
-            [sys.executable, "-c", RENDER_SCRIPT, *names],
-            stdout=subprocess.PIPE,
-            stderr=subprocess.PIPE,
-            text=True,
-        )
-        for _ in range(2)
+def test_fresh_processes_give_identical_bytes_in_every_format(fresh_renders):
+    """Reproducible: PNG, SVG, PDF and the text-free layer are the same bytes from two
+    separate processes, each of which drew other figures before (``fresh_renders``)."""
+    assert [run.returncode for run in fresh_renders] == [0, 0], [run.stderr[-2000:] for run in fresh_renders]
+    first, second = (run.stdout.splitlines()[1:] for run in fresh_renders)
+    assert first == second
+    assert [line.split()[:2] for line in first] == [
+        [name, part] for name in FRESH_NAMES for part in ("pdf", "png", "svg", "graphics")
     ]
-    outputs = [p.communicate(timeout=300) for p in processes]
-    assert [p.returncode for p in processes] == [0, 0], [err[-2000:] for _, err in outputs]
-    runs = [out for out, _ in outputs]
-    assert runs[0] == runs[1]
-    assert len(runs[0].splitlines()) == 3 * 4
 
 
 def test_missing_gl_driver_is_a_clear_error_not_a_segfault():

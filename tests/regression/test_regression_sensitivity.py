@@ -6,9 +6,6 @@ Every change here is a mutation of a real code path (tests/mutations.py), never 
 from __future__ import annotations
 
 import shutil
-import subprocess
-import sys
-import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -81,17 +78,12 @@ def test_on_the_baselines_own_stack_any_image_change_fails(tmp_path):
         shutil.copy(FIGURES / "note-4-tension.png", root / "note-4-tension.png")
 
 
-def test_fresh_process_rerender_passes_every_figure():
-    code = textwrap.dedent("""
-        from tcbviz.regression._compare import check_figure
-        from tcbviz.figures import REGISTRY, render
-        bad = [n for n, s in REGISTRY.items()
-               if not check_figure("figures", render(s, graphics=False)).passed]
-        print("FAILED", bad)
-        raise SystemExit(1 if bad else 0)
-    """)
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
-    assert done.returncode == 0, done.stdout + done.stderr[-3000:]
+def test_fresh_process_rerender_passes_every_figure(fresh_renders):
+    """Every figure, drawn by a new interpreter, passes against figures/ (``fresh_renders``:
+    each of its two processes checks half of them)."""
+    for run in fresh_renders:
+        assert run.returncode == 0, run.stderr[-3000:]
+    assert [run.stdout.splitlines()[0] for run in fresh_renders] == ["FAILED []"] * 2
 
 
 def test_pytest_m_figures_fails_under_a_mutation_and_writes_the_review_page(figure_run):
