@@ -118,8 +118,9 @@ def _largest_difference(case: Case, reference: Any, other: Any) -> float:
         for u, v in ((ia, ib), (oa, ob)):
             if u is not None:
                 worst = max(worst, *(abs(x - y) / scale for x, y in zip(u, v)))
+    measures = [_segment_measure(case, reference, segment) for segment in range(reference.segments)]
     for (segment, _, _, a), (_, _, _, b) in zip(samples_a, samples_b):
-        powers, scale = _segment_measure(case, reference, segment)
+        powers, scale = measures[segment]
         for power, u, v in zip(powers, a, b):
             worst = max(worst, *(abs(x - y) * power / scale for x, y in zip(u, v)))
     return float(worst)
