@@ -83,13 +83,18 @@ def test_a_started_run_polls_takes_a_signal_and_keeps_its_output(tmp_path):
     import signal
     import time
 
-    (tmp_path / "sleeper.py").write_text("import time\nprint('up', flush=True)\ntime.sleep(60)\n")
+    (tmp_path / "sleeper.py").write_text(
+        "import sys, time\nprint('up', flush=True)\nprint('err', file=sys.stderr, flush=True)\n"
+        "time.sleep(60)\n"
+    )
     output = tmp_path / "output"
     run = warm.popen("sleeper", cwd=tmp_path, output=output)
     assert isinstance(run, warm.WarmRun), "the helper forks this run"
-    reference = subprocess.Popen([sys.executable, "-m", "sleeper"], cwd=tmp_path, stdout=subprocess.PIPE)
+    reference = subprocess.Popen(
+        [sys.executable, "-m", "sleeper"], cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL
+    )
     deadline = time.monotonic() + 60
-    while output.read_text() != "up\n" and time.monotonic() < deadline:
+    while output.read_text() != "up\nerr\n" and time.monotonic() < deadline:
         time.sleep(0.01)
     assert reference.stdout.readline() == b"up\n"
     assert run.poll() is None and reference.poll() is None
@@ -97,7 +102,7 @@ def test_a_started_run_polls_takes_a_signal_and_keeps_its_output(tmp_path):
         process.send_signal(signal.SIGTERM)
     assert run.wait(timeout=60) == reference.wait(timeout=60) == -signal.SIGTERM
     assert run.poll() == -signal.SIGTERM
-    assert output.read_text() == "up\n"
+    assert output.read_text() == "up\nerr\n"  # both streams, in order, as in one file
     reference.stdout.close()
     (tmp_path / "quick.py").write_text("print('after')\n")
     assert warm.run("quick", cwd=tmp_path, text=True).stdout == "after\n"  # the helper still serves

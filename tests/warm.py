@@ -87,6 +87,7 @@ def _child(request: dict[str, Any]) -> None:  # pragma: no cover - runs in a for
     code = 1
     try:
         signal.signal(signal.SIGINT, signal.default_int_handler)
+        opened: dict[str, int] = {}
         for fd, (path, flags) in enumerate(
             [
                 (request["stdin"], os.O_RDONLY),
@@ -94,7 +95,9 @@ def _child(request: dict[str, Any]) -> None:  # pragma: no cover - runs in a for
                 (request["stderr"], os.O_WRONLY),
             ]
         ):
-            os.dup2(os.open(path, flags), fd)
+            # one file for both streams is one descriptor, as 2>&1 (two would overwrite each other)
+            os.dup2(opened[path] if path in opened else os.open(path, flags), fd)
+            opened.setdefault(path, fd)
         os.chdir(request["cwd"])
         os.environ.clear()
         os.environ.update(request["env"])
