@@ -20,7 +20,8 @@ dials back in closed form:
     a + b + c + d = 4(1-τ),\qquad a + c = 2(1-τ)(1+β),\qquad a + d = 2(1-τ)(1+γ),
 
 and a bounded least-squares step (scipy) polishes them on the full, nonlinear model (the
-weights also obey :math:`ab = cd`, and eqs (12)–(13) rescale the tangents).
+weights also obey :math:`ab = cd`, and eqs (12)–(13) rescale the tangents), with its exact
+Jacobian (:mod:`._tangent_model`).
 
 The verdict is honest about noise: each key's residual is compared with the noise floor of
 the input (float32 or float64 rounding of the values, or the fitted cubics' own
@@ -38,73 +39,24 @@ import numpy as np
 from numpy.typing import NDArray
 
 from tcbviz.conformance._observed import IdentifyError, ObservedKeys
-from tcbviz.conformance._shipped import blended, stretched
+from tcbviz.conformance._tangent_model import (
+    HYPOTHESES,
+    basis,
+    chords_around,
+    dials_from_weights,
+    jacobian_of,
+    linear_model,
+    predict_tangents,
+)
 from tcbviz.conformance._verdict import not_cubic, verdict_of
-from tcbviz.core._ends import Neighbours, natural_end, natural_start
-from tcbviz.core._tangents import RULES, lengths, tcb_weights
-from tcbviz.core._tangents import match_speed as _match_speed
+from tcbviz.core._ends import natural_end, natural_start
+from tcbviz.core._tangents import RULES, lengths
 
 FloatArray = NDArray[np.float64]
-#: The hypotheses: tcbviz's four rules, then two shipped readings (:mod:`._shipped`): the
-#: uniform spline stretched over the key times (three.js's Catmull-Rom, Qt's easing curves)
-#: and lib3ds's span factors blended toward 1 by |γ|. A reading is named only when no rule
-#: fits (with γ = 0 blended is the span rule, and stretched + match_speed is too).
-HYPOTHESES = {**RULES, "stretched": stretched, "blended": blended}
 DIAL_NAMES = ("tension", "continuity", "bias")
 #: What ``assume`` may name: a dial fixed at a value, or the same dials at every key.
 ASSUMPTIONS = ("tension=VALUE", "continuity=VALUE", "bias=VALUE", "global")
 _NOISE_FACTOR = 64.0  # how many input roundings a key's residual may hold and still "fit"
-
-
-# -- the model --------------------------------------------------------------------------
-
-
-def _around(keys: ObservedKeys) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
-    """Chords and steps around each key that has two real neighbours, and those keys' indices."""
-    P, t = keys.values, keys.times
-    n = len(P)
-    if keys.closed:
-        loop = np.vstack([P, P[:1]])
-        chords, steps = np.diff(loop, axis=0), np.diff(t)
-        return (np.roll(chords, 1, axis=0), chords, np.roll(steps, 1), steps, np.arange(n))
-    chords, steps = np.diff(P, axis=0), np.diff(t)
-    return chords[:-1], chords[1:], steps[:-1], steps[1:], np.arange(1, n - 1)
-
-
-def _predict(
-    rule: str, matched: bool, dials: FloatArray, around: tuple[FloatArray, ...]
-) -> tuple[FloatArray, FloatArray]:
-    weights = tcb_weights(dials[:, 0], dials[:, 1], dials[:, 2])
-    nb = Neighbours(*around[:4])
-    if rule == "blended":  # the only hypothesis whose chord factors depend on a dial
-        incoming, outgoing = blended(nb, weights, dials[:, 1])
-    else:
-        incoming, outgoing = HYPOTHESES[rule](nb, weights)
-    if matched:
-        incoming, outgoing = _match_speed(incoming, outgoing)
-    return incoming, outgoing
-
-
-def _basis(rule: str, around: tuple[FloatArray, ...]) -> tuple[FloatArray, ...]:
-    """The vectors u, v with T^O = a u^O + b v^O and T^I = c u^I + d v^I (the rule with unit weights)."""
-    nb = Neighbours(*around[:4])
-    m = len(nb.delta_prev)
-    one, zero = np.ones((m, 1)), np.zeros((m, 1))
-    from tcbviz.core._tangents import TCBWeights
-
-    def part(w: TCBWeights) -> tuple[FloatArray, FloatArray]:  # blended starts from span (γ = 0)
-        return HYPOTHESES["span" if rule == "blended" else rule](nb, w)
-
-    u_in, u_out = part(TCBWeights(one, zero, one, zero))  # a = c = 1: the previous chord's share
-    v_in, v_out = part(TCBWeights(zero, one, zero, one))  # b = d = 1: the next chord's share
-    return u_out, v_out, u_in, v_in
-
-
-def _dials_from_weights(a: float, b: float, c: float, d: float) -> FloatArray:
-    slack = (a + b + c + d) / 4.0
-    if abs(slack) < 1e-300:
-        return np.array([1.0, 0.0, 0.0])  # τ = 1: γ and β do not enter
-    return np.clip(np.array([1.0 - slack, (a + d) / (2 * slack) - 1, (a + c) / (2 * slack) - 1]), -1, 1)
 
 
 @dataclass
@@ -253,36 +205,6 @@ def _assumed_number(name: str, value: Any) -> float:
 
 #: A fit this close (over each key's scale) is rounding: the other starts are not tried.
 _GOOD_START = 1e-10
-#: The forward-difference step of the Jacobian below, in dial units (the dials lie in [-1, 1]).
-_STEP = float(np.sqrt(np.finfo(np.float64).eps))
-
-
-def _jacobian_by_key(errors: Any, keys: int, dials: int) -> Any:
-    """The forward-difference Jacobian of ``errors`` for dials solved key by key.
-
-    Key ``k``'s residuals depend on its own dials alone (eqs 6-13 are per key), so the
-    Jacobian is block diagonal: moving dial ``j`` of every key at once gives each key's
-    column for that dial from one evaluation. That is 1 + ``dials`` evaluations where a
-    dense difference takes ``keys`` × ``dials``. A step that would leave [-1, 1] is taken
-    backwards.
-    """
-
-    def jacobian(theta: FloatArray) -> FloatArray:
-        f0 = errors(theta)
-        x = theta.reshape(keys, dials)
-        rows = f0.size // keys
-        J = np.zeros((f0.size, theta.size))
-        blocks = J.reshape(keys, rows, keys, dials)  # J[k rows, k' dials], a view
-        diagonal = np.arange(keys)
-        for j in range(dials):
-            moved = x.copy()
-            moved[:, j] += np.where(x[:, j] + _STEP > 1.0, -_STEP, _STEP)
-            step = moved[:, j] - x[:, j]  # the step as the floats took it
-            change = (errors(moved.ravel()) - f0).reshape(keys, rows)
-            blocks[diagonal, :, diagonal, j] = change / step[:, None]
-        return J
-
-    return jacobian
 
 
 def _fit(
@@ -300,12 +222,12 @@ def _fit(
     given_in, given_out = keys.incoming[index], keys.outgoing[index]
     m = len(index)
     # 1. the linear estimate: T^O = a u + b v and T^I = c u' + d v' in least squares
-    u_out, v_out, u_in, v_in = _basis(rule, around)
+    u_out, v_out, u_in, v_in = basis(rule, around)
     start = np.zeros((m, 3))
     for k in range(m):
         ab = np.linalg.lstsq(np.stack([u_out[k], v_out[k]], axis=1), given_out[k], rcond=None)[0]
         cd = np.linalg.lstsq(np.stack([u_in[k], v_in[k]], axis=1), given_in[k], rcond=None)[0]
-        start[k] = _dials_from_weights(ab[0], ab[1], cd[0], cd[1])
+        start[k] = dials_from_weights(ab[0], ab[1], cd[0], cd[1])
     fixed = {DIAL_NAMES.index(n): v for n, v in assume.items() if n in DIAL_NAMES}
     free = [j for j in range(3) if j not in fixed]
     for j, value in fixed.items():
@@ -320,9 +242,19 @@ def _fit(
         dials[:, free] = values
         return dials
 
+    if rule == "blended":  # its chord factors depend on |γ|: the rule itself, differenced
+
+        def model(dials: FloatArray) -> tuple[FloatArray, FloatArray]:
+            tin, tout = predict_tangents(rule, matched, dials, around)
+            return tin / scale[:, None], tout / scale[:, None]
+
+        derivative = None
+    else:
+        model, derivative = linear_model((u_out, v_out, u_in, v_in), matched, scale)
+    target = np.concatenate([given_in, given_out], axis=1) / scale[:, None]
+
     def errors(theta: FloatArray) -> FloatArray:
-        tin, tout = _predict(rule, matched, unpack(theta), around)
-        return (np.concatenate([tin - given_in, tout - given_out], axis=1) / scale[:, None]).ravel()
+        return (np.concatenate(model(unpack(theta)), axis=1) - target).ravel()
 
     theta0 = (start[:1] if shared else start)[:, free].ravel()
     theta = theta0
@@ -337,8 +269,7 @@ def _fit(
         def worst(x: FloatArray) -> float:
             return float(np.abs(errors(x)).max())
 
-        # shared dials enter every key's residuals: scipy's dense difference
-        jacobian = "2-point" if shared else _jacobian_by_key(errors, m, len(free))
+        jacobian = jacobian_of(errors, derivative, unpack, m, free, shared)
         theta = np.clip(theta0, -1.0, 1.0)
         least = worst(theta)  # each candidate's error is computed once
         for start_theta in starts:
@@ -355,7 +286,7 @@ def _fit(
             if least < _GOOD_START:
                 break  # a start that fits to rounding needs no other
     dials = unpack(theta)
-    tin, tout = _predict(rule, matched, dials, around)
+    tin, tout = predict_tangents(rule, matched, dials, around)
     residual = np.maximum(np.abs(tin - given_in).max(axis=1), np.abs(tout - given_out).max(axis=1)) / scale
     return dials, residual
 
@@ -368,8 +299,8 @@ def _alike(
 
     def same(a: Candidate, b: Candidate) -> bool:
         for dials in (a.dials, b.dials):
-            ain, aout = _predict(a.rule, a.match_speed, dials, around)
-            bin_, bout = _predict(b.rule, b.match_speed, dials, around)
+            ain, aout = predict_tangents(a.rule, a.match_speed, dials, around)
+            bin_, bout = predict_tangents(b.rule, b.match_speed, dials, around)
             gap = np.maximum(np.abs(ain - bin_).max(axis=1), np.abs(aout - bout).max(axis=1)) / scale
             if np.any(gap > floor):
                 return False
@@ -478,7 +409,7 @@ def identify(
             "one-parameter family of dials; name an assumption: --assume continuity=0 (or "
             "tension=..., bias=...) or --assume global (one τ, γ, β for every key, as VTK has)"
         )
-    around = _around(keys)
+    around = chords_around(keys)
     index = around[4]
     P = keys.values
     velocity = np.concatenate(
@@ -514,7 +445,3 @@ def identify(
             result.ends[1:2] = _phantom_ends(keys, result.fitting[0], float(np.max(floor)), end_scale)
     result.verdict = verdict_of(result)
     return result
-
-
-#: Samples further than this many roundings of the curve's size from their segment's cubic
-#: are not one cubic: the key times are wrong, or the curve is not piecewise cubic.

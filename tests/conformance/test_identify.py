@@ -466,7 +466,7 @@ def test_the_jacobian_by_key_is_each_dials_own_forward_difference():
     if each key's tangents depend on its own dials alone; and scipy's ``approx_fprime``."""
     from scipy.optimize import approx_fprime
 
-    from tcbviz.conformance._identify import _STEP, _jacobian_by_key, _predict
+    from tcbviz.conformance._tangent_model import STEP, jacobian_by_key, predict_tangents
 
     rng = np.random.default_rng(7)
     m, points = 5, rng.normal(size=(7, 2))
@@ -474,17 +474,49 @@ def test_the_jacobian_by_key_is_each_dials_own_forward_difference():
     around = (*(np.diff(points, axis=0)[s] for s in (slice(0, -1), slice(1, None))), steps[:-1], steps[1:])
 
     def errors(theta):
-        tin, tout = _predict("kochanek-bartels", True, theta.reshape(m, 3), around)
+        tin, tout = predict_tangents("kochanek-bartels", True, theta.reshape(m, 3), around)
         return np.concatenate([tin, tout], axis=1).ravel()
 
     theta = rng.uniform(-0.9, 0.9, size=3 * m)
-    theta[[2, 7]] = 1.0 - _STEP / 2  # a step forward would leave [-1, 1]: taken backwards
-    J = _jacobian_by_key(errors, m, 3)(theta)
+    theta[[2, 7]] = 1.0 - STEP / 2  # a step forward would leave [-1, 1]: taken backwards
+    J = jacobian_by_key(errors, m, 3)(theta)
     f0, dense = errors(theta), np.zeros_like(J)
     for column in range(theta.size):
         moved = theta.copy()
-        moved[column] += -_STEP if theta[column] + _STEP > 1.0 else _STEP
+        moved[column] += -STEP if theta[column] + STEP > 1.0 else STEP
         dense[:, column] = (errors(moved) - f0) / (moved[column] - theta[column])
     assert np.array_equal(J, dense)
     assert np.count_nonzero(J) <= m * 4 * 3  # block diagonal: 4 residuals by 3 dials per key
     assert np.allclose(J, approx_fprime(theta, errors), atol=1e-5)
+
+
+@pytest.mark.parametrize("matched", [False, True])
+@pytest.mark.parametrize("rule", ["eberly", "kochanek-bartels", "span", "barry-goldman", "stretched"])
+def test_the_solvers_linear_model_is_the_rule_and_its_jacobian_the_rules_derivative(rule, matched):
+    """``_fit`` solves on the tangents written as ``a u + b v`` with an exact Jacobian. Oracles:
+    the rule's own tangents (``predict_tangents``), to rounding, and scipy's central
+    difference of them (``approx_derivative``), on uneven steps in 3-D."""
+    from scipy.optimize._numdiff import approx_derivative
+
+    from tcbviz.conformance._tangent_model import basis, linear_model, predict_tangents
+
+    rng = np.random.default_rng(11)
+    points, steps = rng.normal(size=(8, 3)), rng.uniform(0.3, 3.0, size=7)
+    chords = np.diff(points, axis=0)
+    around = (chords[:-1], chords[1:], steps[:-1], steps[1:])
+    m, scale = 6, rng.uniform(0.5, 4.0, size=6)
+    predict, derivative = linear_model(basis(rule, around), matched, scale)
+    dials = rng.uniform(-0.9, 0.9, size=(m, 3))
+
+    def rule_itself(theta):
+        tin, tout = predict_tangents(rule, matched, theta.reshape(m, 3), around)
+        return (np.concatenate([tin, tout], axis=1) / scale[:, None]).ravel()
+
+    assert np.allclose(
+        np.concatenate(predict(dials), axis=1).ravel(), rule_itself(dials.ravel()), rtol=0, atol=1e-14
+    )
+    numeric = approx_derivative(rule_itself, dials.ravel(), method="3-point")  # (m * 6, m * 3)
+    exact = derivative(dials)  # (m, 6, 3): each key's rows by its own dials
+    blocks = numeric.reshape(m, 6, m, 3)[np.arange(m), :, np.arange(m), :]
+    assert np.allclose(exact, blocks, rtol=0, atol=1e-8)
+    assert np.count_nonzero(numeric) == np.count_nonzero(blocks)  # no key's tangents on another's dials
