@@ -307,11 +307,12 @@ def open_page(browser: Any, url: str, wait: bool = True, clock: bool = False, in
     ]
     for event, listener in listeners:
         page.on(event, listener)
-    page.goto(url)
-    if wait:
-        page.wait_for_function(
-            "window.tcbviz && window.tcbviz.explorer && window.tcbviz.explorer.instances.length > 0"
-        )
+    page.goto(url)  # returns after the load event, so after the explorers' boot (DOMContentLoaded)
+    booted = "window.tcbviz && window.tcbviz.explorer && window.tcbviz.explorer.instances.length > 0"
+    # one evaluate (4 ms) where a wait_for_function costs 50-90 ms: Playwright first injects its
+    # script into the new document; a page whose explorer boots later still gets the wait
+    if wait and not page.evaluate(booted):
+        page.wait_for_function(booted)
     if clock:  # from here on, time moves only by page.clock.run_for
         page.clock.pause_at(60_000)
         return ctx, page, problems
