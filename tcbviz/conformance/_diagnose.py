@@ -147,13 +147,65 @@ class _TangentsFirst:
 
     def __init__(self, incoming: Any, outgoing: Any, build: Any) -> None:
         self.incoming, self.outgoing, self._build = incoming, outgoing, build
+        self._spline: list[Any] = []
 
     def spline(self) -> Any:
-        """The spline, or None where its segments overflow float64."""
-        try:
-            return self._build()
-        except ValueError:
-            return None
+        """The spline (built once), or None where its segments overflow float64."""
+        if not self._spline:
+            try:
+                self._spline.append(self._build())
+            except ValueError:
+                self._spline.append(None)
+        return self._spline[0]
+
+
+def _reading_of(inputs: CaseInputs, variant: Variant) -> tuple:
+    """What ``variant`` makes of ``inputs``: the ends, rule, speed matching and τ, γ, β read."""
+    ends = inputs.ends
+    if variant.ends is not None and ends not in ("closed", "tangents"):
+        ends = variant.ends
+    tension, continuity, bias = CONVENTIONS[variant.dials](inputs.tension, inputs.continuity, inputs.bias)
+    rule = variant.rule or inputs.rule
+    matched = inputs.match_speed if variant.match_speed is None else variant.match_speed
+    return ends, rule, matched, tension, continuity, bias
+
+
+class _Cases(dict):
+    """The cases' inputs by id, each case read once per distinct reading and each reading
+    judged once per set of checks.
+
+    Many variants read a case alike (a dial convention where that dial is 0 at every key, an
+    end condition of a closed curve, the rule the case already asks): they share one reading,
+    a pure function of what the variant makes of the case (:func:`_reading_of`), and one
+    verdict on the same checks.
+    """
+
+    def __init__(self, inputs: dict[str, CaseInputs]) -> None:
+        super().__init__(inputs)
+        self._readings: dict[tuple, Any] = {}
+        self._verdicts: dict[tuple, tuple[list, str]] = {}
+
+    def _key(self, case_id: str, variant: Variant) -> tuple:
+        ends, rule, matched, *dials = _reading_of(self[case_id], variant)
+        # +0.0: a dial of -0.0 (0 with the opposite sign) reads as 0 does, to the bit
+        dial_bits = tuple((np.asarray(d, dtype=np.float64) + 0.0).tobytes() for d in dials)
+        return (case_id, ends, rule, matched, *dial_bits)
+
+    def read(self, case_id: str, variant: Variant) -> Any:
+        """:func:`_read` of the case, shared by the variants that read it alike."""
+        key = self._key(case_id, variant)
+        if key not in self._readings:
+            self._readings[key] = _read(self[case_id], variant)
+        return self._readings[key]
+
+    def first_break(self, result: Any, variant: Variant) -> str:
+        """:func:`_reproduces` of the case so read on ``result.observed`` (its checks)."""
+        key = (*self._key(result.id, variant), id(result.observed))
+        kept = self._verdicts.get(key)
+        if kept is None or kept[0] is not result.observed:  # held: an id is reused once freed
+            kept = (result.observed, _reproduces(self.read(result.id, variant), result.observed))
+            self._verdicts[key] = kept
+        return kept[1]
 
 
 def _read(inputs: CaseInputs, variant: Variant) -> Any:
@@ -161,12 +213,7 @@ def _read(inputs: CaseInputs, variant: Variant) -> Any:
     :class:`_TangentsFirst`, or None where the variant cannot apply."""
     from tcbviz.core._spline import tangents_first
 
-    ends = inputs.ends
-    if variant.ends is not None and ends not in ("closed", "tangents"):
-        ends = variant.ends
-    tension, continuity, bias = CONVENTIONS[variant.dials](inputs.tension, inputs.continuity, inputs.bias)
-    rule = variant.rule or inputs.rule
-    matched = inputs.match_speed if variant.match_speed is None else variant.match_speed
+    ends, rule, matched, tension, continuity, bias = _reading_of(inputs, variant)
     if rule in _shipped.READINGS or ends in _shipped.EXTRA_ENDS:
         try:
             return _shipped.read(inputs, rule, ends, (tension, continuity, bias), matched)
@@ -231,14 +278,14 @@ def _reproduces(reading: Any, checks: list[tuple]) -> str:
     return found[0][-1] if found else ""
 
 
-def _at_end_keys_only(results: list[Any], inputs: dict[str, Any], variant: Variant) -> bool:
+def _at_end_keys_only(results: list[Any], inputs: _Cases, variant: Variant) -> bool:
     """Whether ``variant`` breaks each case it misses at an open curve's end-key tangents,
     and its interior keys' tangents all agree (the segments next to the ends follow)."""
     tangents_seen = False
     for result in results:
         case = inputs[result.id]
         checks = [c for c in result.observed if c[0] == "tangent"]
-        differ = _differences(_read(case, variant), checks, every=True)
+        differ = _differences(inputs.read(result.id, variant), checks, every=True)
         last = len(case.points) - 1
         if not differ:
             continue
@@ -251,12 +298,12 @@ def _at_end_keys_only(results: list[Any], inputs: dict[str, Any], variant: Varia
     return tangents_seen
 
 
-def _missed(results: list[Any], inputs: dict[str, Any], variant: Variant, most: float = np.inf) -> list:
+def _missed(results: list[Any], inputs: _Cases, variant: Variant, most: float = np.inf) -> list:
     """(case id, first check it breaks) of each case that ``variant`` does not reproduce; the
     count stops past ``most`` (a variant that misses more cannot be the one looked for)."""
     missed = []
     for result in results:
-        where = _reproduces(_read(inputs[result.id], variant), result.observed)
+        where = inputs.first_break(result, variant)
         if where:
             missed.append((result.id, where))
             if len(missed) > most:
@@ -281,7 +328,7 @@ def diagnose(report: Report, document: dict[str, Any] | None = None) -> Diagnosi
     applicable = len(failing) + len(passing)
     if not failing:
         return Diagnosis(None, applicable, applicable, False)
-    inputs = {r.id: CaseInputs.from_record(records[r.id]) for r in failing + passing}
+    inputs = _Cases({r.id: CaseInputs.from_record(records[r.id]) for r in failing + passing})
     found = _fitting(failing, passing, inputs)
     if found is not None:
         return Diagnosis(found, applicable, applicable, True)
@@ -300,7 +347,7 @@ def diagnose(report: Report, document: dict[str, Any] | None = None) -> Diagnosi
     return nearest
 
 
-def _nearest(failing: list[Any], passing: list[Any], inputs: dict[str, Any]) -> Diagnosis:
+def _nearest(failing: list[Any], passing: list[Any], inputs: _Cases) -> Diagnosis:
     """The variant that misses the fewest failing cases, what it misses and where it breaks."""
     applicable = len(failing) + len(passing)
     nearest, fewest = Variant(), np.inf
@@ -321,7 +368,7 @@ def _nearest(failing: list[Any], passing: list[Any], inputs: dict[str, Any]) -> 
 
 
 def _fitting(
-    failing: list[Any], passing: list[Any], inputs: dict[str, Any], candidates: list[Variant] | None = None
+    failing: list[Any], passing: list[Any], inputs: _Cases, candidates: list[Variant] | None = None
 ) -> Variant | None:
     """The simplest variant that reproduces every case (the failing ones first), or None."""
     for variant in variants() if candidates is None else candidates:
@@ -341,7 +388,7 @@ def _interior(result: Any, case: Any) -> Any:
     return replace(result, observed=kept) if kept else None
 
 
-def _interior_fit(judged: list[list[Any]], inputs: dict[str, Any]) -> tuple:
+def _interior_fit(judged: list[list[Any]], inputs: _Cases) -> tuple:
     """The simplest variant (no change of ends) that reproduces every check away from the end
     keys, in the results as judged (the report's) or, second, at float32's tolerance; with the
     number of cases it was judged on. (None, 0) when there is none."""

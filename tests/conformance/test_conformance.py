@@ -636,6 +636,34 @@ def test_where_no_variant_fits_the_nearest_and_its_misses_are_named():
     assert harness.run(harness.tcbviz_implementation).diagnosis().startswith("diagnosis: nothing to diagnose")
 
 
+def test_variants_that_read_a_case_alike_share_one_reading_and_no_others_do():
+    """The diagnosis reads each case once per distinct reading. Oracles: a variant that changes
+    nothing the case has (a zero dial ignored or negated, another end condition of a closed
+    curve) gets the very reading of no change; one that changes a nonzero dial, the rule or
+    the ends gets its own, equal to a reading made afresh (``_read``) and unlike the first."""
+    from tcbviz.conformance._diagnose import Variant, _Cases, _read
+
+    every = [harness.CaseInputs.from_record(r) for r in vectors.shipped()["cases"]]
+    plain = next(c for c in every if c.ends == "natural" and not c.bias.any() and c.tension.all())
+    loop = next(c for c in every if c.ends == "closed")
+    cases = _Cases({c.id: c for c in (plain, loop)})
+    for case, alike, other in [
+        (plain, [Variant(dials="bias ignored"), Variant(dials="bias with the opposite sign")],
+         [Variant(dials="tension ignored"), Variant(rule="stretched"), Variant(ends="reflect")]),
+        (loop, [Variant(ends="reflect"), Variant(ends="natural"), Variant(rule=loop.rule)],
+         [Variant(match_speed=not loop.match_speed)]),
+    ]:  # fmt: skip
+        first = cases.read(case.id, Variant())
+        assert all(cases.read(case.id, v) is first for v in alike)
+        for variant in other:
+            mine, fresh = cases.read(case.id, variant), _read(case, variant)
+            assert mine is not first
+            assert np.array_equal(mine.outgoing, fresh.outgoing) and np.array_equal(
+                mine.incoming, fresh.incoming
+            )
+            assert not np.array_equal(mine.outgoing, first.outgoing)  # a reading of its own indeed
+
+
 @pytest.mark.parametrize(
     ("keywords", "message"),
     [
