@@ -11,8 +11,9 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
 from cases import IMAGE_ONLY_ON_A_DRIFTED_STACK, MUST_FAIL
-from helpers import copy_figures, restamp
+from helpers import copy_figures, made_once, restamp
 
 from tcbviz._stacks import for_kind
 from tcbviz.cli import main
@@ -27,6 +28,23 @@ CHECKS = len(REGISTRY) + 1  # every figure, and the orphan-baseline check
 def _fake_old_stack(root: Path) -> None:
     """The running stack for every figure, but matplotlib 3.10.9 and FreeType 2.6.1 for 2-D."""
     restamp(root, kinds=("2d",), matplotlib="3.10.9", freetype="2.6.1")
+
+
+@pytest.fixture
+def drifted(figure_run, tmp_path_factory) -> pytest.LineMatcher:
+    """``figure_run`` after a full run under another math font on a faked old stack, with
+    pytest's cache; the run's output. The two drifted-stack tests start from that same run:
+    it is made once per test run, and each test gets a copy of its folder (review page and
+    filled cache included)."""
+
+    def make(pytester):
+        _fake_old_stack(figure_run.setup(mutation="math_font_changed"))
+        first = figure_run.run(cache=True)
+        first.assert_outcomes(passed=CHECKS)
+        (pytester.path / "first-run.txt").write_text(first.stdout.str())
+
+    made_once(figure_run.pytester, tmp_path_factory.getbasetemp() / "drifted-first-run", make)
+    return pytest.LineMatcher((figure_run.path / "first-run.txt").read_text().splitlines())
 
 
 def test_xdist_workers_results_are_merged_in_the_controller(figure_run):
@@ -60,13 +78,11 @@ def test_the_approve_command_names_baselines_kept_elsewhere(figure_run):
     result.stdout.fnmatch_lines(["*tcbviz figures --accept --out elsewhere/baselines note-5-continuity*"])
 
 
-def test_a_drifted_stack_reports_the_image_layer_and_fails_only_real_changes(figure_run):
+def test_a_drifted_stack_reports_the_image_layer_and_fails_only_real_changes(figure_run, drifted):
     """An image-only change (another math font) on a stack whose rasteriser differs from the
-    baselines' is reported, not failed; the summary says what differs."""
-    _fake_old_stack(figure_run.setup(mutation="math_font_changed"))
-    result = figure_run.run()
-    result.assert_outcomes(passed=CHECKS)
-    result.stdout.fnmatch_lines(
+    baselines' is reported, not failed (every check passed: ``drifted``); the summary says
+    what differs."""
+    drifted.fnmatch_lines(
         [
             "*baselines rendered with*matplotlib 3.10.9*; this run*matplotlib*differences: *matplotlib "
             "3.10.9 -> *freetype 2.6.1 -> *",
@@ -84,11 +100,9 @@ def test_a_drifted_stack_reports_the_image_layer_and_fails_only_real_changes(fig
     strict.stdout.fnmatch_lines(["*stack differs from the baselines': matplotlib 3.10.9 -> *"])
 
 
-def test_a_drifted_stack_still_fails_every_real_change(figure_run):
-    """Also after a drifted run has filled pytest's cache of image verdicts: the cache is
-    keyed by the PNG just rendered, so a real change can never hit a remembered pass."""
-    _fake_old_stack(figure_run.setup(mutation="math_font_changed"))
-    figure_run.run(cache=True).assert_outcomes(passed=CHECKS)
+def test_a_drifted_stack_still_fails_every_real_change(figure_run, drifted):
+    """Also after a drifted run has filled pytest's cache of image verdicts (``drifted``): the
+    cache is keyed by the PNG just rendered, so a real change can never hit a remembered pass."""
     assert list((figure_run.path / ".pytest_cache").rglob("*imagediff*")), "the cache was filled"
     figure_run.mutate("swapped_tangents")
     result = figure_run.run(cache=True)
