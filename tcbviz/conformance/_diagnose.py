@@ -193,18 +193,20 @@ class _Cases(dict):
 
     def read(self, case_id: str, variant: Variant) -> Any:
         """:func:`_read` of the case, shared by the variants that read it alike."""
-        key = self._key(case_id, variant)
+        return self._read_as(self._key(case_id, variant), case_id, variant)
+
+    def _read_as(self, key: tuple, case_id: str, variant: Variant) -> Any:
         if key not in self._readings:
             self._readings[key] = _read(self[case_id], variant)
         return self._readings[key]
 
     def first_break(self, result: Any, variant: Variant) -> str:
         """:func:`_reproduces` of the case so read on ``result.observed`` (its checks)."""
-        key = (*self._key(result.id, variant), id(result.observed))
-        kept = self._verdicts.get(key)
+        reading = self._key(result.id, variant)
+        kept = self._verdicts.get((*reading, id(result.observed)))
         if kept is None or kept[0] is not result.observed:  # held: an id is reused once freed
-            kept = (result.observed, _reproduces(self.read(result.id, variant), result.observed))
-            self._verdicts[key] = kept
+            found = _reproduces(self._read_as(reading, result.id, variant), result.observed)
+            kept = self._verdicts[(*reading, id(result.observed))] = (result.observed, found)
         return kept[1]
 
 
